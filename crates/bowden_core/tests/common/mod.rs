@@ -1,0 +1,2 @@
+//! Fixtures shared by the integration tests.
+pub mod golden;

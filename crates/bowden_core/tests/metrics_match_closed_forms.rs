@@ -1,0 +1,65 @@
+//! Each metric on a signal whose value is known in closed form.
+
+use bowden_core::metrics::{itae, overshoot, rise_time, steady_state_error};
+
+fn samples(h: f64, dur: f64) -> Vec<f64> {
+    (0..=(dur / h).round() as usize)
+        .map(|k| k as f64 * h)
+        .collect()
+}
+
+#[test]
+fn itae_of_a_first_order_step_matches_the_closed_form() {
+    // e(t) = e^{−t/τ}: ∫₀ᵀ t e^{−t/τ} dt = τ² (1 − e^{−T/τ} (1 + T/τ)).
+    let (tau, dur) = (0.1_f64, 3.0_f64);
+    let t = samples(1e-4, dur);
+    let e: Vec<f64> = t.iter().map(|t| (-t / tau).exp()).collect();
+    let exact = tau * tau * (1.0 - (-dur / tau).exp() * (1.0 + dur / tau));
+    let got = itae(&t, &e);
+    assert!(
+        (got - exact).abs() < 1e-8 * exact.max(1.0),
+        "{got} vs {exact}"
+    );
+}
+
+#[test]
+fn rise_time_of_a_first_order_step_is_tau_ln_9() {
+    let tau = 0.05_f64;
+    let t = samples(1e-4, 1.0);
+    let y: Vec<f64> = t.iter().map(|t| 60.0 * (1.0 - (-t / tau).exp())).collect();
+    let got = rise_time(&t, &y, 0.0, 60.0).unwrap();
+    assert!((got - tau * 9f64.ln()).abs() < 1e-6, "{got}");
+    // Never reaching 90 % means no rise time.
+    assert_eq!(rise_time(&t, &y, 0.0, 120.0), None);
+}
+
+#[test]
+fn overshoot_of_a_second_order_step_matches_exp_of_minus_zeta_pi() {
+    // Underdamped unit step: peak overshoot = exp(−ζπ / √(1 − ζ²)).
+    let (zeta, wn) = (0.3_f64, 20.0_f64);
+    let wd = wn * (1.0 - zeta * zeta).sqrt();
+    let phi = (1.0 - zeta * zeta).sqrt().atan2(zeta);
+    let t = samples(1e-5, 2.0);
+    let y: Vec<f64> = t
+        .iter()
+        .map(|t| 1.0 - (-zeta * wn * t).exp() * (wd * t + phi).sin() / (1.0 - zeta * zeta).sqrt())
+        .collect();
+    let exact = (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp();
+    let got = overshoot(&y, 0.0, 1.0);
+    assert!((got - exact).abs() < 1e-6, "{got} vs {exact}");
+    // A step down overshoots below the target.
+    let down: Vec<f64> = y.iter().map(|v| -v).collect();
+    assert!((overshoot(&down, 0.0, -1.0) - exact).abs() < 1e-6);
+}
+
+#[test]
+fn steady_state_error_averages_the_tail() {
+    // y − r = 0.2 on the last 10 % of the samples, 5 before it.
+    let r = vec![60.0; 100];
+    let mut y = vec![65.0; 100];
+    for v in &mut y[90..] {
+        *v = 60.2;
+    }
+    let got = steady_state_error(&y, &r, 0.1);
+    assert!((got - 0.2).abs() < 1e-12, "{got}");
+}

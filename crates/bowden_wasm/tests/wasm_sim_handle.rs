@@ -1,0 +1,46 @@
+//! The page's `Sim` handle under Node: the same digest as natively, columns as
+//! typed arrays, and errors that name the key.
+#![cfg(target_arch = "wasm32")]
+
+#[path = "../../bowden_core/tests/common/golden.rs"]
+mod golden;
+
+use bowden_wasm::{params, Sim};
+use wasm_bindgen::JsValue;
+use wasm_bindgen_test::wasm_bindgen_test;
+
+#[wasm_bindgen_test]
+fn default_sim_digest_is_the_golden_constant() {
+    assert_eq!(Sim::new().digest(), golden::DEFAULT_SCENARIO);
+}
+
+#[wasm_bindgen_test]
+fn columns_come_back_as_float64_arrays_of_every_sample() {
+    let sim = Sim::new();
+    let t = sim.column("t_s").unwrap();
+    assert_eq!(t.length() as usize, sim.len());
+    assert_eq!(t.get_index(1), 0.005);
+    assert!(sim.column("nope").is_err());
+}
+
+#[wasm_bindgen_test]
+fn bad_value_is_an_error_that_names_the_key_and_changes_nothing() {
+    let mut sim = Sim::new();
+    let err = sim.set("h_ms", "1000").err().unwrap();
+    let error = js_sys::Error::from(JsValue::from(err));
+    assert_eq!(
+        String::from(error.message()),
+        "`h_ms`: 1000 is out of range; allowed: 0.1 to 50 ms"
+    );
+    sim.run();
+    assert_eq!(sim.digest(), golden::DEFAULT_SCENARIO);
+}
+
+#[wasm_bindgen_test]
+fn param_table_reaches_js_with_every_key() {
+    let table = js_sys::Array::from(&params().unwrap());
+    assert_eq!(table.length() as usize, bowden_core::PARAMS.len());
+    let first = table.get(0);
+    let key = js_sys::Reflect::get(&first, &"key".into()).unwrap();
+    assert_eq!(key.as_string().as_deref(), Some(bowden_core::PARAMS[0].key));
+}

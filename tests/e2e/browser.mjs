@@ -1,0 +1,52 @@
+// Shared set-up of the browser tests: Debian's Chromium, driven by
+// playwright-core, with the flags this machine needs and a fresh profile.
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+
+export const BASE_URL = process.env.BOWDEN_URL ?? 'http://127.0.0.1:8000/';
+export const CLI = process.env.BOWDEN_CLI ?? 'target/debug/bowden';
+export const ARTIFACTS = process.env.BOWDEN_ARTIFACTS ?? 'target/e2e';
+
+const FLAGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-quic',
+  '--no-first-run',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+];
+
+/**
+ * Launches Chromium with a new, empty user-data-dir. Returns the persistent
+ * context and a `close` that also removes the profile.
+ */
+export async function launch() {
+  const profile = mkdtempSync(join(tmpdir(), 'bowden-chromium-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: process.env.BOWDEN_CHROMIUM ?? '/usr/bin/chromium',
+    headless: true,
+    args: FLAGS,
+    viewport: { width: 1280, height: 800 },
+  });
+  return {
+    context,
+    async close() {
+      await context.close();
+      rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+/** Records console errors and page errors of `page` into the returned array. */
+export function collectErrors(page) {
+  const errors = [];
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') errors.push(`console: ${msg.text()} (${msg.location().url})`);
+  });
+  page.on('pageerror', (err) => errors.push(`pageerror: ${err.message}`));
+  return errors;
+}

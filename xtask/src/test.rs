@@ -1,0 +1,361 @@
+//! `cargo xtask test`: every layer, one tally, and a closing line
+//! `N passed, N failed` (`, N skipped` when any were skipped).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+use crate::install::{self, WASM_TARGET};
+use crate::proc::{run_captured, Result};
+use crate::{serve, site};
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Tally {
+    passed: usize,
+    failed: usize,
+    skipped: usize,
+}
+
+impl Tally {
+    fn of(ok: bool) -> Self {
+        Self {
+            passed: usize::from(ok),
+            failed: usize::from(!ok),
+            skipped: 0,
+        }
+    }
+
+    fn add(&mut self, other: Tally) {
+        self.passed += other.passed;
+        self.failed += other.failed;
+        self.skipped += other.skipped;
+    }
+}
+
+impl std::fmt::Display for Tally {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} passed, {} failed", self.passed, self.failed)?;
+        if self.skipped > 0 {
+            write!(f, ", {} skipped", self.skipped)?;
+        }
+        Ok(())
+    }
+}
+
+struct Run {
+    root: PathBuf,
+    layers: Vec<(String, Tally)>,
+}
+
+impl Run {
+    fn record(&mut self, name: &str, tally: Tally) {
+        eprintln!("== {name}: {tally}");
+        self.layers.push((name.to_string(), tally));
+    }
+
+    /// A step that passes or fails as a whole (formatting, lints, a build).
+    fn check(&mut self, name: &str, cmd: &mut Command) -> bool {
+        let ok = run_captured(cmd.current_dir(&self.root)).is_ok_and(|(ok, _)| ok);
+        self.record(name, Tally::of(ok));
+        ok
+    }
+
+    /// A layer whose runner prints counts; `parse` reads them.
+    fn tests(&mut self, name: &str, cmd: &mut Command, parse: fn(&str) -> Tally) {
+        let tally = match run_captured(cmd.current_dir(&self.root)) {
+            Ok((ok, out)) => {
+                let mut t = parse(&out);
+                // A build error or crash before any test ran still fails.
+                if !ok && t.failed == 0 {
+                    t.failed = 1;
+                }
+                if ok && t.passed + t.failed + t.skipped == 0 {
+                    eprintln!("xtask: {name} ran no test");
+                    t.failed = 1;
+                }
+                t
+            }
+            Err(e) => {
+                eprintln!("xtask: {e}");
+                Tally::of(false)
+            }
+        };
+        self.record(name, tally);
+    }
+
+    /// A setup step; its error is reported and counted as one failure.
+    fn setup<T>(&mut self, name: &str, result: Result<T>) -> Option<T> {
+        match result {
+            Ok(v) => Some(v),
+            Err(e) => {
+                eprintln!("xtask: {name}: {e}");
+                self.record(name, Tally::of(false));
+                None
+            }
+        }
+    }
+}
+
+/// Runs every layer and prints the tally.
+pub fn run_all(root: &Path) -> ExitCode {
+    let mut r = Run {
+        root: root.to_path_buf(),
+        layers: Vec::new(),
+    };
+    let target_ok = r
+        .setup("install wasm32 target", install::wasm_target())
+        .is_some();
+    let bindgen = r.setup("install wasm-bindgen-cli", install::wasm_bindgen(root));
+    let npm_ok = r.setup("npm ci", install::npm_packages(root)).is_some();
+
+    r.check(
+        "cargo fmt --check",
+        cargo().args(["fmt", "--all", "--check"]),
+    );
+    r.check(
+        "clippy (native)",
+        cargo().args([
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ]),
+    );
+    if target_ok {
+        r.check(
+            "clippy (wasm32, libm-only rules)",
+            cargo()
+                .args([
+                    "clippy",
+                    "--target",
+                    WASM_TARGET,
+                    "-p",
+                    "bowden_core",
+                    "-p",
+                    "bowden_wasm",
+                ])
+                .args(["--", "-D", "warnings"])
+                .env("CLIPPY_CONF_DIR", root.join("xtask/clippy_wasm")),
+        );
+    }
+    r.tests(
+        "cargo test (native)",
+        cargo().args(["test", "--workspace", "--no-fail-fast"]),
+        parse_cargo,
+    );
+    if let (true, Some(bindgen)) = (target_ok, &bindgen) {
+        for (package, tests) in wasm_tests(root) {
+            let mut cmd = cargo();
+            cmd.args(["test", "--target", WASM_TARGET, "-p", &package])
+                .env(
+                    "CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER",
+                    &bindgen.test_runner,
+                );
+            for t in &tests {
+                cmd.args(["--test", t]);
+            }
+            r.tests(
+                &format!("wasm-bindgen-test under Node ({package})"),
+                &mut cmd,
+                parse_cargo,
+            );
+        }
+    }
+    r.tests(
+        "node --test (JS modules)",
+        &mut node_test(&js_files(&root.join("tests/js"))),
+        parse_node,
+    );
+    if npm_ok && bindgen.is_some() {
+        end_to_end(&mut r);
+    }
+
+    let mut total = Tally::default();
+    eprintln!();
+    for (name, t) in &r.layers {
+        eprintln!("  {name}: {t}");
+        total.add(*t);
+    }
+    println!("{total}");
+    if total.failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+fn end_to_end(r: &mut Run) {
+    let root = r.root.clone();
+    if !r.check(
+        "build the bowden CLI",
+        cargo().args(["build", "-p", "bowden_cli"]),
+    ) {
+        return;
+    }
+    let dir = root.join("target/site");
+    let Some(dir) = r.setup("build the site", site::build(&root, &dir)) else {
+        return;
+    };
+    let Some(chromium) = r.setup("Chromium for the browser tests", install::chromium()) else {
+        return;
+    };
+    let Some((url, _server)) = r.setup("serve the site", serve::spawn(&root, &dir, 0)) else {
+        return;
+    };
+    let artifacts = root.join("target/e2e");
+    std::fs::create_dir_all(&artifacts).ok();
+    let mut cmd = node_test(&js_files(&root.join("tests/e2e")));
+    cmd.env("BOWDEN_URL", &url)
+        .env("BOWDEN_CLI", root.join("target/debug/bowden"))
+        .env("BOWDEN_CHROMIUM", chromium)
+        .env("BOWDEN_ARTIFACTS", &artifacts);
+    r.tests(
+        "browser end-to-end (headless Chromium)",
+        &mut cmd,
+        parse_node,
+    );
+}
+
+fn cargo() -> Command {
+    Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
+}
+
+fn node_test(files: &[PathBuf]) -> Command {
+    let mut cmd = Command::new("node");
+    // One file at a time: each browser test file starts its own Chromium, and
+    // the machine has two cores.
+    cmd.args(["--test", "--test-reporter=tap", "--test-concurrency=1"])
+        .args(files);
+    cmd
+}
+
+/// `*.test.mjs` under `dir`, sorted.
+fn js_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.to_string_lossy().ends_with(".test.mjs"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// For each crate, its wasm-only integration tests: `tests/wasm_*.rs`.
+fn wasm_tests(root: &Path) -> Vec<(String, Vec<String>)> {
+    let mut out = Vec::new();
+    let Ok(crates) = std::fs::read_dir(root.join("crates")) else {
+        return out;
+    };
+    let mut crates: Vec<PathBuf> = crates.flatten().map(|e| e.path()).collect();
+    crates.sort();
+    for dir in crates {
+        let mut tests: Vec<String> = std::fs::read_dir(dir.join("tests"))
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter_map(|e| {
+                let name = e.file_name().to_string_lossy().into_owned();
+                name.strip_prefix("wasm_")
+                    .is_some()
+                    .then(|| name.strip_suffix(".rs").map(String::from))
+                    .flatten()
+            })
+            .collect();
+        tests.sort();
+        if let (false, Some(package)) = (tests.is_empty(), dir.file_name()) {
+            out.push((package.to_string_lossy().into_owned(), tests));
+        }
+    }
+    out
+}
+
+/// Sums cargo's `test result: … N passed; N failed; N ignored` lines.
+fn parse_cargo(out: &str) -> Tally {
+    let mut t = Tally::default();
+    for line in out
+        .lines()
+        .filter(|l| l.trim_start().starts_with("test result:"))
+    {
+        for part in line.split([';', '.']) {
+            let mut words = part.split_whitespace().rev();
+            let (Some(label), Some(n)) = (words.next(), words.next()) else {
+                continue;
+            };
+            let Ok(n) = n.parse::<usize>() else { continue };
+            match label {
+                "passed" => t.passed += n,
+                "failed" => t.failed += n,
+                "ignored" => t.skipped += n,
+                _ => {}
+            }
+        }
+    }
+    t
+}
+
+/// Reads node's TAP summary: `# pass N`, `# fail N`, `# skipped N`, `# todo N`.
+fn parse_node(out: &str) -> Tally {
+    let mut t = Tally::default();
+    for line in out.lines() {
+        let mut words = line.split_whitespace();
+        let (Some("#"), Some(label), Some(n)) = (words.next(), words.next(), words.next()) else {
+            continue;
+        };
+        let Ok(n) = n.parse::<usize>() else { continue };
+        match label {
+            "pass" => t.passed += n,
+            "fail" => t.failed += n,
+            "skipped" | "todo" => t.skipped += n,
+            _ => {}
+        }
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cargo_summary_lines_are_summed() {
+        let out = "test result: ok. 7 passed; 0 failed; 2 ignored; 0 measured; 0 filtered out; finished in 0.00s\n\
+                   test result: FAILED. 1 passed; 3 failed; 0 ignored; 0 measured; 0 filtered out\n\
+                   test foo ... ok\n";
+        assert_eq!(
+            parse_cargo(out),
+            Tally {
+                passed: 8,
+                failed: 3,
+                skipped: 2
+            }
+        );
+    }
+
+    #[test]
+    fn node_tap_summary_is_read() {
+        let out = "ok 1 - a\n# tests 5\n# suites 0\n# pass 3\n# fail 1\n# cancelled 0\n# skipped 1\n# todo 0\n";
+        assert_eq!(
+            parse_node(out),
+            Tally {
+                passed: 3,
+                failed: 1,
+                skipped: 1
+            }
+        );
+    }
+
+    #[test]
+    fn closing_line_mentions_skipped_only_when_some_were() {
+        let t = Tally {
+            passed: 4,
+            failed: 0,
+            skipped: 0,
+        };
+        assert_eq!(t.to_string(), "4 passed, 0 failed");
+        let t = Tally { skipped: 2, ..t };
+        assert_eq!(t.to_string(), "4 passed, 0 failed, 2 skipped");
+    }
+}
