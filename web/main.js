@@ -19,7 +19,7 @@ function cssVar(name) {
 function plotTheta(sim) {
   const t = sim.column('t_s');
   const ref = toDegrees(sim.column('ref_rad'));
-  const theta = toDegrees(sim.column('theta_rad'));
+  const theta = toDegrees(sim.column('theta_s_rad'));
   const host = document.getElementById('plot-theta');
   const axis = { stroke: cssVar('--fg-muted'), grid: { stroke: cssVar('--grid') }, ticks: { stroke: cssVar('--grid') } };
   const opts = {

@@ -7,6 +7,9 @@
 //!
 //! Each command first installs what it needs and lacks (see [`install`]).
 
+// No unwrap on anything a user can send; tests may.
+#![cfg_attr(not(test), warn(clippy::unwrap_used))]
+
 mod install;
 mod proc;
 mod serve;

@@ -2,83 +2,161 @@
 //!
 //! Bad input exits with code 2 and one line that says what is wrong.
 
+// No unwrap on anything a user can send; tests may.
+#![cfg_attr(not(test), warn(clippy::unwrap_used))]
+
+mod report;
+
 use std::io::Write;
 use std::process::ExitCode;
 
-use bowden_core::{export, run, Metrics, Scenario};
+use bowden_core::figures::{figure, FIGURES};
+use bowden_core::{export, link, run, table1, Metrics, Scenario};
 use clap::{Parser, Subcommand, ValueEnum};
 
 #[derive(Parser)]
 #[command(
     name = "bowden",
     version,
-    about = "Bowden Lab: simulate the Bowden-cable actuator of the paper"
+    about = "Bowden Lab: simulate the Bowden-cable actuator of the paper, with the page's numbers bit for bit"
 )]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
+/// The scenario options shared by the commands.
+#[derive(clap::Args)]
+struct ScenarioArgs {
+    /// An experiment link: a whole URL or just its fragment (`v=1&phi_deg=90`).
+    #[arg(long, value_name = "LINK")]
+    link: Option<String>,
+    /// Set a parameter, `key=value`, with the link's keys (repeatable; applied after --link).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+}
+
 #[derive(Subcommand)]
 enum Command {
-    /// Run one scenario and print its metrics and digest (json) or its samples (csv).
+    /// Run one scenario: metrics, gain check and digest (json) or every sample (csv).
     Run {
-        /// Set a parameter, `key=value`, with the page's keys (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
+        #[command(flatten)]
+        scenario: ScenarioArgs,
         /// Output format.
-        #[arg(long, value_enum, default_value_t = Format::Json)]
-        format: Format,
+        #[arg(long, value_enum, default_value_t = RunFormat::Json)]
+        format: RunFormat,
     },
+    /// Table I: 4 bending angles × 3 controllers beside the paper's numbers.
+    Table1 {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = TableFormat::Md)]
+        format: TableFormat,
+    },
+    /// The data of one of the paper's figures.
+    Figure {
+        /// Which figure.
+        #[arg(value_parser = clap::builder::PossibleValuesParser::new(FIGURES))]
+        name: String,
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = FigureFormat::Csv)]
+        format: FigureFormat,
+    },
+    /// Write docs/REPRODUCTION.md: Table I, Figs. 6 and 11 and the trends, regenerated.
+    Reproduce,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum Format {
+enum RunFormat {
     Json,
     Csv,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum TableFormat {
+    Md,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum FigureFormat {
+    Csv,
+    Json,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
-        Command::Run { sets, format } => match scenario_from(&sets) {
-            Ok(scenario) => print_run(&scenario, format),
-            Err(message) => {
-                eprintln!("bowden: {message}");
-                ExitCode::from(2)
+    let output = match cli.command {
+        Command::Run { scenario, format } => scenario.build().map(|s| run_output(&s, format)),
+        Command::Table1 { scenario, format } => scenario.build().map(|s| {
+            let t = table1::table1(&s);
+            match format {
+                TableFormat::Md => report::table1_markdown(&t),
+                TableFormat::Json => json(&t),
             }
-        },
-    }
-}
-
-fn scenario_from(sets: &[String]) -> Result<Scenario, String> {
-    let mut scenario = Scenario::default();
-    for pair in sets {
-        let Some((key, value)) = pair.split_once('=') else {
-            return Err(format!("--set `{pair}`: expected KEY=VALUE"));
-        };
-        scenario.set(key, value).map_err(|e| e.to_string())?;
-    }
-    Ok(scenario)
-}
-
-fn print_run(scenario: &Scenario, format: Format) -> ExitCode {
-    let trajectory = run(scenario);
-    let text = match format {
-        Format::Csv => export::csv(&trajectory),
-        Format::Json => {
-            let metrics = Metrics::of_step(&trajectory);
-            let value = serde_json::json!({
-                "digest": trajectory.digest_hex(),
-                "samples": trajectory.len(),
-                "metrics": metrics,
-            });
-            // Serialising a `Value` cannot fail.
-            let mut s = serde_json::to_string_pretty(&value).unwrap_or_default();
-            s.push('\n');
-            s
-        }
+        }),
+        Command::Figure {
+            name,
+            scenario,
+            format,
+        } => scenario.build().and_then(|s| {
+            let fig = figure(&name, &s).ok_or_else(|| format!("unknown figure `{name}`"))?;
+            Ok(match format {
+                FigureFormat::Csv => fig.to_csv(),
+                FigureFormat::Json => json(&fig),
+            })
+        }),
+        Command::Reproduce => Ok(report::reproduction()),
     };
+    match output {
+        Ok(text) => write_stdout(&text),
+        Err(message) => {
+            eprintln!("bowden: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+impl ScenarioArgs {
+    fn build(&self) -> Result<Scenario, String> {
+        let mut scenario = match &self.link {
+            Some(l) => link::decode(l).map_err(|e| format!("--link: {e}"))?,
+            None => Scenario::default(),
+        };
+        for pair in &self.sets {
+            let Some((key, value)) = pair.split_once('=') else {
+                return Err(format!("--set `{pair}`: expected KEY=VALUE"));
+            };
+            scenario
+                .set(key, value)
+                .map_err(|e| format!("--set: {e}"))?;
+        }
+        Ok(scenario)
+    }
+}
+
+fn run_output(scenario: &Scenario, format: RunFormat) -> String {
+    let trajectory = run(scenario);
+    match format {
+        RunFormat::Csv => export::csv(&trajectory),
+        RunFormat::Json => {
+            let metrics = Metrics::of(&trajectory, scenario);
+            export::Summary::of(scenario, &trajectory, &metrics).to_json()
+        }
+    }
+}
+
+fn json<T: serde::Serialize>(value: &T) -> String {
+    // Our values serialise without error; NaN becomes null.
+    let mut s = serde_json::to_string_pretty(value).unwrap_or_default();
+    s.push('\n');
+    s
+}
+
+fn write_stdout(text: &str) -> ExitCode {
     // A closed pipe (`bowden run | head`) is not an error worth a panic.
     match std::io::stdout().lock().write_all(text.as_bytes()) {
         Ok(()) => ExitCode::SUCCESS,

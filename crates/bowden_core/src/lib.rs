@@ -22,18 +22,26 @@
 //!
 //! let trajectory = run(&Scenario::default());
 //! let last = trajectory.len() - 1;
-//! // The twisting controller brings the double integrator to the 60° step.
-//! let error_deg = bowden_core::math::rad_to_deg(trajectory.theta_rad[last] - trajectory.ref_rad[last]);
+//! // The twisting controller brings the secondary joint to the 60° step.
+//! let error_deg = bowden_core::math::rad_to_deg(trajectory.theta_s_rad[last] - trajectory.ref_rad[last]);
 //! assert!(error_deg.abs() < 0.5);
 //! ```
 #![no_std]
 #![warn(missing_docs)]
+// No unwrap on anything a user can send; tests may.
+#![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 extern crate alloc;
 
+pub mod control_loop;
 pub mod controller;
 pub mod digest;
+pub mod encoder;
+pub mod experiment;
 pub mod export;
+pub mod figures;
+pub mod gain_check;
+pub mod link;
 pub mod math;
 pub mod metrics;
 pub mod observer;
@@ -41,10 +49,15 @@ pub mod params;
 pub mod plant;
 pub mod scenario;
 pub mod sim;
+pub mod table1;
+mod text;
 pub mod trajectory;
 
 pub use metrics::Metrics;
 pub use params::{ParamKind, ParamSpec, PARAMS};
-pub use scenario::{GainUnits, ObserverKind, Scenario};
+pub use scenario::{
+    ControllerKind, ExperimentKind, GainUnits, Lambda0Source, ModelKind, ObserverKind, ParamError,
+    PidVelocity, Scenario,
+};
 pub use sim::run;
 pub use trajectory::Trajectory;

@@ -7,6 +7,7 @@
 use alloc::vec::Vec;
 
 use crate::math::rad_to_deg;
+use crate::scenario::{ExperimentKind, Scenario};
 use crate::trajectory::Trajectory;
 
 /// ITAE (20): `∫ t·|e(t)| dt`, by the trapezoidal rule over the samples.
@@ -71,43 +72,146 @@ pub fn steady_state_error(y: &[f64], r: &[f64], tail_fraction: f64) -> f64 {
     sum / tail as f64
 }
 
-/// The Table-I metrics of one step run, in the paper's units.
+/// σ (22): the population standard deviation of the sample-to-sample change
+/// of a velocity signal, `Δx̂2(i) = x̂2(i) − x̂2(i−1)`, i = 1..n.
+///
+/// ```
+/// use bowden_core::metrics::sigma_of_increments;
+/// // A constant slope has constant increments: σ = 0.
+/// assert_eq!(sigma_of_increments(&[0.0, 1.0, 2.0, 3.0]), 0.0);
+/// // Increments +1, −1, +1, −1: mean 0, σ = 1.
+/// assert_eq!(sigma_of_increments(&[0.0, 1.0, 0.0, 1.0, 0.0]), 1.0);
+/// ```
+pub fn sigma_of_increments(v: &[f64]) -> f64 {
+    if v.len() < 2 {
+        return 0.0;
+    }
+    let n = (v.len() - 1) as f64;
+    let mean = (v[v.len() - 1] - v[0]) / n;
+    let var = v
+        .windows(2)
+        .map(|w| (w[1] - w[0] - mean) * (w[1] - w[0] - mean))
+        .sum::<f64>()
+        / n;
+    libm::sqrt(var)
+}
+
+/// The Joule index (21), `∫ i² dt`, for a current held over each period
+/// (zero-order hold): `Σ i_k² (t_{k+1} − t_k)`.
+pub fn joule(t: &[f64], current: &[f64]) -> f64 {
+    let n = t.len().min(current.len());
+    (1..n)
+        .map(|k| current[k - 1] * current[k - 1] * (t[k] - t[k - 1]))
+        .sum()
+}
+
+/// Mean absolute error over the samples with `t ≥ t_from`.
+pub fn mean_abs_error(t: &[f64], y: &[f64], r: &[f64], t_from: f64) -> Option<f64> {
+    let (sum, count) = t
+        .iter()
+        .zip(y.iter().zip(r))
+        .filter(|(t, _)| **t >= t_from)
+        .fold((0.0, 0usize), |(s, c), (_, (y, r))| {
+            (s + libm::fabs(y - r), c + 1)
+        });
+    (count > 0).then(|| sum / count as f64)
+}
+
+/// The largest lag between the reference's and the response's zero
+/// crossings (either direction) after `t_from`, in s. Each reference
+/// crossing is paired with the response's next crossing in the same
+/// direction. `None` if there is no pair.
+pub fn max_delay(t: &[f64], y: &[f64], r: &[f64], t_from: f64) -> Option<f64> {
+    let ref_crossings = crossings(t, r, t_from);
+    let out_crossings = crossings(t, y, t_from);
+    let mut worst: Option<f64> = None;
+    for (tr, up) in ref_crossings {
+        if let Some((ty, _)) = out_crossings.iter().find(|(ty, u)| *u == up && *ty >= tr) {
+            worst = Some(worst.map_or(ty - tr, |w: f64| w.max(ty - tr)));
+        }
+    }
+    worst
+}
+
+/// Zero crossings (time by linear interpolation, rising or not) after `t_from`.
+fn crossings(t: &[f64], x: &[f64], t_from: f64) -> Vec<(f64, bool)> {
+    let n = t.len().min(x.len());
+    (1..n)
+        .filter(|&i| t[i - 1] >= t_from)
+        .filter_map(|i| {
+            let (a, b) = (x[i - 1], x[i]);
+            let rising = a < 0.0 && b >= 0.0;
+            let falling = a > 0.0 && b <= 0.0;
+            (rising || falling).then(|| (t[i - 1] + (t[i] - t[i - 1]) * a / (a - b), rising))
+        })
+        .collect()
+}
+
+/// The metrics of one run, in the paper's units. Step-only and sine-only
+/// entries are `None` for other experiments.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Metrics {
-    /// ITAE (20), deg·s.
-    pub itae_deg_s: f64,
+    /// Steady-state error θs − θd over the last 10 % of a step run, deg.
+    pub sse_deg: Option<f64>,
     /// Overshoot past the step target, deg.
-    pub overshoot_deg: f64,
-    /// 10–90 % rise time, s; `None` if 90 % is never reached.
+    pub overshoot_deg: Option<f64>,
+    /// 10–90 % rise time of the step, s; `None` if 90 % is never reached.
     pub rise_time_s: Option<f64>,
-    /// Steady-state error θ − θd over the last 10 % of the run, deg.
-    pub sse_deg: f64,
+    /// ITAE (20), `∫ t |θs − θd| dt`, deg·s.
+    pub itae_deg_s: f64,
+    /// Joule index (21), `∫ i² dt`, mA²·s.
+    pub joule_ma2s: f64,
+    /// σ (22) of the selected observer's velocity estimate, deg/s.
+    pub sigma_obs_deg_s: f64,
+    /// σ (22) of the backward-difference velocity, deg/s.
+    pub sigma_bd_deg_s: f64,
+    /// Mean absolute tracking error after the first period of a sine, deg.
+    pub mae_deg: Option<f64>,
+    /// Largest zero-crossing delay after the first period of a sine, s.
+    pub max_delay_s: Option<f64>,
 }
 
 impl Metrics {
     /// The share of the run's end that [`Metrics::sse_deg`] averages over.
     pub const SSE_TAIL_FRACTION: f64 = 0.1;
 
-    /// The metrics of a step response recorded in `traj`.
-    pub fn of_step(traj: &Trajectory) -> Self {
-        let start = traj.theta_rad.first().copied().unwrap_or(0.0);
-        let target = traj.ref_rad.last().copied().unwrap_or(0.0);
-        let err: Vec<f64> = traj
-            .theta_rad
-            .iter()
-            .zip(&traj.ref_rad)
-            .map(|(y, r)| y - r)
-            .collect();
-        Self {
-            itae_deg_s: rad_to_deg(itae(&traj.t_s, &err)),
-            overshoot_deg: rad_to_deg(overshoot(&traj.theta_rad, start, target)),
-            rise_time_s: rise_time(&traj.t_s, &traj.theta_rad, start, target),
-            sse_deg: rad_to_deg(steady_state_error(
-                &traj.theta_rad,
-                &traj.ref_rad,
-                Self::SSE_TAIL_FRACTION,
-            )),
+    /// Every metric of a run of `scenario` recorded in `traj`.
+    pub fn of(traj: &Trajectory, scenario: &Scenario) -> Self {
+        let t = &traj.t_s;
+        let y = &traj.theta_s_rad;
+        let r = &traj.ref_rad;
+        let err: Vec<f64> = y.iter().zip(r).map(|(y, r)| y - r).collect();
+        let mut m = Self {
+            sse_deg: None,
+            overshoot_deg: None,
+            rise_time_s: None,
+            itae_deg_s: rad_to_deg(itae(t, &err)),
+            joule_ma2s: joule(t, &traj.current_a) * 1e6,
+            sigma_obs_deg_s: rad_to_deg(sigma_of_increments(&traj.vel_hat_rad_s)),
+            sigma_bd_deg_s: rad_to_deg(sigma_of_increments(&traj.vel_bd_rad_s)),
+            mae_deg: None,
+            max_delay_s: None,
+        };
+        match scenario.exp {
+            ExperimentKind::Step => {
+                let start = y.first().copied().unwrap_or(0.0);
+                let target = r.last().copied().unwrap_or(0.0);
+                m.sse_deg = Some(rad_to_deg(steady_state_error(
+                    y,
+                    r,
+                    Self::SSE_TAIL_FRACTION,
+                )));
+                m.overshoot_deg = Some(rad_to_deg(overshoot(y, start, target)));
+                m.rise_time_s = rise_time(t, y, start, target);
+            }
+            ExperimentKind::Sine => {
+                let first_period = 1.0 / scenario.freq_hz;
+                m.mae_deg = mean_abs_error(t, y, r, first_period).map(rad_to_deg);
+                m.max_delay_s = max_delay(t, y, r, first_period);
+            }
+            ExperimentKind::Sweep => {}
         }
+        m
     }
 }

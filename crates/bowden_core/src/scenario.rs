@@ -4,6 +4,7 @@ use alloc::string::String;
 use core::fmt;
 
 use crate::params::{ParamKind, ParamSpec, PARAMS};
+use crate::text::Shown;
 
 /// The units the control and observer laws see their angles in.
 ///
@@ -12,7 +13,8 @@ use crate::params::{ParamKind, ParamSpec, PARAMS};
 /// controllers. See `docs/REPRODUCTION.md`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GainUnits {
-    /// Angles enter the laws in degrees (and velocities in °/s).
+    /// Angles enter the laws in degrees (and velocities in °/s), and the
+    /// law's output is used as it is: the paper's convention.
     Degrees,
     /// SI throughout.
     Radians,
@@ -28,6 +30,48 @@ impl GainUnits {
     }
 }
 
+/// Which experiment a run performs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExperimentKind {
+    /// A step to `ref_deg` (Table I, Figs. 7–10).
+    Step,
+    /// Tracking `amp_deg · sin(2π freq_hz t)` (Fig. 11).
+    Sine,
+    /// The motor's own position loop follows a logarithmic chirp (Fig. 6).
+    Sweep,
+}
+
+/// Which plant model a run integrates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelKind {
+    /// Motor and secondary pulleys coupled by the cables.
+    TwoMass,
+    /// The one-mass model (7)–(9).
+    Rigid,
+    /// The nominal model (10): a double integrator once linearised.
+    DoubleIntegrator,
+}
+
+/// Which controller computes the torque.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ControllerKind {
+    /// The modified twisting law (13)/(18) with feedback linearisation (11).
+    Twisting,
+    /// PID on the torque.
+    Pid,
+    /// The Slotine–Li adaptive friction compensator (stand-in for [9]).
+    Adaptive,
+}
+
+/// Where the PID takes its velocity from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PidVelocity {
+    /// Backward difference of the measurement.
+    Diff,
+    /// The selected observer's estimate.
+    Observer,
+}
+
 /// How the velocity is estimated from the measured angle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ObserverKind {
@@ -39,32 +83,104 @@ pub enum ObserverKind {
     Diff,
 }
 
-/// Every input of a run. Build one with [`Scenario::default`] and change it
-/// with [`Scenario::set`], which validates against the parameter table.
-///
-/// ```
-/// use bowden_core::Scenario;
-/// let mut s = Scenario::default();
-/// s.set("ref_deg", "30").unwrap();
-/// assert_eq!(s.ref_deg, 30.0);
-/// assert!(s.set("ref_deg", "1e9").is_err());
-/// ```
-#[derive(Clone, Debug, PartialEq)]
-#[allow(missing_docs)] // each field is documented by its row in `PARAMS`
-pub struct Scenario {
-    pub dur_s: f64,
-    pub ref_deg: f64,
-    pub l1: f64,
-    pub l2: f64,
-    pub alpha: f64,
-    pub obs: ObserverKind,
-    pub k1: f64,
-    pub k2: f64,
-    pub k3: f64,
-    pub k4: f64,
-    pub eps: f64,
-    pub gain_units: GainUnits,
-    pub h_ms: f64,
+/// Where the gain check takes λ0 from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lambda0Source {
+    /// The bound of the disturbance w over the plant's bending range.
+    Derived,
+    /// The `lambda0` parameter.
+    Given,
+}
+
+/// Defines [`Scenario`] with one field per row of [`PARAMS`], and the
+/// accessors that map keys to fields, from one list. A test checks that the
+/// list and the table agree.
+macro_rules! scenario_fields {
+    (
+        numbers { $($n:ident),* $(,)? }
+        choices { $($c:ident : $ty:ident { $first:literal => $first_variant:ident $(, $name:literal => $variant:ident)* }),* $(,)? }
+    ) => {
+        /// Every input of a run. Build one with [`Scenario::default`] and
+        /// change it with [`Scenario::set`], which validates against the
+        /// parameter table. Each field is documented by its row in [`PARAMS`].
+        ///
+        /// ```
+        /// use bowden_core::Scenario;
+        /// let mut s = Scenario::default();
+        /// s.set("ref_deg", "30").unwrap();
+        /// assert_eq!(s.ref_deg, 30.0);
+        /// assert!(s.set("ref_deg", "1e9").is_err());
+        /// ```
+        #[derive(Clone, Debug, PartialEq)]
+        #[allow(missing_docs)]
+        pub struct Scenario {
+            $(pub $n: f64,)*
+            $(pub $c: $ty,)*
+        }
+
+        impl Scenario {
+            /// A scenario before the table's defaults are applied.
+            fn blank() -> Self {
+                Self {
+                    $($n: 0.0,)*
+                    $($c: $ty::$first_variant,)*
+                }
+            }
+
+            /// The value of a numeric parameter, or `None` for an unknown or
+            /// choice key.
+            pub fn number(&self, key: &str) -> Option<f64> {
+                match key {
+                    $(stringify!($n) => Some(self.$n),)*
+                    _ => None,
+                }
+            }
+
+            /// The value of a choice parameter, or `None` for an unknown or
+            /// numeric key.
+            pub fn choice(&self, key: &str) -> Option<&'static str> {
+                match key {
+                    $(stringify!($c) => Some(match self.$c {
+                        $ty::$first_variant => $first,
+                        $($ty::$variant => $name,)*
+                    }),)*
+                    _ => None,
+                }
+            }
+
+            fn apply_number(&mut self, key: &str, value: f64) -> bool {
+                match key {
+                    $(stringify!($n) => self.$n = value,)*
+                    _ => return false,
+                }
+                true
+            }
+
+            fn apply_choice(&mut self, key: &str, option: &str) -> bool {
+                match (key, option) {
+                    $(
+                        (stringify!($c), $first) => self.$c = $ty::$first_variant,
+                        $((stringify!($c), $name) => self.$c = $ty::$variant,)*
+                    )*
+                    _ => return false,
+                }
+                true
+            }
+        }
+    };
+}
+
+scenario_fields! {
+    numbers { dur_s, ref_deg, amp_deg, freq_hz, sweep_f0_hz, sweep_f1_hz, sweep_amp_deg, phi_deg, mu, f0_n, load_kg, arm_m, rm_m, rs_m, im_kgm2, is_kgm2, k_cable_nm_per_rad, c_cable_nms_per_rad, pretension_n, backlash_deg, visc0_nms_per_rad, visc1_nms_per_rad, stiction_ratio, stribeck_rad_s, phi_ref_deg, mu_ref, l1, l2, alpha, kp, ki, kd, ad_lambda, ad_kd, ad_gamma_i, ad_gamma_c, ad_gamma_v, ad_i0_kgm2, ad_fc0_nm, ad_fv0_nms_per_rad, ad_veps_rad_s, k1, k2, k3, k4, eps, lambda0, h_ms, plant_dt_ms, cpr, noise_counts, seed, tau_max_nm, kt_nm_per_a, gear }
+    choices {
+        exp: ExperimentKind { "step" => Step, "sine" => Sine, "sweep" => Sweep },
+        model: ModelKind { "two_mass" => TwoMass, "rigid" => Rigid, "double_integrator" => DoubleIntegrator },
+        ctrl: ControllerKind { "twisting" => Twisting, "pid" => Pid, "adaptive" => Adaptive },
+        pid_vel: PidVelocity { "diff" => Diff, "obs" => Observer },
+        obs: ObserverKind { "sto_implicit" => StoImplicit, "sto_explicit" => StoExplicit, "diff" => Diff },
+        gain_units: GainUnits { "deg" => Degrees, "rad" => Radians },
+        lambda0_src: Lambda0Source { "derived" => Derived, "given" => Given },
+    }
 }
 
 /// Why a parameter could not be set. The message names the key and what is
@@ -105,7 +221,7 @@ impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::UnknownKey { key, suggestion } => {
-                write!(f, "unknown key `{}`", Escaped(key))?;
+                write!(f, "unknown key `{}`", Shown(key))?;
                 if let Some(s) = suggestion {
                     write!(f, " (did you mean `{s}`?)")?;
                 }
@@ -116,7 +232,7 @@ impl fmt::Display for ParamError {
                     f,
                     "`{}`: `{}` is not a finite number; ",
                     spec.key,
-                    Escaped(text)
+                    Shown(text)
                 )?;
                 write_allowed(f, spec)
             }
@@ -125,7 +241,7 @@ impl fmt::Display for ParamError {
                 write_allowed(f, spec)
             }
             Self::BadChoice { spec, text } => {
-                write!(f, "`{}`: `{}` is not an option; ", spec.key, Escaped(text))?;
+                write!(f, "`{}`: `{}` is not an option; ", spec.key, Shown(text))?;
                 write_allowed(f, spec)
             }
         }
@@ -134,8 +250,11 @@ impl fmt::Display for ParamError {
 
 fn write_allowed(f: &mut fmt::Formatter<'_>, spec: &ParamSpec) -> fmt::Result {
     match spec.kind {
-        ParamKind::Number { min, max, .. } => {
-            write!(f, "allowed: {min} to {max}")?;
+        ParamKind::Number {
+            min, max, integer, ..
+        } => {
+            let whole = if integer { "whole numbers " } else { "" };
+            write!(f, "allowed: {whole}{min} to {max}")?;
             if !spec.unit.is_empty() {
                 write!(f, " {}", spec.unit)?;
             }
@@ -154,45 +273,10 @@ fn write_allowed(f: &mut fmt::Formatter<'_>, spec: &ParamSpec) -> fmt::Result {
     }
 }
 
-/// Writes user text with control characters escaped and long text cut, so an
-/// error message is always one short line.
-struct Escaped<'a>(&'a str);
-
-impl fmt::Display for Escaped<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        const MAX_CHARS: usize = 40;
-        for (i, c) in self.0.chars().enumerate() {
-            if i == MAX_CHARS {
-                return write!(f, "…");
-            }
-            if c.is_control() {
-                write!(f, "{}", c.escape_default())?;
-            } else {
-                write!(f, "{c}")?;
-            }
-        }
-        Ok(())
-    }
-}
-
 impl Default for Scenario {
     /// Every parameter at its default from [`PARAMS`].
     fn default() -> Self {
-        let mut s = Scenario {
-            dur_s: 0.0,
-            ref_deg: 0.0,
-            l1: 0.0,
-            l2: 0.0,
-            alpha: 0.0,
-            obs: ObserverKind::StoImplicit,
-            k1: 0.0,
-            k2: 0.0,
-            k3: 0.0,
-            k4: 0.0,
-            eps: 0.0,
-            gain_units: GainUnits::Degrees,
-            h_ms: 0.0,
-        };
+        let mut s = Scenario::blank();
         for spec in PARAMS {
             let applied = match spec.kind {
                 ParamKind::Number { default, .. } => s.apply_number(spec.key, default),
@@ -205,7 +289,8 @@ impl Default for Scenario {
 }
 
 impl Scenario {
-    /// Sets `key` from its text form, validating against the table.
+    /// Sets `key` from its text form, validating against the table. On error
+    /// nothing changes.
     pub fn set(&mut self, key: &str, text: &str) -> Result<(), ParamError> {
         let Some(spec) = ParamSpec::find(key) else {
             return Err(ParamError::UnknownKey {
@@ -214,7 +299,9 @@ impl Scenario {
             });
         };
         match spec.kind {
-            ParamKind::Number { min, max, .. } => {
+            ParamKind::Number {
+                min, max, integer, ..
+            } => {
                 let value: f64 = text
                     .trim()
                     .parse()
@@ -224,10 +311,11 @@ impl Scenario {
                         spec,
                         text: text.into(),
                     })?;
-                if !(min..=max).contains(&value) {
+                if !(min..=max).contains(&value) || (integer && libm::trunc(value) != value) {
                     return Err(ParamError::OutOfRange { spec, value });
                 }
-                self.apply_number(key, value);
+                // −0 and 0 are the same setting; keep links canonical.
+                self.apply_number(key, value + 0.0);
             }
             ParamKind::Choice { options, .. } => {
                 let Some(option) = options.iter().find(|o| **o == text) else {
@@ -242,74 +330,18 @@ impl Scenario {
         Ok(())
     }
 
-    /// The value of a numeric parameter, or `None` for an unknown or choice key.
-    pub fn number(&self, key: &str) -> Option<f64> {
-        Some(match key {
-            "dur_s" => self.dur_s,
-            "ref_deg" => self.ref_deg,
-            "l1" => self.l1,
-            "l2" => self.l2,
-            "alpha" => self.alpha,
-            "k1" => self.k1,
-            "k2" => self.k2,
-            "k3" => self.k3,
-            "k4" => self.k4,
-            "eps" => self.eps,
-            "h_ms" => self.h_ms,
-            _ => return None,
-        })
-    }
-
-    /// The value of a choice parameter, or `None` for an unknown or numeric key.
-    pub fn choice(&self, key: &str) -> Option<&'static str> {
-        Some(match key {
-            "obs" => match self.obs {
-                ObserverKind::StoImplicit => "sto_implicit",
-                ObserverKind::StoExplicit => "sto_explicit",
-                ObserverKind::Diff => "diff",
-            },
-            "gain_units" => match self.gain_units {
-                GainUnits::Degrees => "deg",
-                GainUnits::Radians => "rad",
-            },
-            _ => return None,
-        })
+    /// The value of `key` as text, in the form [`Scenario::set`] reads back
+    /// to the same value (numbers in their shortest round-trip form).
+    pub fn value_text(&self, key: &str) -> Option<String> {
+        if let Some(v) = self.number(key) {
+            return Some(alloc::format!("{v}"));
+        }
+        self.choice(key).map(String::from)
     }
 
     /// The control period h in seconds.
     pub fn h_secs(&self) -> f64 {
         self.h_ms * 1e-3
-    }
-
-    fn apply_number(&mut self, key: &str, value: f64) -> bool {
-        let field = match key {
-            "dur_s" => &mut self.dur_s,
-            "ref_deg" => &mut self.ref_deg,
-            "l1" => &mut self.l1,
-            "l2" => &mut self.l2,
-            "alpha" => &mut self.alpha,
-            "k1" => &mut self.k1,
-            "k2" => &mut self.k2,
-            "k3" => &mut self.k3,
-            "k4" => &mut self.k4,
-            "eps" => &mut self.eps,
-            "h_ms" => &mut self.h_ms,
-            _ => return false,
-        };
-        *field = value;
-        true
-    }
-
-    fn apply_choice(&mut self, key: &str, option: &str) -> bool {
-        match (key, option) {
-            ("obs", "sto_implicit") => self.obs = ObserverKind::StoImplicit,
-            ("obs", "sto_explicit") => self.obs = ObserverKind::StoExplicit,
-            ("obs", "diff") => self.obs = ObserverKind::Diff,
-            ("gain_units", "deg") => self.gain_units = GainUnits::Degrees,
-            ("gain_units", "rad") => self.gain_units = GainUnits::Radians,
-            _ => return false,
-        }
-        true
     }
 }
 

@@ -1,101 +1,99 @@
 //! The closed loop: plant sub-steps under a zero-order hold, controller and
-//! observer at the control period.
+//! observer at the control period, one recorded row per period.
 
-use alloc::boxed::Box;
+use crate::control_loop::{ControlLoop, LoopOutput};
+use crate::encoder::Encoder;
+use crate::experiment::Experiment;
+use crate::plant::{AnyPlant, Plant};
+use crate::scenario::Scenario;
+use crate::trajectory::{Row, Trajectory};
 
-use crate::controller::{Twisting, TwistingGains};
-use crate::math::deg_to_rad;
-use crate::observer::{
-    BackwardDifference, StoDiscretisation, SuperTwistingGains, SuperTwistingObserver,
-    VelocityObserver,
-};
-use crate::plant::{DoubleIntegrator, Plant};
-use crate::scenario::{ObserverKind, Scenario};
-use crate::trajectory::Trajectory;
+/// The number of control periods and plant sub-steps of a scenario, and the
+/// sub-step length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Steps {
+    /// Control periods; the run records `periods + 1` rows.
+    pub periods: usize,
+    /// Plant sub-steps per period.
+    pub substeps: usize,
+    /// The sub-step, s.
+    pub dt_secs: f64,
+}
 
-/// The plant's fixed integration sub-step, s. The control period is split
-/// into whole sub-steps no longer than this.
-pub const PLANT_DT_SECS: f64 = 1e-4;
+impl Steps {
+    /// The steps of `scenario`: whole sub-steps no longer than `plant_dt_ms`.
+    pub fn of(scenario: &Scenario) -> Self {
+        let h = scenario.h_secs();
+        let substeps = libm::ceil(h / (scenario.plant_dt_ms * 1e-3) - 1e-9).max(1.0) as usize;
+        Self {
+            periods: libm::round(scenario.dur_s / h) as usize,
+            substeps,
+            dt_secs: h / substeps as f64,
+        }
+    }
+}
 
-/// The inertia of the nominal double integrator, kg·m². With I = 1 the torque
-/// and the acceleration have the same number, so (11) reduces to (12).
-pub const NOMINAL_INERTIA: f64 = 1.0;
-
-/// Runs `scenario` from rest and records one row per control period,
-/// including both ends: `round(dur / h) + 1` rows.
+/// Runs `scenario` from rest at 0 rad.
 ///
-/// This is the vertical slice: the nominal double integrator (12) with w = 0,
-/// the modified twisting law (18) with feedback linearisation (11), and the
-/// chosen velocity observer.
+/// Each period k: the encoder reads θs, the control loop (observer,
+/// controller, clamp) computes the torque, the row is recorded, and the plant
+/// integrates the held torque over the period's sub-steps.
 pub fn run(scenario: &Scenario) -> Trajectory {
+    let steps = Steps::of(scenario);
     let h = scenario.h_secs();
-    let periods = libm::round(scenario.dur_s / h) as usize;
-    let substeps = libm::ceil(h / PLANT_DT_SECS - 1e-9).max(1.0) as usize;
-    let dt = h / substeps as f64;
-    // Law units per radian: the laws see angles in degrees or radians.
-    let s = scenario.gain_units.per_rad();
-    let target_rad = deg_to_rad(scenario.ref_deg);
+    let experiment = Experiment::from_scenario(scenario);
+    let mut plant = AnyPlant::from_scenario(scenario);
+    // `seed` and `cpr` are whole numbers within u32 by the parameter table.
+    let mut encoder = Encoder::new(
+        scenario.cpr as u32,
+        scenario.noise_counts,
+        scenario.seed as u64,
+    );
+    let mut control = ControlLoop::from_scenario(scenario, plant.angle_rad());
+    let amps_per_nm = 1.0 / (scenario.kt_nm_per_a * scenario.gear);
 
-    let mut plant = DoubleIntegrator::new(NOMINAL_INERTIA);
-    let controller = Twisting::new(TwistingGains {
-        lambda1: scenario.l1,
-        lambda2: scenario.l2,
-        alpha: scenario.alpha,
-    });
-    let y0 = plant.angle_rad() * s;
-    let mut observer: Box<dyn VelocityObserver> = match scenario.obs {
-        ObserverKind::StoImplicit => Box::new(SuperTwistingObserver::new(
-            sto_gains(scenario),
-            StoDiscretisation::Implicit,
-            y0,
-        )),
-        ObserverKind::StoExplicit => Box::new(SuperTwistingObserver::new(
-            sto_gains(scenario),
-            StoDiscretisation::Explicit,
-            y0,
-        )),
-        ObserverKind::Diff => Box::new(BackwardDifference::new(h)),
-    };
-
-    let mut traj = Trajectory::with_capacity(periods + 1);
-    for k in 0..=periods {
+    let mut traj = Trajectory::with_capacity(steps.periods + 1);
+    let mut position_tau = 0.0;
+    for k in 0..=steps.periods {
         let t = k as f64 * h;
-        // A step from t = 0: x1d = θd, x2d = ẋ2d = 0.
-        let (x1d, x2d, x2d_dot) = (target_rad, 0.0, 0.0);
-        let y = plant.angle_rad();
-        let vel_hat = observer.observe(y * s);
-        let u = controller.u(vel_hat - x2d * s, y * s - x1d * s);
-        let accel_law = x2d_dot * s + u;
-        // (11) on the nominal plant: τ = I (ẋ2d + u). The law's number is used
-        // as it is, whatever its units: with `gain_units = deg` that is the
-        // paper's convention (degree-valued signals end to end), which is the
-        // only reading that lands near Table I (docs/REPRODUCTION.md).
-        let tau = plant.nominal_inertia() * accel_law;
-
-        traj.t_s.push(t);
-        traj.ref_rad.push(x1d);
-        traj.theta_rad.push(y);
-        traj.vel_hat_rad_s.push(vel_hat / s);
-        traj.tau_nm.push(tau);
-
-        // The observer's input is the acceleration (11) commands on the
-        // nominal model (10), τ / I, in the law's units.
-        observer.advance(tau / plant.nominal_inertia() * s, h);
-        if k < periods {
-            for _ in 0..substeps {
-                plant.step(tau, dt);
+        let reference = experiment.reference(t);
+        let y = encoder.read(plant.angle_rad());
+        if experiment.is_open_loop() {
+            // The sweep: the motor's position mode moves the main joint along
+            // the command, sub-step by sub-step; the observers watch. The
+            // torque recorded is that of the period just ended.
+            let out = control.observe_open_loop(y, position_tau);
+            traj.push(row(t, reference.pos_rad, &plant, &out, amps_per_nm));
+            if k < steps.periods {
+                for j in 1..=steps.substeps {
+                    let command = experiment.reference(t + j as f64 * steps.dt_secs).pos_rad;
+                    position_tau = plant.step_position(command, steps.dt_secs);
+                }
+            }
+            continue;
+        }
+        let out = control.step(y, reference);
+        traj.push(row(t, reference.pos_rad, &plant, &out, amps_per_nm));
+        if k < steps.periods {
+            for _ in 0..steps.substeps {
+                plant.step(out.tau_nm, steps.dt_secs);
             }
         }
     }
     traj
 }
 
-fn sto_gains(scenario: &Scenario) -> SuperTwistingGains {
-    SuperTwistingGains {
-        k1: scenario.k1,
-        k2: scenario.k2,
-        k3: scenario.k3,
-        k4: scenario.k4,
-        eps: scenario.eps,
+fn row(t: f64, ref_rad: f64, plant: &AnyPlant, out: &LoopOutput, amps_per_nm: f64) -> Row {
+    Row {
+        t_s: t,
+        ref_rad,
+        theta_s_rad: plant.angle_rad(),
+        theta_m_rad: plant.motor_angle_rad(),
+        omega_s_rad_s: plant.velocity_rad_s(),
+        theta_hat_rad: out.pos_hat_rad,
+        vel_hat_rad_s: out.vel_hat_rad_s,
+        vel_bd_rad_s: out.vel_bd_rad_s,
+        tau_nm: out.tau_nm,
+        current_a: out.tau_nm * amps_per_nm,
     }
 }

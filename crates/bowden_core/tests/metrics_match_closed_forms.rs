@@ -1,6 +1,9 @@
 //! Each metric on a signal whose value is known in closed form.
 
-use bowden_core::metrics::{itae, overshoot, rise_time, steady_state_error};
+use bowden_core::metrics::{
+    itae, joule, max_delay, mean_abs_error, overshoot, rise_time, sigma_of_increments,
+    steady_state_error,
+};
 
 fn samples(h: f64, dur: f64) -> Vec<f64> {
     (0..=(dur / h).round() as usize)
@@ -62,4 +65,55 @@ fn steady_state_error_averages_the_tail() {
     }
     let got = steady_state_error(&y, &r, 0.1);
     assert!((got - 0.2).abs() < 1e-12, "{got}");
+}
+
+#[test]
+fn joule_of_a_held_current_is_i_squared_t() {
+    // 0.5 A held for 2 s: 0.5 A²·s; the last sample is not held.
+    let t = samples(0.005, 2.0);
+    let i = vec![0.5; t.len()];
+    assert!((joule(&t, &i) - 0.5).abs() < 1e-12);
+    // A current that is held at 1 A for the first half only: 1 A²·s.
+    let i: Vec<f64> = t
+        .iter()
+        .map(|t| if *t < 1.0 - 1e-9 { 1.0 } else { 0.0 })
+        .collect();
+    assert!((joule(&t, &i) - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn sigma_of_increments_is_the_population_deviation_of_the_differences() {
+    // A ramp plus an alternating ±a/2 ripple: increments slope ± a, σ = a.
+    let a = 3.0;
+    let v: Vec<f64> = (0..1001)
+        .map(|k| 0.2 * k as f64 + if k % 2 == 0 { a / 2.0 } else { -a / 2.0 })
+        .collect();
+    assert!((sigma_of_increments(&v) - a).abs() < 1e-9);
+    assert_eq!(sigma_of_increments(&[1.0]), 0.0);
+}
+
+#[test]
+fn mean_abs_error_of_a_sine_error_is_two_a_over_pi() {
+    // e = A sin(2π t) over whole periods: mean |e| = 2A/π.
+    let t = samples(1e-4, 3.0);
+    let r = vec![0.0; t.len()];
+    let y: Vec<f64> = t
+        .iter()
+        .map(|t| 0.7 * (2.0 * std::f64::consts::PI * t).sin())
+        .collect();
+    let got = mean_abs_error(&t, &y, &r, 1.0).unwrap();
+    assert!(
+        (got - 2.0 * 0.7 / std::f64::consts::PI).abs() < 1e-4,
+        "{got}"
+    );
+}
+
+#[test]
+fn max_delay_of_a_shifted_sine_is_the_shift() {
+    let (w, d) = (2.0 * std::f64::consts::PI, 0.037);
+    let t = samples(1e-4, 4.0);
+    let r: Vec<f64> = t.iter().map(|t| (w * t).sin()).collect();
+    let y: Vec<f64> = t.iter().map(|t| (w * (t - d)).sin()).collect();
+    let got = max_delay(&t, &y, &r, 1.0).unwrap();
+    assert!((got - d).abs() < 1e-6, "{got}");
 }

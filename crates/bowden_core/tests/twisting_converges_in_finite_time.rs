@@ -9,26 +9,24 @@
 //! times accumulate at T*.
 
 use bowden_core::controller::{Twisting, TwistingGains};
-use bowden_core::plant::{DoubleIntegrator, Plant};
 
-/// Last time |x1| ≥ δ for each δ, on x1'' = u with exact state feedback.
+/// Last time |x1| ≥ δ for each δ, on x1'' = u with exact state feedback,
+/// from x1 = −1 at rest, integrated exactly for a held u over 10 µs.
 fn last_exceedances(gains: TwistingGains, deltas: &[f64]) -> Vec<f64> {
     let dt = 1e-5;
     let controller = Twisting::new(gains);
-    let mut plant = DoubleIntegrator::new(1.0);
-    // Start 1 rad away, at rest: shift the reference instead of the state.
-    let reference = 1.0;
+    let (mut x1, mut x2) = (-1.0_f64, 0.0_f64);
     let mut last = vec![0.0; deltas.len()];
     for k in 0..1_000_000 {
         let t = k as f64 * dt;
-        let e = plant.angle_rad() - reference;
         for (d, l) in deltas.iter().zip(last.iter_mut()) {
-            if e.abs() >= *d {
+            if x1.abs() >= *d {
                 *l = t;
             }
         }
-        let u = controller.u(plant.velocity_rad_s(), e);
-        plant.step(u, dt);
+        let u = controller.u(x2, x1);
+        x1 += dt * (x2 + 0.5 * u * dt);
+        x2 += dt * u;
     }
     last
 }
@@ -54,8 +52,9 @@ fn twisting_settles_in_finite_time_on_double_integrator() {
 
 #[test]
 fn linear_law_is_not_finite_time_by_the_same_measure() {
-    // α → 1 is the linear PD law u = −λ1 x2 − λ2 x1, poles −4 and −8: exponential, so the
-    // increments stay equal. This checks that the measure tells them apart.
+    // α → 1 is the linear PD law u = −λ1 x2 − λ2 x1, poles −4 and −8:
+    // exponential, so the increments stay equal. This checks that the
+    // measure tells them apart.
     let gains = TwistingGains {
         lambda1: 12.0,
         lambda2: 32.0,

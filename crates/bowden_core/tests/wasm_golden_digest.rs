@@ -1,16 +1,16 @@
-//! The golden digest under wasm32 (Node, wasm-bindgen-test): the same
-//! constant as natively.
+//! The golden digests under wasm32 (Node, wasm-bindgen-test): the same
+//! constants as natively, for a scenario of each model.
 #![cfg(target_arch = "wasm32")]
 
 mod common;
 
-use bowden_core::{run, Scenario};
+use bowden_core::{link, run};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 #[wasm_bindgen_test]
-fn default_scenario_digest_is_the_golden_constant_in_wasm() {
-    assert_eq!(
-        run(&Scenario::default()).digest_hex(),
-        common::golden::DEFAULT_SCENARIO
-    );
+fn every_golden_scenario_digest_is_its_committed_constant_in_wasm() {
+    for (l, digest) in common::golden::CASES {
+        let s = link::decode(l).unwrap();
+        assert_eq!(run(&s).digest_hex(), *digest, "{l}");
+    }
 }

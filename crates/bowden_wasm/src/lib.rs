@@ -3,20 +3,62 @@
 //! Thin wasm-bindgen handles over [`bowden_core`] for the page. This crate
 //! holds conversions only: no physics, no protocol logic.
 //!
-//! The page builds a [`Sim`], sets parameters by their table keys, runs it and
-//! reads the columns as `Float64Array`s. [`params`] hands the parameter table
-//! to JS, which generates its controls from it and restates nothing.
+//! The page builds a [`Sim`], loads a link or sets parameters by their table
+//! keys, runs it and reads the columns as `Float64Array`s. [`params`] hands
+//! the parameter table to JS, which generates its controls from it and
+//! restates nothing.
 #![warn(missing_docs)]
+// No unwrap on anything a user can send; tests may.
+#![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
-use bowden_core::{export, run, Metrics, Scenario, Trajectory, PARAMS};
-use js_sys::Float64Array;
+use bowden_core::figures::figure as core_figure;
+use bowden_core::{export, gain_check, link, run, table1, Metrics, Scenario, Trajectory, PARAMS};
+use js_sys::{Array, Float64Array};
+use serde::Serialize;
 use wasm_bindgen::prelude::*;
+
+fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsError> {
+    // Maps become plain objects, and `None` becomes `null`, as in the CLI's JSON.
+    let serializer = serde_wasm_bindgen::Serializer::json_compatible();
+    value
+        .serialize(&serializer)
+        .map_err(|e| JsError::new(&e.to_string()))
+}
 
 /// The parameter table, as an array of plain objects
 /// `{key, label, unit, group, kind: {type, …}, equation, doc}`.
 #[wasm_bindgen]
 pub fn params() -> Result<JsValue, JsError> {
-    serde_wasm_bindgen::to_value(PARAMS).map_err(|e| JsError::new(&e.to_string()))
+    to_js(PARAMS)
+}
+
+/// Table I on top of the scenario of `link` (strict: a bad link is an error):
+/// `{cells: [{ctrl, phi_deg, metrics, digest}], trends: [{claim, holds, detail}]}`.
+#[wasm_bindgen]
+pub fn table1(link: &str) -> Result<JsValue, JsError> {
+    let base = link::decode(link).map_err(|e| JsError::new(&e.to_string()))?;
+    to_js(&table1::table1(&base))
+}
+
+/// The paper's Table I numbers, by controller:
+/// `[{sse_deg: [4], overshoot_deg, rise_time_s, itae_deg_s, joule_ma2s}]`.
+#[wasm_bindgen(js_name = paperTable1)]
+pub fn paper_table1() -> Result<JsValue, JsError> {
+    to_js(&table1::PAPER)
+}
+
+/// The data of figure `name` (`fig2`, `fig3`, `fig4`, `fig6`, `fig11`) at
+/// the scenario of `link`: `{name, title, columns: [{name, values}]}`.
+#[wasm_bindgen]
+pub fn figure(name: &str, link: &str) -> Result<JsValue, JsError> {
+    let base = link::decode(link).map_err(|e| JsError::new(&e.to_string()))?;
+    let fig = core_figure(name, &base).ok_or_else(|| {
+        JsError::new(&format!(
+            "unknown figure `{name}`; allowed: {}",
+            bowden_core::figures::FIGURES.join(", ")
+        ))
+    })?;
+    to_js(&fig)
 }
 
 /// A scenario and the result of its last run.
@@ -40,12 +82,30 @@ impl Sim {
     pub fn new() -> Sim {
         let scenario = Scenario::default();
         let trajectory = run(&scenario);
-        let metrics = Metrics::of_step(&trajectory);
+        let metrics = Metrics::of(&trajectory, &scenario);
         Sim {
             scenario,
             trajectory,
             metrics,
         }
+    }
+
+    /// Loads a link leniently: every good pair is applied, every bad one
+    /// keeps its default. Returns the error messages (empty when the link is
+    /// clean). Does not re-run.
+    #[wasm_bindgen(js_name = loadLink)]
+    pub fn load_link(&mut self, link: &str) -> Array {
+        let (scenario, errors) = link::decode_lenient(link);
+        self.scenario = scenario;
+        errors
+            .iter()
+            .map(|e| JsValue::from(e.to_string()))
+            .collect()
+    }
+
+    /// The canonical link fragment of the current scenario (`v=1&…`).
+    pub fn link(&self) -> String {
+        link::encode(&self.scenario)
     }
 
     /// Sets one parameter from text. The error names the key and what is
@@ -56,10 +116,15 @@ impl Sim {
             .map_err(|e| JsError::new(&e.to_string()))
     }
 
+    /// The current value of `key` as text, in the form `set` reads back.
+    pub fn get(&self, key: &str) -> Option<String> {
+        self.scenario.value_text(key)
+    }
+
     /// Re-runs the current scenario.
     pub fn run(&mut self) {
         self.trajectory = run(&self.scenario);
-        self.metrics = Metrics::of_step(&self.trajectory);
+        self.metrics = Metrics::of(&self.trajectory, &self.scenario);
     }
 
     /// The number of samples in the last run.
@@ -90,13 +155,28 @@ impl Sim {
         self.trajectory.digest_hex()
     }
 
-    /// The Table-I metrics of the last run, as a plain object.
+    /// The metrics of the last run, as a plain object (`null` where a metric
+    /// does not apply to the experiment).
     pub fn metrics(&self) -> Result<JsValue, JsError> {
-        serde_wasm_bindgen::to_value(&self.metrics).map_err(|e| JsError::new(&e.to_string()))
+        to_js(&self.metrics)
+    }
+
+    /// The gain check of the current scenario:
+    /// `{lambda0, lambda0_derived, conditions: [{equation, inequality, holds, detail}]}`.
+    #[wasm_bindgen(js_name = gainCheck)]
+    pub fn gain_check(&self) -> Result<JsValue, JsError> {
+        to_js(&gain_check::check(&self.scenario))
     }
 
     /// The last run as CSV, with the same columns and bytes as `bowden run --format csv`.
     pub fn csv(&self) -> String {
         export::csv(&self.trajectory)
+    }
+
+    /// The last run's summary as JSON text, as `bowden run --format json`
+    /// prints it: link, digest, samples, metrics and gain check.
+    pub fn json(&self) -> Result<String, JsError> {
+        let summary = export::Summary::of(&self.scenario, &self.trajectory, &self.metrics);
+        Ok(summary.to_json())
     }
 }

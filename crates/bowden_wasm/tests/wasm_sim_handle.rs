@@ -44,3 +44,25 @@ fn param_table_reaches_js_with_every_key() {
     let key = js_sys::Reflect::get(&first, &"key".into()).unwrap();
     assert_eq!(key.as_string().as_deref(), Some(bowden_core::PARAMS[0].key));
 }
+
+#[wasm_bindgen_test]
+fn a_bad_link_keeps_the_good_pairs_and_names_the_bad_ones() {
+    let mut sim = Sim::new();
+    let errors = sim.load_link("#v=1&phi_deg=90&mu=NaN&ctrl=lqr");
+    assert_eq!(errors.length(), 2);
+    assert_eq!(
+        errors.get(1).as_string().as_deref(),
+        Some("`ctrl`: `lqr` is not an option; allowed: twisting, pid, adaptive")
+    );
+    assert_eq!(sim.link(), "v=1&phi_deg=90");
+}
+
+#[wasm_bindgen_test]
+fn every_golden_link_gives_its_digest_through_the_handle() {
+    for (l, digest) in golden::CASES {
+        let mut sim = Sim::new();
+        assert_eq!(sim.load_link(l).length(), 0, "{l}");
+        sim.run();
+        assert_eq!(sim.digest(), *digest, "{l}");
+    }
+}

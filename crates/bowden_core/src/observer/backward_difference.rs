@@ -34,4 +34,8 @@ impl VelocityObserver for BackwardDifference {
     }
 
     fn advance(&mut self, _accel: f64, _h_secs: f64) {}
+
+    fn position(&self) -> f64 {
+        self.previous.unwrap_or(0.0)
+    }
 }

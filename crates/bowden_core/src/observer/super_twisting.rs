@@ -26,6 +26,19 @@ pub struct SuperTwistingGains {
     pub eps: f64,
 }
 
+impl SuperTwistingGains {
+    /// `k1`–`k4` and `eps` of the scenario.
+    pub fn from_scenario(s: &crate::scenario::Scenario) -> Self {
+        Self {
+            k1: s.k1,
+            k2: s.k2,
+            k3: s.k3,
+            k4: s.k4,
+            eps: s.eps,
+        }
+    }
+}
+
 impl Default for SuperTwistingGains {
     /// The paper's gains (Sec. V-C).
     fn default() -> Self {
@@ -82,11 +95,6 @@ impl SuperTwistingObserver {
             x2: 0.0,
             y: y0,
         }
-    }
-
-    /// The estimated position x̂1.
-    pub fn position(&self) -> f64 {
-        self.x1
     }
 
     /// The estimated velocity x̂2.
@@ -190,6 +198,10 @@ impl VelocityObserver for SuperTwistingObserver {
             StoDiscretisation::Explicit => self.advance_explicit(accel, h_secs),
             StoDiscretisation::Implicit => self.advance_implicit(accel, h_secs),
         }
+    }
+
+    fn position(&self) -> f64 {
+        self.x1
     }
 }
 

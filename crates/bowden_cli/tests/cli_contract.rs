@@ -1,0 +1,135 @@
+//! The `bowden` command's contract: formats, the link round trip, and bad
+//! input that exits with code 2 and one line naming the problem.
+
+use std::process::{Command, Output};
+
+fn bowden(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bowden"))
+        .args(args)
+        .output()
+        .expect("the bowden binary runs")
+}
+
+fn stdout(args: &[&str]) -> String {
+    let out = bowden(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("utf-8 output")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&stdout(args)).expect("valid JSON")
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line_that_names_the_problem() {
+    for (args, needle) in [
+        (
+            &["run", "--set", "phi_deg=1000"][..],
+            "`phi_deg`: 1000 is out of range; allowed: 0 to 720 deg",
+        ),
+        (
+            &["run", "--set", "phi_dg=90"][..],
+            "did you mean `phi_deg`?",
+        ),
+        (
+            &["run", "--set", "mu=NaN"][..],
+            "`mu`: `NaN` is not a finite number",
+        ),
+        (&["run", "--set", "ctrl"][..], "expected KEY=VALUE"),
+        (&["run", "--link", "#v=2&phi_deg=90"][..], "v=1"),
+        (
+            &["table1", "--link", "v=1&ctrl=lqr"][..],
+            "allowed: twisting, pid, adaptive",
+        ),
+    ] {
+        let out = bowden(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn run_json_carries_link_digest_metrics_and_gain_check() {
+    let v = json(&["run", "--set", "phi_deg=90", "--set", "ctrl=pid"]);
+    assert_eq!(v["link"], "v=1&phi_deg=90&ctrl=pid");
+    assert_eq!(v["digest"].as_str().map(str::len), Some(16));
+    for key in [
+        "sse_deg",
+        "overshoot_deg",
+        "rise_time_s",
+        "itae_deg_s",
+        "joule_ma2s",
+        "sigma_obs_deg_s",
+        "sigma_bd_deg_s",
+        "mae_deg",
+        "max_delay_s",
+    ] {
+        assert!(v["metrics"].get(key).is_some(), "{key}");
+    }
+    assert!(v["gain_check"]["conditions"]
+        .as_array()
+        .is_some_and(|c| c.len() >= 9));
+}
+
+#[test]
+fn a_link_and_its_sets_give_the_same_run() {
+    let by_set = json(&["run", "--set", "phi_deg=180", "--set", "mu=0.15"]);
+    let link = format!(
+        "http://127.0.0.1:8000/#{}",
+        by_set["link"].as_str().unwrap_or_default()
+    );
+    let by_link = json(&["run", "--link", &link]);
+    assert_eq!(by_set, by_link);
+}
+
+#[test]
+fn csv_has_the_documented_columns_and_a_row_per_sample() {
+    let text = stdout(&["run", "--format", "csv", "--set", "dur_s=1"]);
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t_s,ref_deg,theta_s_deg,theta_m_deg,vel_hat_deg_s,vel_bd_deg_s,tau_nm,current_a")
+    );
+    assert_eq!(lines.count(), 201);
+}
+
+#[test]
+fn table1_has_twelve_cells_and_the_trends() {
+    let v = json(&["table1", "--format", "json"]);
+    assert_eq!(v["cells"].as_array().map(Vec::len), Some(12));
+    assert_eq!(v["trends"].as_array().map(Vec::len), Some(6));
+    let md = stdout(&["table1"]);
+    assert!(md.contains("| twisting |") && md.contains("| adaptive |"));
+}
+
+#[test]
+fn every_figure_prints_a_csv_with_a_header() {
+    for name in ["fig2", "fig3", "fig4", "fig11"] {
+        let text = stdout(&["figure", name]);
+        let header = text.lines().next().unwrap_or_default();
+        assert!(header.contains(','), "{name}: {header}");
+        assert!(text.lines().count() > 10, "{name}");
+    }
+    let bad = bowden(&["figure", "fig99"]);
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn reproduction_doc_is_what_the_cli_generates() {
+    let committed = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/REPRODUCTION.md"
+    ))
+    .expect("docs/REPRODUCTION.md exists");
+    let generated = stdout(&["reproduce"]);
+    assert!(
+        committed == generated,
+        "docs/REPRODUCTION.md is stale: run `cargo run --release -p bowden_cli -- reproduce > docs/REPRODUCTION.md`"
+    );
+}

@@ -1,0 +1,169 @@
+//! The gain conditions of Theorems 1 and 2: (14), (16) and (19).
+
+use alloc::format;
+use alloc::string::String;
+use alloc::vec::Vec;
+
+use crate::math::deg_to_rad;
+use crate::plant::friction::{disturbance_w, effective_inertia};
+use crate::scenario::{Lambda0Source, Scenario};
+
+/// One inequality, evaluated.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Condition {
+    /// The paper's equation, e.g. `(19)`.
+    pub equation: &'static str,
+    /// The inequality in symbols, e.g. `k3 > λ0·k1/k2`.
+    pub inequality: &'static str,
+    /// Whether it holds.
+    pub holds: bool,
+    /// The inequality with the numbers, e.g. `12 > 18.1 fails`.
+    pub detail: String,
+}
+
+/// The outcome of the gain check.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct GainCheck {
+    /// λ0 in the observer's units (law units per s²).
+    pub lambda0: f64,
+    /// Whether λ0 was derived from the plant or given.
+    pub lambda0_derived: bool,
+    /// Every condition, in the paper's order.
+    pub conditions: Vec<Condition>,
+}
+
+impl GainCheck {
+    /// True when every condition holds.
+    pub fn all_hold(&self) -> bool {
+        self.conditions.iter().all(|c| c.holds)
+    }
+
+    /// The first failing condition, if any.
+    pub fn first_failure(&self) -> Option<&Condition> {
+        self.conditions.iter().find(|c| !c.holds)
+    }
+}
+
+/// The bound of the disturbance w of (12) over bending angles in
+/// [0, `phi_deg`], with the viscous term neglected as in Fig. 2, in rad/s².
+///
+/// w = I⁻¹ F0 (1 − e^{μφ}) r_m grows with φ, so the bound is its value at φ.
+pub fn disturbance_bound_rad_s2(s: &Scenario) -> f64 {
+    let phi = deg_to_rad(s.phi_deg);
+    let inertia = effective_inertia(s.im_kgm2, s.is_kgm2, s.rm_m, s.rs_m, s.mu, phi);
+    disturbance_w(s.f0_n, s.mu, phi, s.rm_m, inertia)
+}
+
+fn condition(
+    equation: &'static str,
+    inequality: &'static str,
+    lhs: f64,
+    rhs: f64,
+    strict: bool,
+) -> Condition {
+    let holds = if strict { lhs > rhs } else { lhs >= rhs };
+    let op = if strict { ">" } else { "≥" };
+    Condition {
+        equation,
+        inequality,
+        holds,
+        detail: format!(
+            "{} {op} {} {}",
+            Short(lhs),
+            Short(rhs),
+            if holds { "holds" } else { "fails" }
+        ),
+    }
+}
+
+/// Four significant digits, for the detail lines.
+struct Short(f64);
+
+impl core::fmt::Display for Short {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let v = self.0;
+        if v != 0.0 && (libm::fabs(v) >= 1e5 || libm::fabs(v) < 1e-3) {
+            write!(f, "{v:.3e}")
+        } else {
+            let s = format!("{v:.4}");
+            let s = s.trim_end_matches('0').trim_end_matches('.');
+            write!(f, "{s}")
+        }
+    }
+}
+
+/// Evaluates (14), (16) and (19) for the scenario's gains.
+///
+/// λ0 is either `lambda0` or, by default, the disturbance bound of Fig. 2
+/// expressed in the observer's units (× 180/π with `gain_units = deg`).
+/// Theorem 1 asks λ1 > λ0 for the controller; with `gain_units = deg` the
+/// law's output is applied as it is (rad/s²), so there the comparison is made
+/// with the bound in rad/s².
+///
+/// (14) asks |w| ≤ λ0 |x2 − x2d|^α, so w must vanish with the velocity error.
+/// Coulomb friction and the F0 term do not, so for the real plant the
+/// conditions give practical, not exact, finite-time stability.
+///
+/// ```
+/// use bowden_core::gain_check::check;
+/// use bowden_core::Scenario;
+/// // The paper's gains at φ = 0, in radians: w = 0, every condition holds.
+/// let mut s = Scenario::default();
+/// s.set("gain_units", "rad").unwrap();
+/// assert!(check(&s).all_hold());
+/// ```
+pub fn check(s: &Scenario) -> GainCheck {
+    let per_rad = s.gain_units.per_rad();
+    let bound = disturbance_bound_rad_s2(s);
+    let (lambda0, derived) = match s.lambda0_src {
+        Lambda0Source::Derived => (bound * per_rad, true),
+        Lambda0Source::Given => (s.lambda0, false),
+    };
+    // The controller's λ0: in the units its output is applied in.
+    let lambda0_ctrl = if derived { bound } else { lambda0 };
+    let (k1, k2, k3, k4) = (s.k1, s.k2, s.k3, s.k4);
+    let mut conditions = Vec::with_capacity(8);
+    conditions.push(condition("(14)", "λ1 > λ0", s.l1, lambda0_ctrl, true));
+    conditions.push(condition("(13)", "λ2 > λ1", s.l2, s.l1, true));
+    conditions.push(condition("(16)", "ε ≥ 1/2", s.eps, 0.5, false));
+    conditions.push(condition("(16)", "2/3 ≥ ε", 2.0 / 3.0, s.eps, false));
+    let alpha_match = libm::fabs(s.alpha - (1.0 - s.eps)) <= 1e-9;
+    conditions.push(Condition {
+        equation: "(16)",
+        inequality: "α = 1 − ε",
+        holds: alpha_match,
+        detail: format!(
+            "{} = {} {}",
+            Short(s.alpha),
+            Short(1.0 - s.eps),
+            if alpha_match { "holds" } else { "fails" }
+        ),
+    });
+    conditions.push(condition("(19)", "k1 > 0", k1, 0.0, true));
+    conditions.push(condition("(19)", "k2 > 1", k2, 1.0, true));
+    let k3_a = if k2 > 0.0 {
+        lambda0 * k1 / k2
+    } else {
+        f64::INFINITY
+    };
+    let k3_b = if k1 > 0.0 {
+        lambda0 * (lambda0 + k2) / k1
+    } else {
+        f64::INFINITY
+    };
+    conditions.push(condition("(19)", "k3 > λ0·k1/k2", k3, k3_a, true));
+    conditions.push(condition("(19)", "k3 > λ0(λ0 + k2)/k1", k3, k3_b, true));
+    let k4_min = if k2 > 0.0 {
+        lambda0 * (lambda0 + k2) / k2
+    } else {
+        f64::INFINITY
+    };
+    conditions.push(condition("(19)", "k4 > λ0(λ0 + k2)/k2", k4, k4_min, true));
+    GainCheck {
+        lambda0,
+        lambda0_derived: derived,
+        conditions,
+    }
+}

@@ -1,0 +1,168 @@
+//! Motor side and secondary side coupled by the two pretensioned cables.
+
+use super::friction::{friction_step, stribeck};
+use super::{Plant, PlantParams};
+
+/// The two-mass model. With ρ = r_m/r_s and the cable stretch seen at the
+/// secondary, Δ = ρ θm − θs:
+///
+/// ```text
+/// I_m θ̈m = τa − ρ τc
+/// I_s θ̈s = τc − T_f − f(φ) θ̇s − τd
+/// τc     = K(τc) · dz(Δ) + c · (ρ θ̇m − θ̇s)     (dz: the backlash dead zone)
+/// T_f    : Coulomb + stiction + Stribeck at the level
+///          T_C = r_s F0 (e^{μφ} − 1) + (1 − e^{−μφ}) |τc|
+/// ```
+///
+/// T_C is the capstan law (1) applied to the sheath: the tension-independent
+/// F0 term as in (6), and the share 1 − e^{−μφ} of the transmitted tension
+/// that the bend takes. The pretension springs are what generate F0 (Sec.
+/// II-B), so the pretension adds no friction of its own; it keeps both cables
+/// taut. While |τc| < 2 T_pre r_s both cables carry load and the stiffness is
+/// K; beyond that the unloaded cable goes slack and only one carries it, K/2.
+/// This lumped form is an inference, documented in `docs/REPRODUCTION.md`;
+/// it aims at the paper's trends, not at the rig's numbers.
+///
+/// Each sub-step is implicit Euler in the velocities, with the friction
+/// solved as a set-valued law, so it is stable for any stiffness, damping and
+/// friction level the parameter table allows. (Implicit Euler adds a
+/// numerical damping of K·dt to the cable; 0.06 N·m·s/rad at the defaults.)
+#[derive(Clone, Debug, PartialEq)]
+pub struct TwoMass {
+    params: PlantParams,
+    rho: f64,
+    viscous: f64,
+    /// The tension-independent part of T_C, N·m.
+    coulomb_base_nm: f64,
+    /// The cable torque beyond which one cable goes slack, N·m.
+    slack_nm: f64,
+    /// The share of |τc| that the sheath loses, 1 − e^{−μφ}.
+    coulomb_share: f64,
+    theta_m: f64,
+    omega_m: f64,
+    theta_s: f64,
+    omega_s: f64,
+    tau_c: f64,
+}
+
+impl TwoMass {
+    /// At rest at 0 rad, cables at pretension.
+    pub fn new(params: PlantParams) -> Self {
+        let gain = params.capstan_gain();
+        let loss = 1.0 - 1.0 / gain;
+        Self {
+            rho: params.rm_m / params.rs_m,
+            viscous: params.viscous(),
+            coulomb_base_nm: params.rs_m * params.f0_n * (gain - 1.0),
+            slack_nm: 2.0 * params.pretension_n * params.rs_m,
+            coulomb_share: loss,
+            params,
+            theta_m: 0.0,
+            omega_m: 0.0,
+            theta_s: 0.0,
+            omega_s: 0.0,
+            tau_c: 0.0,
+        }
+    }
+
+    /// The torque the cables transmit to the secondary, N·m (last sub-step).
+    pub fn cable_torque_nm(&self) -> f64 {
+        self.tau_c
+    }
+}
+
+impl TwoMass {
+    /// The cable's spring torque at stretch `delta` and its implicit damping
+    /// (cable damping plus K·dt), both zero inside the backlash gap.
+    fn cable(&self, delta: f64, dt: f64) -> (f64, f64) {
+        let p = &self.params;
+        let half_gap = 0.5 * p.backlash_rad;
+        // Inside the backlash gap nothing is transmitted, damping included.
+        if libm::fabs(delta) <= half_gap && half_gap > 0.0 {
+            return (0.0, 0.0);
+        }
+        // One cable slack: half the stiffness (decided on the last τc).
+        let k = if libm::fabs(self.tau_c) > self.slack_nm {
+            0.5 * p.k_cable_nm_per_rad
+        } else {
+            p.k_cable_nm_per_rad
+        };
+        (
+            k * (delta - libm::copysign(half_gap, delta)),
+            p.c_cable_nms_per_rad + k * dt,
+        )
+    }
+
+    /// Friction levels (stick, slide) at the last cable torque and speed.
+    fn friction_levels(&self) -> (f64, f64) {
+        let p = &self.params;
+        let coulomb = self.coulomb_base_nm + self.coulomb_share * libm::fabs(self.tau_c);
+        let stick = p.stiction_ratio * coulomb;
+        (
+            stick,
+            stribeck(coulomb, stick, p.stribeck_rad_s, self.omega_s),
+        )
+    }
+}
+
+impl Plant for TwoMass {
+    fn step(&mut self, tau_nm: f64, dt: f64) {
+        let p = &self.params;
+        let rho = self.rho;
+        // τc = spring + C·ν' with ν' = ρ ω_m' − ω_s' (implicit in the rates).
+        let (spring, c) = self.cable(rho * self.theta_m - self.theta_s, dt);
+        let a = p.im_kgm2 / dt;
+        let b = p.is_kgm2 / dt;
+        // Motor: (a + ρ²C) ω_m' = a ω_m + τa − ρ spring + ρ C ω_s'.
+        let am = a + rho * rho * c;
+        let m0 = a * self.omega_m + tau_nm - rho * spring;
+        // Secondary, with ω_m' eliminated: D ω_s' = Q − T_f.
+        let d = b + self.viscous + c * a / am;
+        let q = b * self.omega_s + spring - p.load_torque(self.theta_s) + rho * c * m0 / am;
+        let (stick, slide) = self.friction_levels();
+        let omega_s = friction_step(q, d, stick, slide);
+        let omega_m = (m0 + rho * c * omega_s) / am;
+
+        self.tau_c = spring + c * (rho * omega_m - omega_s);
+        self.omega_m = omega_m;
+        self.omega_s = omega_s;
+        self.theta_m += dt * omega_m;
+        self.theta_s += dt * omega_s;
+    }
+
+    fn angle_rad(&self) -> f64 {
+        self.theta_s
+    }
+
+    fn velocity_rad_s(&self) -> f64 {
+        self.omega_s
+    }
+
+    fn motor_angle_rad(&self) -> f64 {
+        self.theta_m
+    }
+
+    fn motor_velocity_rad_s(&self) -> f64 {
+        self.omega_m
+    }
+
+    fn step_position(&mut self, theta_m_rad: f64, dt: f64) -> f64 {
+        let p = &self.params;
+        let rho = self.rho;
+        let omega_m = (theta_m_rad - self.theta_m) / dt;
+        // The motor side is prescribed; the secondary is implicit as in `step`.
+        let (spring, c) = self.cable(rho * theta_m_rad - self.theta_s, dt);
+        let b = p.is_kgm2 / dt;
+        let d = b + self.viscous + c;
+        let q = b * self.omega_s + spring + c * rho * omega_m - p.load_torque(self.theta_s);
+        let (stick, slide) = self.friction_levels();
+        let omega_s = friction_step(q, d, stick, slide);
+        self.tau_c = spring + c * (rho * omega_m - omega_s);
+        let tau = p.im_kgm2 * (omega_m - self.omega_m) / dt + rho * self.tau_c;
+        self.theta_m = theta_m_rad;
+        self.omega_m = omega_m;
+        self.omega_s = omega_s;
+        self.theta_s += dt * omega_s;
+        tau
+    }
+}

@@ -1,0 +1,97 @@
+//! Each inequality of (14), (16) and (19), on both sides of its boundary.
+
+use bowden_core::gain_check::{check, disturbance_bound_rad_s2};
+use bowden_core::Scenario;
+
+fn given(lambda0: f64) -> Scenario {
+    let mut s = Scenario::default();
+    s.set("lambda0_src", "given").expect("a valid choice");
+    s.set("lambda0", &lambda0.to_string()).expect("a valid λ0");
+    s
+}
+
+fn holds(s: &Scenario, inequality: &str) -> bool {
+    let g = check(s);
+    g.conditions
+        .iter()
+        .find(|c| c.inequality == inequality)
+        .unwrap_or_else(|| panic!("no condition {inequality}"))
+        .holds
+}
+
+#[test]
+fn theorem_1_needs_lambda1_above_lambda0() {
+    assert!(holds(&given(3.9), "λ1 > λ0"));
+    assert!(!holds(&given(4.1), "λ1 > λ0"));
+}
+
+#[test]
+fn thirteen_needs_lambda2_above_lambda1() {
+    let mut s = given(0.1);
+    assert!(holds(&s, "λ2 > λ1"));
+    s.set("l2", "3").unwrap();
+    assert!(!holds(&s, "λ2 > λ1"));
+}
+
+#[test]
+fn sixteen_bounds_epsilon_and_ties_alpha_to_it() {
+    let mut s = given(0.1);
+    assert!(holds(&s, "α = 1 − ε"));
+    s.set("eps", "0.6").unwrap();
+    assert!(!holds(&s, "α = 1 − ε"));
+    s.set("alpha", "0.4").unwrap();
+    assert!(holds(&s, "α = 1 − ε"));
+    assert!(holds(&s, "ε ≥ 1/2") && holds(&s, "2/3 ≥ ε"));
+}
+
+#[test]
+fn nineteen_k2_above_one() {
+    let mut s = given(0.1);
+    assert!(holds(&s, "k2 > 1"));
+    s.set("k2", "1").unwrap();
+    assert!(!holds(&s, "k2 > 1"));
+}
+
+#[test]
+fn nineteen_k3_bounds_both_sides() {
+    // k3 > λ0 k1 / k2 = λ0 · 950/60: the boundary is λ0 = 12·60/950 = 0.7579.
+    assert!(holds(&given(0.75), "k3 > λ0·k1/k2"));
+    let s = given(0.77);
+    assert!(!holds(&s, "k3 > λ0·k1/k2"));
+    let failure = check(&s).first_failure().cloned().unwrap();
+    assert_eq!(failure.equation, "(19)");
+    assert_eq!(failure.detail, "12 > 12.1917 fails");
+    // k3 > λ0 (λ0 + k2) / k1: with k1 = 10, λ0 = 1.5: 1.5 · 61.5 / 10 = 9.225.
+    let mut s = given(1.5);
+    s.set("k1", "10").unwrap();
+    assert!(holds(&s, "k3 > λ0(λ0 + k2)/k1"));
+    s.set("k3", "9").unwrap();
+    assert!(!holds(&s, "k3 > λ0(λ0 + k2)/k1"));
+}
+
+#[test]
+fn nineteen_k4_bound() {
+    // k4 > λ0 (λ0 + k2) / k2: λ0 = 100 gives 100 · 160 / 60 = 266.7.
+    let mut s = given(100.0);
+    assert!(holds(&s, "k4 > λ0(λ0 + k2)/k2"));
+    s.set("k4", "266").unwrap();
+    assert!(!holds(&s, "k4 > λ0(λ0 + k2)/k2"));
+}
+
+#[test]
+fn derived_lambda0_is_the_fig2_bound_in_the_observers_units() {
+    let mut s = Scenario::default();
+    s.set("phi_deg", "360").unwrap();
+    let bound = disturbance_bound_rad_s2(&s);
+    assert!((bound - 1.146).abs() < 1e-3, "{bound}");
+    let deg = check(&s);
+    assert!((deg.lambda0 - bound.to_degrees()).abs() < 1e-9);
+    s.set("gain_units", "rad").unwrap();
+    let rad = check(&s);
+    assert!((rad.lambda0 - bound).abs() < 1e-12);
+    // The paper's gains admit λ0 < 0.758 only: at 360° (19) fails on k3.
+    assert_eq!(
+        rad.first_failure().map(|c| c.inequality),
+        Some("k3 > λ0·k1/k2")
+    );
+}

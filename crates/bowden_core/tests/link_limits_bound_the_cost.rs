@@ -1,0 +1,128 @@
+//! No link can cost much: the table's ranges bound the run it asks for, and
+//! the decoder's caps hold every link `encode` can write. The bounds are
+//! computed from `PARAMS`, so widening a range there fails these tests.
+#![cfg(not(target_arch = "wasm32"))]
+
+use bowden_core::link::{self, MAX_LINK_BYTES, MAX_PAIRS, MAX_PLANT_STEPS};
+use bowden_core::sim::Steps;
+use bowden_core::{ParamKind, ParamSpec, Scenario, PARAMS};
+use proptest::prelude::*;
+
+/// `(min, max)` of a numeric row.
+fn range(key: &str) -> (f64, f64) {
+    let Some(ParamSpec {
+        kind: ParamKind::Number { min, max, .. },
+        ..
+    }) = ParamSpec::find(key)
+    else {
+        panic!("`{key}` is not a numeric row");
+    };
+    (*min, *max)
+}
+
+#[test]
+fn every_link_stays_within_max_plant_steps() {
+    let (_, dur_max) = range("dur_s");
+    let (h_min, h_max) = range("h_ms");
+    let (dt_min, _) = range("plant_dt_ms");
+    // The bound (dur/h + 1)(h/dt + 1) grows with dur, falls with dt and is
+    // convex in h, so its largest value is at one end of the range of h.
+    let mut worst: f64 = 0.0;
+    for h in [h_min, h_max] {
+        let link = format!("v=1&dur_s={dur_max}&h_ms={h}&plant_dt_ms={dt_min}");
+        let s = link::decode(&link).expect("the table's own ends are valid");
+        worst = worst.max(link::plant_steps_bound(&s));
+        assert!(sim_steps(&s) <= link::plant_steps_bound(&s), "{link}");
+    }
+    assert!(
+        worst <= MAX_PLANT_STEPS,
+        "the table allows {worst} plant sub-steps, over MAX_PLANT_STEPS = {MAX_PLANT_STEPS}"
+    );
+    // The documented back-of-envelope figure: dur_s max / plant_dt_ms min.
+    assert!(dur_max * 1e3 / dt_min <= worst);
+}
+
+/// The sub-steps the simulation really takes.
+fn sim_steps(s: &Scenario) -> f64 {
+    let steps = Steps::of(s);
+    steps.periods as f64 * steps.substeps as f64
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn the_bound_covers_the_simulation(dur in 0.0..=1.0f64, h in 0.0..=1.0f64, dt in 0.0..=1.0f64) {
+        let at = |key: &str, t: f64| {
+            let (min, max) = range(key);
+            (min + t * (max - min)).clamp(min, max)
+        };
+        let link = format!(
+            "v=1&dur_s={}&h_ms={}&plant_dt_ms={}",
+            at("dur_s", dur),
+            at("h_ms", h),
+            at("plant_dt_ms", dt)
+        );
+        let s = link::decode(&link).expect("values within the ranges");
+        prop_assert!(sim_steps(&s) <= link::plant_steps_bound(&s), "{}", link);
+        prop_assert!(link::plant_steps_bound(&s) <= MAX_PLANT_STEPS, "{}", link);
+    }
+}
+
+/// The most characters a number's text can have: `-0.` and 324 decimals (the
+/// last digit of the shortest round-trip form of the smallest subnormal,
+/// `5e-324`), for any number below 10¹⁷ in size.
+const MAX_NUMBER_CHARS: usize = 327;
+
+#[test]
+fn the_longest_link_fits_the_cap() {
+    let unreserved = |t: &str| {
+        t.bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b"-._~".contains(&b))
+    };
+    let mut bound = "v=1".len();
+    for spec in PARAMS {
+        assert!(unreserved(spec.key), "`{}` would be escaped", spec.key);
+        let value = match spec.kind {
+            ParamKind::Number { min, max, .. } => {
+                assert!(min.abs().max(max.abs()) < 1e17, "{}", spec.key);
+                MAX_NUMBER_CHARS
+            }
+            ParamKind::Choice { options, .. } => {
+                assert!(options.iter().all(|o| unreserved(o)), "{}", spec.key);
+                options.iter().map(|o| o.len()).max().unwrap_or(0)
+            }
+        };
+        bound += "&=".len() + spec.key.len() + value;
+    }
+    assert!(
+        bound <= MAX_LINK_BYTES,
+        "a link can be {bound} bytes, over MAX_LINK_BYTES = {MAX_LINK_BYTES}"
+    );
+    // A full link: one pair per key, plus `v`.
+    assert!(PARAMS.len() < MAX_PAIRS);
+
+    // A concrete near-worst scenario: every number at its longest text.
+    let mut s = Scenario::default();
+    for spec in PARAMS {
+        let candidates: Vec<String> = match spec.kind {
+            ParamKind::Number { min, max, .. } => {
+                [min, max, -5e-324, 5e-324, 2.225_073_858_507_201e-308]
+                    .iter()
+                    .map(|v| format!("{v}"))
+                    .collect()
+            }
+            ParamKind::Choice { options, .. } => options.iter().map(|o| o.to_string()).collect(),
+        };
+        let longest = candidates
+            .iter()
+            .filter(|t| s.clone().set(spec.key, t).is_ok())
+            .max_by_key(|t| t.len())
+            .expect("the ends of the range are valid");
+        assert!(longest.len() <= MAX_NUMBER_CHARS, "{longest}");
+        s.set(spec.key, longest).expect("checked above");
+    }
+    let long = link::encode(&s);
+    assert!(long.len() <= bound, "{} > {bound}", long.len());
+    assert_eq!(link::decode(&long), Ok(s));
+}
