@@ -12,10 +12,15 @@ export function toDegrees(radians) {
 
 /** Units the page shows for each metric key of the core. */
 export const METRIC_UNITS = Object.freeze({
-  itae_deg_s: 'deg·s',
+  sse_deg: 'deg',
   overshoot_deg: 'deg',
   rise_time_s: 's',
-  sse_deg: 'deg',
+  itae_deg_s: 'deg·s',
+  joule_ma2s: 'mA²·s',
+  sigma_obs_deg_s: 'deg/s',
+  sigma_bd_deg_s: 'deg/s',
+  mae_deg: 'deg',
+  max_delay_s: 's',
 });
 
 /**
@@ -33,7 +38,7 @@ export function formatMetric(key, value, digits = 4) {
 export function formatSignificant(value, digits) {
   if (value === 0) return '0';
   const magnitude = Math.abs(value);
-  if (magnitude >= 1e-4 && magnitude < 1e7) {
+  if (magnitude >= 1e-4 && magnitude < 1e9) {
     const decimals = Math.max(0, digits - 1 - Math.floor(Math.log10(magnitude)));
     return value.toFixed(Math.min(decimals, 20));
   }

@@ -23,5 +23,6 @@ test('a missing or non-finite metric reads as a dash, never NaN', () => {
 test('tiny and huge numbers switch to exponent form', () => {
   assert.equal(formatSignificant(3.6556442296153735e-7, 3), '3.66e-7');
   assert.equal(formatSignificant(-2.5e9, 2), '-2.5e+9');
+  assert.equal(formatSignificant(25824320.5, 4), '25824321');
   assert.equal(formatSignificant(0, 4), '0');
 });

@@ -168,6 +168,31 @@ impl Sim {
         to_js(&gain_check::check(&self.scenario))
     }
 
+    /// Tension along the pulling and the returning cable, by the capstan law
+    /// (1), for a torque `tau_nm` at the current scenario's φ, μ, F0 and
+    /// pretension: `{pull: Float64Array, ret: Float64Array}`, `points` samples
+    /// from the motor end to the secondary end, N.
+    #[wasm_bindgen(js_name = tensionProfile)]
+    pub fn tension_profile(&self, tau_nm: f64, points: usize) -> Result<JsValue, JsError> {
+        let s = &self.scenario;
+        let (pull, ret) = bowden_core::plant::friction::cable_tension_profile(
+            tau_nm,
+            s.rm_m,
+            s.pretension_n,
+            s.mu,
+            bowden_core::math::deg_to_rad(s.phi_deg),
+            s.f0_n,
+            points.min(1024),
+        );
+        let out = js_sys::Object::new();
+        js_sys::Reflect::set(&out, &"pull".into(), &Float64Array::from(pull.as_slice()))
+            .and_then(|_| {
+                js_sys::Reflect::set(&out, &"ret".into(), &Float64Array::from(ret.as_slice()))
+            })
+            .map_err(|_| JsError::new("cannot build the tension object"))?;
+        Ok(out.into())
+    }
+
     /// The last run as CSV, with the same columns and bytes as `bowden run --format csv`.
     pub fn csv(&self) -> String {
         export::csv(&self.trajectory)

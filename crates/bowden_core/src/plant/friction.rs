@@ -71,3 +71,49 @@ pub fn friction_step(q: f64, d: f64, stick_nm: f64, slide_nm: f64) -> f64 {
         (q - libm::copysign(slide, q)) / d
     }
 }
+
+/// Tension along the two cables of the sheath, by the capstan law (1), for
+/// drawing: `points` samples from the motor end (bend 0) to the secondary end
+/// (bend φ) of the pulling cable and of the returning one, N.
+///
+/// The pulling cable carries the pretension plus the torque over the main
+/// radius at the motor end and loses tension along the bend; the returning
+/// cable is pulled from the secondary end, so it loses tension the other way.
+/// Tension never goes below zero (a slack cable).
+///
+/// ```
+/// use bowden_core::plant::friction::cable_tension_profile;
+/// let (pull, ret) = cable_tension_profile(0.5, 0.032, 30.0, 0.1, core::f64::consts::PI, 1.0, 3);
+/// // The pulling cable starts at T_pre + τ/r and drops by the capstan law.
+/// assert!((pull[0] - (30.0 + 0.5 / 0.032)).abs() < 1e-9);
+/// assert!(pull[2] < pull[1] && pull[1] < pull[0]);
+/// assert!(ret[0] < ret[2]);
+/// ```
+pub fn cable_tension_profile(
+    tau_nm: f64,
+    rm_m: f64,
+    pretension_n: f64,
+    mu: f64,
+    phi_rad: f64,
+    f0_n: f64,
+    points: usize,
+) -> (alloc::vec::Vec<f64>, alloc::vec::Vec<f64>) {
+    let n = points.max(2);
+    let pull_in = pretension_n + libm::fabs(tau_nm) / rm_m;
+    // The returning cable's tension at the secondary end: what the pulling
+    // cable delivers there, less the torque the load takes, but it is the
+    // pretension that keeps it taut; it cannot go below zero.
+    let ret_far = (pretension_n - libm::fabs(tau_nm) / rm_m).max(0.0);
+    let mut pull = alloc::vec::Vec::with_capacity(n);
+    let mut ret = alloc::vec::Vec::with_capacity(n);
+    for i in 0..n {
+        let bend = phi_rad * i as f64 / (n - 1) as f64;
+        pull.push(capstan_out(pull_in, mu, bend, f0_n).max(0.0));
+        ret.push(capstan_out(ret_far, mu, phi_rad - bend, f0_n).max(0.0));
+    }
+    if tau_nm < 0.0 {
+        // The other cable pulls: same profiles, roles swapped.
+        core::mem::swap(&mut pull, &mut ret);
+    }
+    (pull, ret)
+}

@@ -1,0 +1,197 @@
+// The teaching page end to end: controls, URL state, sharing, bad links,
+// animation, comparison, Table I, exports and layouts, in headless Chromium.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { ARTIFACTS, BASE_URL, CLI, collectErrors, launch } from './browser.mjs';
+
+let browser;
+
+before(async () => {
+  browser = await launch();
+  mkdirSync(ARTIFACTS, { recursive: true });
+});
+
+after(async () => {
+  await browser?.close();
+});
+
+async function open(fragment = '', viewport = { width: 1440, height: 900 }) {
+  const page = await browser.context.newPage();
+  await page.setViewportSize(viewport);
+  const errors = collectErrors(page);
+  await page.goto(`${BASE_URL}${fragment}`);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+  return { page, errors };
+}
+
+async function metrics(page) {
+  return page.evaluate(() =>
+    Object.fromEntries([...document.querySelectorAll('#metrics [data-metric]')].map((d) => [d.dataset.metric, Number(d.dataset.value)])),
+  );
+}
+
+function cli(args) {
+  return execFileSync(CLI, args, { encoding: 'utf8' });
+}
+
+test('changing phi re-simulates: the metrics and the URL change', async () => {
+  const { page, errors } = await open();
+  const before = await metrics(page);
+  await page.fill('#param-phi_deg', '180');
+  await page.dispatchEvent('#param-phi_deg', 'change');
+  await page.waitForFunction(() => location.hash.includes('phi_deg=180'));
+  const after = await metrics(page);
+  assert.notEqual(after.overshoot_deg, before.overshoot_deg);
+  assert.equal(new URL(page.url()).hash, '#v=1&phi_deg=180');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a slider works from the keyboard', async () => {
+  const { page } = await open();
+  const slider = page.locator('[data-key="phi_deg"] input[type="range"]');
+  await slider.focus();
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction(() => location.hash.includes('phi_deg='));
+  const value = Number(await page.inputValue('#param-phi_deg'));
+  assert.ok(value > 0, `${value}`);
+  await page.close();
+});
+
+test('a copied link opens with the identical digest and metrics, as the CLI computes', async () => {
+  const { page } = await open('#v=1&phi_deg=90&ctrl=pid&load_kg=0.25');
+  await page.click('#copy-link');
+  const url = await page.inputValue('#share-url');
+  assert.match(url, /#v=1&phi_deg=90&load_kg=0\.25&ctrl=pid$/);
+  const digest = await page.textContent('#digest');
+  const m = await metrics(page);
+  const second = await open(new URL(url).hash);
+  assert.equal(await second.page.textContent('#digest'), digest);
+  assert.deepEqual(await metrics(second.page), m);
+  const fromCli = JSON.parse(cli(['run', '--link', url]));
+  assert.equal(fromCli.digest, digest);
+  for (const [key, value] of Object.entries(m)) assert.equal(value, fromCli.metrics[key], key);
+  await page.close();
+  await second.page.close();
+});
+
+test('the JSON export is byte for byte what the CLI prints', async () => {
+  const { page } = await open('#v=1&phi_deg=360&obs=sto_implicit');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
+  const text = readFileSync(await download.path(), 'utf8');
+  assert.equal(text, cli(['run', '--link', '#v=1&phi_deg=360&obs=sto_implicit']));
+  await page.close();
+});
+
+test('the CSV export downloads with the documented columns', async () => {
+  const { page } = await open('#v=1&dur_s=1');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
+  assert.equal(download.suggestedFilename(), 'bowden-run.csv');
+  const text = readFileSync(await download.path(), 'utf8');
+  const lines = text.trimEnd().split('\n');
+  assert.equal(lines[0], 't_s,ref_deg,theta_s_deg,theta_m_deg,vel_hat_deg_s,vel_bd_deg_s,tau_nm,current_a');
+  assert.equal(lines.length, 1 + 201);
+  assert.equal(text, cli(['run', '--format', 'csv', '--link', 'v=1&dur_s=1']));
+  await page.close();
+});
+
+test('a bad link names the bad keys, loads the rest, and the page still works', async () => {
+  const { page, errors } = await open('#v=1&phi_deg=9999&mu=0.2&ctrl=lqr&%3Cimg%20src%3Dx%3E=1');
+  const banner = page.locator('#link-error');
+  await banner.waitFor({ state: 'visible' });
+  const text = await banner.textContent();
+  assert.match(text, /`phi_deg`: 9999 is out of range; allowed: 0 to 720 deg/);
+  assert.match(text, /`ctrl`: `lqr` is not an option; allowed: twisting, pid, adaptive/);
+  assert.match(text, /<img src=x>/, 'the link text is shown as text');
+  assert.equal(await banner.locator('img').count(), 0, 'and never becomes HTML');
+  assert.equal(await page.inputValue('#param-mu'), '0.2');
+  assert.equal(await page.inputValue('#param-phi_deg'), '0');
+  await page.fill('#param-phi_deg', '90');
+  await page.dispatchEvent('#param-phi_deg', 'change');
+  await page.waitForFunction(() => location.hash === '#v=1&phi_deg=90&mu=0.2');
+  assert.deepEqual(errors, []);
+  await page.screenshot({ path: join(ARTIFACTS, 'bad-link.png') });
+  await page.close();
+});
+
+test('an out-of-range number in a field shows the allowed range and changes nothing', async () => {
+  const { page } = await open();
+  const digest = await page.textContent('#digest');
+  await page.click('details[data-group="sampling"] summary');
+  await page.fill('#param-h_ms', '1000');
+  await page.dispatchEvent('#param-h_ms', 'change');
+  const error = page.locator('#param-h_ms-error');
+  await error.waitFor({ state: 'visible' });
+  assert.equal(await error.textContent(), '`h_ms`: 1000 is out of range; allowed: 0.1 to 50 ms');
+  assert.equal(await page.textContent('#digest'), digest);
+  await page.close();
+});
+
+test('the canvas animates while playing', async () => {
+  const { page } = await open('#v=1&phi_deg=180');
+  const snap = () => page.evaluate(() => document.getElementById('mechanism').toDataURL());
+  const still = await snap();
+  await page.click('#play');
+  await page.waitForTimeout(400);
+  const first = await snap();
+  await page.waitForTimeout(400);
+  const second = await snap();
+  assert.notEqual(first, still);
+  assert.notEqual(second, first);
+  await page.screenshot({ path: join(ARTIFACTS, 'playing.png') });
+  await page.click('#play');
+  await page.close();
+});
+
+test('Reproduce Table I shows 12 rows beside the paper and the trends', async () => {
+  const { page } = await open();
+  await page.click('#reproduce');
+  await page.locator('#table1-panel').waitFor({ state: 'visible' });
+  const rows = page.locator('#table1-table tbody tr');
+  assert.equal(await rows.count(), 12);
+  const first = await rows.nth(0).textContent();
+  assert.match(first, /twisting, φ = 0°/);
+  assert.match(first, /\(28\.51\)/, 'the paper overshoot is shown beside the simulated one');
+  assert.equal(await page.locator('#table1-trends li').count(), 6);
+  await page.locator('#table1-panel').screenshot({ path: join(ARTIFACTS, 'table1.png') });
+  await page.close();
+});
+
+test('Compare runs the three controllers and tabulates them', async () => {
+  const { page } = await open('#v=1&phi_deg=90');
+  await page.click('#compare');
+  const panel = page.locator('#compare-panel');
+  await panel.waitFor({ state: 'visible' });
+  assert.equal(await panel.getAttribute('data-runs'), '3');
+  const head = await page.locator('#compare-table thead th').allTextContents();
+  assert.deepEqual(head.slice(1), ['twisting', 'PID', 'adaptive (stand-in)']);
+  const digests = await page.locator('#compare-table tbody tr:last-child td').allTextContents();
+  assert.equal(new Set(digests).size, 3);
+  const pid = JSON.parse(cli(['run', '--link', 'v=1&phi_deg=90&ctrl=pid']));
+  assert.equal(digests[1], pid.digest);
+  await panel.screenshot({ path: join(ARTIFACTS, 'compare.png') });
+  await page.close();
+});
+
+for (const viewport of [
+  { width: 1024, height: 768 },
+  { width: 1920, height: 1080 },
+]) {
+  test(`the page works at ${viewport.width}×${viewport.height}`, async () => {
+    const { page, errors } = await open('#v=1&phi_deg=450&load_kg=0.5', viewport);
+    const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    assert.ok(overflow <= 0, `horizontal overflow of ${overflow} px`);
+    const box = await page.locator('#mechanism').boundingBox();
+    assert.ok(box.width > 300, JSON.stringify(box));
+    for (const id of ['plot-theta', 'plot-velocity', 'plot-torque', 'plot-phase', 'plot-observer', 'plot-fig2']) {
+      assert.equal(await page.locator(`#${id} canvas`).count(), 1, id);
+    }
+    await page.screenshot({ path: join(ARTIFACTS, `page-${viewport.width}x${viewport.height}.png`), fullPage: true });
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+}

@@ -1,0 +1,116 @@
+// The result panels: metrics, gain check, the three-controller comparison
+// and Table I beside the paper. Numbers come from the core; this file lays
+// them out.
+
+import { formatMetric } from './format.js';
+
+/** The metrics the page shows, in Table I's order, with their names. */
+export const METRIC_ROWS = [
+  ['sse_deg', 'Steady-state error'],
+  ['overshoot_deg', 'Overshoot'],
+  ['rise_time_s', 'Rise time 10–90 %'],
+  ['itae_deg_s', 'ITAE (20)'],
+  ['joule_ma2s', 'Joule loss (21)'],
+  ['sigma_obs_deg_s', 'σ observer (22)'],
+  ['sigma_bd_deg_s', 'σ backward diff. (22)'],
+  ['mae_deg', 'Mean |error| (sine)'],
+  ['max_delay_s', 'Max delay (sine)'],
+];
+
+function el(tag, attrs = {}, text) {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, v);
+  if (text !== undefined) node.textContent = text;
+  return node;
+}
+
+/** Fills the metrics list; each value keeps its exact number in `data-value`. */
+export function showMetrics(host, metrics) {
+  host.replaceChildren();
+  for (const [key, name] of METRIC_ROWS) {
+    const value = metrics[key];
+    if (value === null || value === undefined) continue;
+    const row = el('div');
+    const dd = el('dd', { 'data-metric': key, 'data-value': String(value) }, formatMetric(key, value));
+    row.append(el('dt', {}, name), dd);
+    host.append(row);
+  }
+}
+
+/** Fills the gain-check list and its one-line summary. */
+export function showGainCheck(list, summary, check) {
+  list.replaceChildren();
+  for (const c of check.conditions) {
+    const li = el('li', { class: c.holds ? 'holds' : 'fails' });
+    li.append(el('span', { class: 'mark', 'aria-hidden': 'true' }, c.holds ? '✓' : '✗'));
+    li.append(el('span', { class: 'eq' }, `${c.equation} ${c.inequality}`));
+    li.append(el('span', { class: 'detail' }, c.detail));
+    list.append(li);
+  }
+  const failure = check.conditions.find((c) => !c.holds);
+  const source = check.lambda0_derived ? 'derived from the disturbance bound (Fig. 2)' : 'given';
+  summary.textContent = `λ0 = ${formatMetric('', check.lambda0)} (${source}). ${
+    failure ? `Fails: ${failure.equation} ${failure.inequality}, ${failure.detail.replace(/ fails$/, '')}.` : 'Every condition holds.'
+  }`;
+}
+
+/** A table: `head` is a list of header texts, `rows` lists of cell texts. */
+export function fillTable(table, head, rows) {
+  table.replaceChildren();
+  const thead = el('thead');
+  const tr = el('tr');
+  for (const h of head) tr.append(el('th', { scope: 'col' }, h));
+  thead.append(tr);
+  const tbody = el('tbody');
+  for (const row of rows) {
+    const r = el('tr');
+    row.forEach((cell, i) => {
+      const c = el(i === 0 ? 'th' : 'td', i === 0 ? { scope: 'row' } : {});
+      if (typeof cell === 'object' && cell !== null) {
+        c.append(el('strong', {}, cell.sim), document.createTextNode(` (${cell.paper})`));
+      } else {
+        c.textContent = cell;
+      }
+      r.append(c);
+    });
+    tbody.append(r);
+  }
+  table.append(thead, tbody);
+}
+
+const PHIS = [0, 90, 180, 360];
+const TABLE1_METRICS = [
+  ['sse_deg', 'sse (deg)'],
+  ['overshoot_deg', 'overshoot (deg)'],
+  ['rise_time_s', 'rise (s)'],
+  ['itae_deg_s', 'ITAE (deg·s)'],
+  ['joule_ma2s', 'Joule (mA²·s)'],
+];
+
+/** Table I: 12 rows (controller × φ), simulated beside the paper's values. */
+export function showTable1(table, trendsList, result, paper) {
+  const controllers = ['twisting', 'pid', 'adaptive'];
+  const rows = [];
+  controllers.forEach((ctrl, ci) => {
+    PHIS.forEach((phi, pi) => {
+      const cell = result.cells.find((c) => c.ctrl === ctrl && c.phi_deg === phi);
+      const row = [`${ctrl}, φ = ${phi}°`];
+      for (const [key] of TABLE1_METRICS) {
+        const sim = cell?.metrics[key];
+        row.push({ sim: formatMetric('', sim), paper: String(paper[ci][key][pi]) });
+      }
+      rows.push(row);
+    });
+  });
+  fillTable(table, ['Controller, bend', ...TABLE1_METRICS.map(([, h]) => h)], rows);
+  trendsList.replaceChildren();
+  for (const t of result.trends) {
+    const li = el('li', { class: t.holds ? 'holds' : 'fails' });
+    li.append(el('span', { class: 'mark', 'aria-hidden': 'true' }, t.holds ? '✓' : '✗'));
+    const claim = el('span', { class: 'claim' });
+    claim.append(el('strong', {}, `${t.holds ? 'Holds' : 'Does not hold'}: `), document.createTextNode(t.claim));
+    li.append(claim);
+    li.append(el('span', { class: 'detail' }, t.detail));
+    trendsList.append(li);
+  }
+}
