@@ -146,7 +146,7 @@ function simulate() {
   updateFig2();
   updateCaption();
   markFig6();
-  history.replaceState(null, '', `#${sim.link()}`);
+  scheduleUrlUpdate();
   const dur = cols.t.at(-1) ?? 0;
   if (simTime > dur) simTime = 0;
   $('scrub').max = String(Math.max(1, cols.t.length - 1));
@@ -155,6 +155,19 @@ function simulate() {
   if (perf.resim.length > 1000) perf.resim.shift();
   status.textContent = `Simulated ${cols.t.length} control samples (${dur.toFixed(2)} s) in ${(performance.now() - start).toFixed(1)} ms.`;
   status.classList.remove('error');
+}
+
+// Chrome refuses more than about 100 history updates in 10 s, and a dragged
+// slider re-simulates at every step: the URL follows at most 4 times a
+// second, and always ends on the last state.
+let urlTimer = null;
+function scheduleUrlUpdate() {
+  if (urlTimer !== null) return;
+  urlTimer = setTimeout(() => {
+    urlTimer = null;
+    const hash = `#${sim.link()}`;
+    if (location.hash !== hash) history.replaceState(null, '', hash);
+  }, 250);
 }
 
 function onChange(key, text) {
@@ -167,7 +180,25 @@ function onChange(key, text) {
   return null;
 }
 
+let drawingFrame = false;
+
+/** Hovering a time plot moves the animation to that instant (when paused). */
+function followCursor(u) {
+  if (drawingFrame || playing || !cols || u.cursor.idx == null) return;
+  simTime = cols.t[u.cursor.idx] ?? simTime;
+  drawFrame();
+}
+
 function drawFrame() {
+  drawingFrame = true;
+  try {
+    drawFrameNow();
+  } finally {
+    drawingFrame = false;
+  }
+}
+
+function drawFrameNow() {
   const i = currentIndex();
   if (i === null) return;
   const tau = cols.tau[i];
@@ -368,6 +399,7 @@ async function main() {
   const table = params();
   mechanism = new Mechanism($('mechanism'));
   plots = makePlots();
+  plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
   refreshControls = buildControls($('controls'), table, { onChange, getValue: (key) => sim.get(key) });
   loadFromUrl();
   wire();

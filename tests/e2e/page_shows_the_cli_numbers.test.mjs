@@ -58,11 +58,13 @@ test('the plot exists and holds every sample of the run', async () => {
 test('the numbers shown match what the CLI computes, bit for bit', async () => {
   const cli = JSON.parse(execFileSync(CLI, ['run', '--format', 'json'], { encoding: 'utf8' }));
   assert.equal(await page.locator('#digest').textContent(), cli.digest);
-  for (const key of ['itae_deg_s', 'overshoot_deg', 'rise_time_s', 'sse_deg']) {
-    const shown = await page.locator(`[data-metric="${key}"]`).getAttribute('data-value');
-    assert.equal(Number(shown), cli.metrics[key], key);
-  }
-  const itaeText = await page.locator('#metric-itae').textContent();
+  const shown = await page.evaluate(() =>
+    Object.fromEntries([...document.querySelectorAll('#metrics [data-metric]')].map((d) => [d.dataset.metric, d.dataset.value])),
+  );
+  const expected = Object.entries(cli.metrics).filter(([, v]) => v !== null);
+  assert.ok(expected.length >= 7, JSON.stringify(cli.metrics));
+  for (const [key, value] of expected) assert.equal(Number(shown[key]), value, key);
+  const itaeText = await page.locator('[data-metric="itae_deg_s"]').textContent();
   assert.match(itaeText, /deg·s$/);
 });
 

@@ -1,0 +1,95 @@
+// Benchmark of the teaching page in headless Chromium (not a test: it
+// asserts nothing and prints figures for docs/BENCHMARKS.md).
+//
+//   node tests/bench/page_bench.mjs [URL]   (serve the site first: cargo xtask serve)
+//
+// Measures: navigation to the first plot; re-simulation plus redraw over 100
+// slider changes at the default settings; the animation's frames while it
+// plays; all in one browser, side by side.
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+
+const url = process.argv[2] ?? process.env.BOWDEN_URL ?? 'http://127.0.0.1:8000/';
+const quantile = (xs, q) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s[Math.min(s.length - 1, Math.floor(q * s.length))];
+};
+
+const profile = mkdtempSync(join(tmpdir(), 'bowden-bench-'));
+const context = await chromium.launchPersistentContext(profile, {
+  executablePath: process.env.BOWDEN_CHROMIUM ?? '/usr/bin/chromium',
+  headless: true,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  viewport: { width: 1440, height: 900 },
+});
+try {
+  const firstPlot = [];
+  for (let i = 0; i < 5; i++) {
+    const page = await context.newPage();
+    await page.goto(url);
+    await page.waitForSelector('body[data-ready="true"]');
+    firstPlot.push(await page.evaluate(() => performance.getEntriesByName('bowden-first-plot')[0].startTime));
+    await page.close();
+  }
+
+  const page = await context.newPage();
+  await page.goto(url);
+  await page.waitForSelector('body[data-ready="true"]');
+  // 100 slider changes of φ, each measured from the input event to the end of
+  // the redraw work it queued (microtasks flushed).
+  const changes = await page.evaluate(async () => {
+    const slider = document.querySelector('[data-key="phi_deg"] input[type="range"]');
+    const out = [];
+    for (let i = 0; i < 110; i++) {
+      slider.value = String((i * 37) % 1000);
+      const t0 = performance.now();
+      slider.dispatchEvent(new Event('input', { bubbles: true }));
+      await null;
+      await null;
+      out.push(performance.now() - t0);
+      await new Promise((r) => requestAnimationFrame(() => r()));
+    }
+    return out.slice(10);
+  });
+  // Back to the default φ, then play for 5 s: the animation's own work per
+  // frame, and the interval between frames.
+  await page.evaluate(() => {
+    const slider = document.querySelector('[data-key="phi_deg"] input[type="range"]');
+    slider.value = '0';
+    slider.dispatchEvent(new Event('input', { bubbles: true }));
+    window.__bowdenPerf.frames.length = 0;
+  });
+  await page.click('#play');
+  const intervals = await page.evaluate(
+    () =>
+      new Promise((resolve) => {
+        const out = [];
+        let last = null;
+        const end = performance.now() + 5000;
+        const step = (now) => {
+          if (last !== null) out.push(now - last);
+          last = now;
+          if (now < end) requestAnimationFrame(step);
+          else resolve(out);
+        };
+        requestAnimationFrame(step);
+      }),
+  );
+  const frameWork = await page.evaluate(() => [...window.__bowdenPerf.frames]);
+  const resim = await page.evaluate(() => [...window.__bowdenPerf.resim]);
+
+  const row = (name, xs, target) =>
+    `| ${name} | ${xs.length} | ${quantile(xs, 0.5).toFixed(2)} | ${quantile(xs, 0.95).toFixed(2)} | ${Math.max(...xs).toFixed(2)} | ${target} |`;
+  console.log('| measure (ms) | n | median | p95 | max | target |');
+  console.log('|---|---:|---:|---:|---:|---|');
+  console.log(row('navigation to first plot', firstPlot, '≤ 500'));
+  console.log(row('slider change: re-simulation + redraw', changes, 'median ≤ 16, p95 ≤ 33'));
+  console.log(row('  of which simulate() (run, plots, panels)', resim.slice(-100), ''));
+  console.log(row('animation: work per frame', frameWork, ''));
+  console.log(row('animation: interval between frames', intervals, 'p95 ≤ 16.7'));
+} finally {
+  await context.close();
+  rmSync(profile, { recursive: true, force: true });
+}
