@@ -4,12 +4,14 @@
 //! - `cargo xtask dist [--out DIR]`: write the site as a static folder.
 //! - `cargo xtask size`: build the site and print its download sizes.
 //! - `cargo xtask test`: every test layer, ending with `N passed, N failed`.
+//! - `cargo xtask bench`: the core's benchmarks, natively and in wasm under Node.
 //!
 //! Each command first installs what it needs and lacks (see [`install`]).
 
 // No unwrap on anything a user can send; tests may.
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
+mod bench;
 mod install;
 mod proc;
 mod serve;
@@ -47,6 +49,8 @@ enum Command {
     /// Run every test layer: fmt, clippy (native and wasm32), cargo test,
     /// wasm tests under Node, JS unit tests, browser end-to-end tests.
     Test,
+    /// Benchmark the core: criterion natively, then the wasm build under Node.
+    Bench,
 }
 
 fn main() -> ExitCode {
@@ -63,6 +67,7 @@ fn main() -> ExitCode {
             site::build(&root, &site::default_dir(&root)).and_then(|dir| site::report_sizes(&dir))
         }
         Command::Test => return test::run_all(&root),
+        Command::Bench => bench::run_all(&root),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

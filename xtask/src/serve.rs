@@ -28,12 +28,27 @@ pub fn spawn(root: &Path, dir: &Path, port: u16) -> Result<(String, JoinHandle<(
         .to_ip()
         .ok_or("the server has no IP address")?;
     let url = format!("http://{addr}/");
-    let dir = dir.to_path_buf();
+    let server = std::sync::Arc::new(server);
+    // Several handlers, so that one slow client (a stalled socket, a
+    // browser's speculative connection) cannot hold up the page's other
+    // requests.
+    let handlers: Vec<JoinHandle<()>> = (0..4)
+        .map(|_| {
+            let server = std::sync::Arc::clone(&server);
+            let dir = dir.to_path_buf();
+            let csp = csp.clone();
+            std::thread::spawn(move || {
+                for request in server.incoming_requests() {
+                    let response = respond(&dir, request.url(), &csp);
+                    // A client that went away is not our problem.
+                    request.respond(response).ok();
+                }
+            })
+        })
+        .collect();
     let handle = std::thread::spawn(move || {
-        for request in server.incoming_requests() {
-            let response = respond(&dir, request.url(), &csp);
-            // A client that went away is not our problem.
-            request.respond(response).ok();
+        for h in handlers {
+            h.join().ok();
         }
     });
     Ok((url, handle))

@@ -18,6 +18,8 @@ pub struct Encoder {
     rad_per_count: f64,
     noise_counts: f64,
     rng: Xoshiro256PlusPlus,
+    /// Box–Muller makes normals in pairs; the second waits here.
+    spare: Option<f64>,
 }
 
 impl Encoder {
@@ -32,6 +34,7 @@ impl Encoder {
             },
             noise_counts,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            spare: None,
         }
     }
 
@@ -52,10 +55,16 @@ impl Encoder {
 
     /// A standard normal sample, by Box–Muller through libm.
     fn gaussian(&mut self) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
         // Uniform in (0, 1] and [0, 1) from the top 53 bits.
         let scale = 1.0 / (1u64 << 53) as f64;
         let u1 = ((self.rng.next_u64() >> 11) + 1) as f64 * scale;
         let u2 = (self.rng.next_u64() >> 11) as f64 * scale;
-        libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(2.0 * core::f64::consts::PI * u2)
+        let r = libm::sqrt(-2.0 * libm::log(u1));
+        let (s, c) = libm::sincos(2.0 * core::f64::consts::PI * u2);
+        self.spare = Some(r * s);
+        r * c
     }
 }

@@ -12,10 +12,19 @@
 #[inline]
 pub fn sig_pow(x: f64, p: f64) -> f64 {
     if x == 0.0 {
-        0.0
-    } else {
-        libm::copysign(libm::pow(libm::fabs(x), p), x)
+        return 0.0;
     }
+    let m = libm::fabs(x);
+    // The paper's exponents, α = ε = 1/2 and α/(2−α) = 1/3, by their own
+    // (faster, and at least as accurate) roots.
+    let r = if p == 0.5 {
+        libm::sqrt(m)
+    } else if p == 1.0 / 3.0 {
+        libm::cbrt(m)
+    } else {
+        libm::pow(m, p)
+    };
+    libm::copysign(r, x)
 }
 
 /// The sign function of (13) and (15): −1, 0 or +1.

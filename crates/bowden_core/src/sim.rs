@@ -75,9 +75,7 @@ pub fn run(scenario: &Scenario) -> Trajectory {
         let out = control.step(y, reference);
         traj.push(row(t, reference.pos_rad, &plant, &out, amps_per_nm));
         if k < steps.periods {
-            for _ in 0..steps.substeps {
-                plant.step(out.tau_nm, steps.dt_secs);
-            }
+            plant.step_many(out.tau_nm, steps.dt_secs, steps.substeps);
         }
     }
     traj

@@ -35,6 +35,9 @@ impl NominalModel {
 
     /// The load compensation of (11), (r_m/r_s) e^{μφ} τd, at the measured angle, N·m.
     pub fn load_feedforward(&self, y_rad: f64) -> f64 {
+        if self.load_amplitude_nm == 0.0 {
+            return 0.0;
+        }
         self.load_gain * self.load_amplitude_nm * libm::sin(y_rad)
     }
 

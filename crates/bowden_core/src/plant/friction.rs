@@ -44,7 +44,16 @@ pub fn disturbance_w(f0_n: f64, mu: f64, phi_rad: f64, rm_m: f64, inertia_kgm2: 
 /// The breakaway-to-Coulomb friction level at speed `omega`, by a smooth
 /// Stribeck curve: `T = Tc + (Tbrk − Tc) e^{−(ω/ω_St)²}`.
 pub fn stribeck(coulomb_nm: f64, breakaway_nm: f64, stribeck_rad_s: f64, omega_rad_s: f64) -> f64 {
+    // Two shortcuts that give the very same bits, and save the plant's most
+    // expensive call: no Stribeck hump at all, and speeds where e^{−x²}
+    // underflows to 0 (x² > 746).
+    if breakaway_nm == coulomb_nm {
+        return coulomb_nm;
+    }
     let x = omega_rad_s / stribeck_rad_s;
+    if x * x > 746.0 {
+        return coulomb_nm;
+    }
     coulomb_nm + (breakaway_nm - coulomb_nm) * libm::exp(-x * x)
 }
 
@@ -64,11 +73,18 @@ pub fn stribeck(coulomb_nm: f64, breakaway_nm: f64, stribeck_rad_s: f64, omega_r
 /// assert_eq!(friction_step(3.0, 2.0, 1.0, 0.8), (3.0 - 0.8) / 2.0);
 /// ```
 pub fn friction_step(q: f64, d: f64, stick_nm: f64, slide_nm: f64) -> f64 {
+    friction_step_scaled(q, 1.0 / d, stick_nm, slide_nm)
+}
+
+/// [`friction_step`] with `1/D` given, for a caller that keeps it from one
+/// sub-step to the next (a division is the slowest step of the plant).
+#[inline]
+pub fn friction_step_scaled(q: f64, inv_d: f64, stick_nm: f64, slide_nm: f64) -> f64 {
     if libm::fabs(q) <= stick_nm {
         0.0
     } else {
         let slide = slide_nm.min(libm::fabs(q));
-        (q - libm::copysign(slide, q)) / d
+        (q - libm::copysign(slide, q)) * inv_d
     }
 }
 

@@ -25,6 +25,12 @@ pub const GRAVITY_M_S2: f64 = 9.80665;
 pub trait Plant {
     /// Integrates one fixed sub-step `dt_secs` with `tau_nm` held.
     fn step(&mut self, tau_nm: f64, dt_secs: f64);
+    /// Integrates `count` sub-steps with `tau_nm` held: one control period.
+    fn step_many(&mut self, tau_nm: f64, dt_secs: f64, count: usize) {
+        for _ in 0..count {
+            self.step(tau_nm, dt_secs);
+        }
+    }
     /// The secondary joint angle θs, rad.
     fn angle_rad(&self) -> f64;
     /// The secondary joint velocity θ̇s, rad/s.
@@ -77,6 +83,15 @@ impl Plant for AnyPlant {
             Self::TwoMass(p) => p.step(tau_nm, dt_secs),
             Self::Rigid(p) => p.step(tau_nm, dt_secs),
             Self::DoubleIntegrator(p) => p.step(tau_nm, dt_secs),
+        }
+    }
+
+    /// Dispatches once per period rather than once per sub-step.
+    fn step_many(&mut self, tau_nm: f64, dt_secs: f64, count: usize) {
+        match self {
+            Self::TwoMass(p) => p.step_many(tau_nm, dt_secs, count),
+            Self::Rigid(p) => p.step_many(tau_nm, dt_secs, count),
+            Self::DoubleIntegrator(p) => p.step_many(tau_nm, dt_secs, count),
         }
     }
 

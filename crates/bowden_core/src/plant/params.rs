@@ -94,6 +94,10 @@ impl PlantParams {
 
     /// The external load τd = m g ℓ sin θs, N·m.
     pub fn load_torque(&self, theta_s_rad: f64) -> f64 {
+        // No mass, no load: skip the sine (the plant's sub-step calls this).
+        if self.load_kg == 0.0 {
+            return 0.0;
+        }
         self.load_kg * GRAVITY_M_S2 * self.arm_m * libm::sin(theta_s_rad)
     }
 }

@@ -1,6 +1,6 @@
 //! Motor side and secondary side coupled by the two pretensioned cables.
 
-use super::friction::{friction_step, stribeck};
+use super::friction::{friction_step, friction_step_scaled, stribeck};
 use super::{Plant, PlantParams};
 
 /// The two-mass model. With ρ = r_m/r_s and the cable stretch seen at the
@@ -43,6 +43,7 @@ pub struct TwoMass {
     theta_s: f64,
     omega_s: f64,
     tau_c: f64,
+    cache: Coefficients,
 }
 
 impl TwoMass {
@@ -62,6 +63,15 @@ impl TwoMass {
             theta_s: 0.0,
             omega_s: 0.0,
             tau_c: 0.0,
+            cache: Coefficients {
+                dt: f64::NAN,
+                c: f64::NAN,
+                a: 0.0,
+                b: 0.0,
+                inv_am: 0.0,
+                rc_over_am: 0.0,
+                inv_d: 0.0,
+            },
         }
     }
 
@@ -71,7 +81,45 @@ impl TwoMass {
     }
 }
 
+/// The sub-step's matrix coefficients, which change only with dt and the
+/// cable's contact and slack state: cached, with the divisions done once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Coefficients {
+    dt: f64,
+    c: f64,
+    a: f64,
+    b: f64,
+    /// 1 / (a + ρ²C).
+    inv_am: f64,
+    /// ρ C / (a + ρ²C).
+    rc_over_am: f64,
+    /// 1 / D.
+    inv_d: f64,
+}
+
 impl TwoMass {
+    fn coefficients(&mut self, dt: f64, c: f64) -> Coefficients {
+        let k = self.cache;
+        if k.dt == dt && k.c == c {
+            return k;
+        }
+        let p = &self.params;
+        let a = p.im_kgm2 / dt;
+        let b = p.is_kgm2 / dt;
+        let am = a + self.rho * self.rho * c;
+        let d = b + self.viscous + c * a / am;
+        self.cache = Coefficients {
+            dt,
+            c,
+            a,
+            b,
+            inv_am: 1.0 / am,
+            rc_over_am: self.rho * c / am,
+            inv_d: 1.0 / d,
+        };
+        self.cache
+    }
+
     /// The cable's spring torque at stretch `delta` and its implicit damping
     /// (cable damping plus K·dt), both zero inside the backlash gap.
     fn cable(&self, delta: f64, dt: f64) -> (f64, f64) {
@@ -107,21 +155,25 @@ impl TwoMass {
 
 impl Plant for TwoMass {
     fn step(&mut self, tau_nm: f64, dt: f64) {
-        let p = &self.params;
         let rho = self.rho;
         // τc = spring + C·ν' with ν' = ρ ω_m' − ω_s' (implicit in the rates).
         let (spring, c) = self.cable(rho * self.theta_m - self.theta_s, dt);
-        let a = p.im_kgm2 / dt;
-        let b = p.is_kgm2 / dt;
+        let Coefficients {
+            a,
+            b,
+            inv_am,
+            rc_over_am,
+            inv_d,
+            ..
+        } = self.coefficients(dt, c);
+        let p = &self.params;
         // Motor: (a + ρ²C) ω_m' = a ω_m + τa − ρ spring + ρ C ω_s'.
-        let am = a + rho * rho * c;
         let m0 = a * self.omega_m + tau_nm - rho * spring;
         // Secondary, with ω_m' eliminated: D ω_s' = Q − T_f.
-        let d = b + self.viscous + c * a / am;
-        let q = b * self.omega_s + spring - p.load_torque(self.theta_s) + rho * c * m0 / am;
+        let q = b * self.omega_s + spring - p.load_torque(self.theta_s) + rc_over_am * m0;
         let (stick, slide) = self.friction_levels();
-        let omega_s = friction_step(q, d, stick, slide);
-        let omega_m = (m0 + rho * c * omega_s) / am;
+        let omega_s = friction_step_scaled(q, inv_d, stick, slide);
+        let omega_m = (m0 + rho * c * omega_s) * inv_am;
 
         self.tau_c = spring + c * (rho * omega_m - omega_s);
         self.omega_m = omega_m;

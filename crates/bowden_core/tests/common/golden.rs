@@ -4,17 +4,17 @@
 
 /// (link, digest of `run(decode(link))`).
 pub const CASES: &[(&str, &str)] = &[
-    ("v=1", "fef74749db8d9b26"),
-    ("v=1&model=rigid", "6c716cc222c8f12a"),
-    ("v=1&model=double_integrator", "33b898d1f8b69c97"),
-    ("v=1&exp=sine&phi_deg=90&ctrl=pid", "113139126c547413"),
+    ("v=1", "328dcb7f7ab533cc"),
+    ("v=1&model=rigid", "408c5552fa8fab7e"),
+    ("v=1&model=double_integrator", "c80097af142a98db"),
+    ("v=1&exp=sine&phi_deg=90&ctrl=pid", "19f2275a8fbac82f"),
     (
         "v=1&exp=sweep&phi_deg=360&obs=sto_implicit",
-        "92c5f7ce4da5bebd",
+        "e1434706fcb9fa79",
     ),
     (
         "v=1&ctrl=adaptive&phi_deg=180&noise_counts=3&seed=7&gain_units=rad",
-        "479a24ce48f2126b",
+        "0b6564aaf076e681",
     ),
 ];
 

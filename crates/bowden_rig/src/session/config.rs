@@ -1,0 +1,210 @@
+//! How a session is set up: adapter, motor, feedback and safety limits.
+
+use core::f64::consts::PI;
+use core::fmt;
+
+use crate::adapter::AdapterKind;
+use crate::bitrate::Bitrate;
+use crate::frame::StandardId;
+use crate::lk::{MotorId, MotorModel};
+use crate::secondary_encoder::SecondaryEncoderFrame;
+
+/// Where the loop's angle measurement comes from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FeedbackSource {
+    /// The motor's own 16-bit rotor encoder, unwrapped and divided by the
+    /// gear ratio: θm, which the stiff cables keep close to θs.
+    #[default]
+    MotorEncoder,
+    /// A secondary-encoder node on the bus (see
+    /// [`secondary_encoder`](crate::secondary_encoder)): θs itself.
+    SecondaryEncoder {
+        /// The node's identifier.
+        id: StandardId,
+        /// Its counts per output turn (AMT102: 8192).
+        counts_per_rev: u32,
+    },
+}
+
+impl FeedbackSource {
+    /// A secondary-encoder node on the default identifier 0x300 with
+    /// `counts_per_rev` counts per turn.
+    pub fn secondary(counts_per_rev: u32) -> Self {
+        Self::SecondaryEncoder {
+            id: StandardId::new(SecondaryEncoderFrame::DEFAULT_ID).unwrap_or(StandardId::MAX),
+            counts_per_rev,
+        }
+    }
+}
+
+/// The set-up of a [`RigSession`](super::RigSession). The defaults suit the
+/// paper's rig: SLCAN at 1 Mbit/s, motor ID 1, the MG4005E-i10, the motor's
+/// encoder as feedback.
+///
+/// ```
+/// use bowden_rig::RigConfig;
+/// let c = RigConfig { torque_limit_nm: 1.0, ..RigConfig::default() };
+/// assert!(c.validate().is_ok());
+/// assert!(RigConfig { torque_limit_nm: 3.0, ..c }.validate().is_err()); // above the motor's 2.5 N·m
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigConfig {
+    /// The adapter's protocol.
+    pub adapter: AdapterKind,
+    /// The bus bitrate; the LK default is 1 Mbit/s.
+    pub bitrate: Bitrate,
+    /// The motor's ID (1–32).
+    pub motor_id: MotorId,
+    /// The motor's constants.
+    pub motor: MotorModel,
+    /// Where the angle comes from.
+    pub feedback: FeedbackSource,
+    /// Every command is clamped to ±this, N·m at the output, and also to the
+    /// scenario's `tau_max_nm`. Must be in (0, `motor.peak_torque_nm`].
+    pub torque_limit_nm: f64,
+    /// The soft limits on the measured angle, rad, relative to the angle at
+    /// arming. Beyond either, the session stops. Usually a little beyond the
+    /// experiment's range.
+    pub angle_min_rad: f64,
+    /// See [`RigConfig::angle_min_rad`].
+    pub angle_max_rad: f64,
+    /// The session stops when the motor reports an output speed beyond
+    /// ±this, rad/s. The MG4005 tops out near 33 rad/s (316 rpm).
+    pub velocity_limit_rad_s: f64,
+    /// The session stops after this many periods without a valid reply.
+    pub watchdog_periods: u32,
+    /// Every this many periods, read state 1 (0x9A) for the error flags.
+    pub state1_every: u32,
+    /// How many motor-off frames to send before giving up on the echo.
+    pub off_attempts: u32,
+}
+
+impl Default for RigConfig {
+    fn default() -> Self {
+        Self {
+            adapter: AdapterKind::Slcan,
+            bitrate: Bitrate::Mbps1,
+            motor_id: MotorId::default(),
+            motor: MotorModel::MG4005E_I10,
+            feedback: FeedbackSource::MotorEncoder,
+            torque_limit_nm: MotorModel::MG4005E_I10.peak_torque_nm,
+            angle_min_rad: -PI,
+            angle_max_rad: PI,
+            velocity_limit_rad_s: 20.0,
+            watchdog_periods: 3,
+            state1_every: 20,
+            off_attempts: 3,
+        }
+    }
+}
+
+impl RigConfig {
+    /// Checks every field; the first problem found is returned.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let m = &self.motor;
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if !(positive(m.gear_ratio)
+            && positive(m.kt_nm_per_a)
+            && positive(m.iq_amps_per_lsb)
+            && positive(m.peak_torque_nm)
+            && (1..=16).contains(&m.encoder_bits))
+        {
+            return Err(ConfigError::MotorModel);
+        }
+        if !(positive(self.torque_limit_nm) && self.torque_limit_nm <= m.peak_torque_nm) {
+            return Err(ConfigError::TorqueLimit {
+                value_nm: self.torque_limit_nm,
+                peak_nm: m.peak_torque_nm,
+            });
+        }
+        if !(self.angle_min_rad.is_finite()
+            && self.angle_max_rad.is_finite()
+            && self.angle_min_rad < 0.0
+            && self.angle_max_rad > 0.0)
+        {
+            return Err(ConfigError::AngleLimits {
+                min_rad: self.angle_min_rad,
+                max_rad: self.angle_max_rad,
+            });
+        }
+        if !positive(self.velocity_limit_rad_s) {
+            return Err(ConfigError::VelocityLimit(self.velocity_limit_rad_s));
+        }
+        for (name, n) in [
+            ("watchdog_periods", self.watchdog_periods),
+            ("state1_every", self.state1_every),
+            ("off_attempts", self.off_attempts),
+        ] {
+            if n == 0 {
+                return Err(ConfigError::ZeroCount(name));
+            }
+        }
+        if let FeedbackSource::SecondaryEncoder {
+            counts_per_rev: 0, ..
+        } = self.feedback
+        {
+            return Err(ConfigError::SecondaryCounts);
+        }
+        if self.adapter == AdapterKind::Slcan && self.bitrate.slcan_code().is_none() {
+            return Err(ConfigError::SlcanBitrate(self.bitrate));
+        }
+        Ok(())
+    }
+}
+
+/// Why a session could not be set up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ConfigError {
+    /// A motor constant is not positive and finite, or the encoder is not
+    /// 1–16 bits.
+    MotorModel,
+    /// The torque limit is not in (0, peak].
+    TorqueLimit {
+        /// The limit given, N·m.
+        value_nm: f64,
+        /// The motor's peak, N·m.
+        peak_nm: f64,
+    },
+    /// The angle limits do not bracket the start (min < 0 < max).
+    AngleLimits {
+        /// The lower limit given, rad.
+        min_rad: f64,
+        /// The upper limit given, rad.
+        max_rad: f64,
+    },
+    /// The velocity limit is not positive and finite.
+    VelocityLimit(f64),
+    /// A count that must be at least 1 is 0.
+    ZeroCount(&'static str),
+    /// A secondary encoder with 0 counts per turn.
+    SecondaryCounts,
+    /// SLCAN has no `Sn` code for this bitrate.
+    SlcanBitrate(Bitrate),
+    /// The rig drives torque; the sweep needs the motor's own position loop.
+    SweepNotSupported,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::MotorModel => f.write_str(
+                "the motor model needs a positive gear ratio, Kt, iq scale and peak torque, and a 1–16 bit encoder",
+            ),
+            Self::TorqueLimit { value_nm, peak_nm } => write!(
+                f,
+                "torque limit {value_nm} N·m is outside (0, {peak_nm}] N·m"
+            ),
+            Self::AngleLimits { min_rad, max_rad } => write!(
+                f,
+                "angle limits [{min_rad}, {max_rad}] rad must satisfy min < 0 < max"
+            ),
+            Self::VelocityLimit(v) => write!(f, "velocity limit {v} rad/s must be positive"),
+            Self::ZeroCount(name) => write!(f, "`{name}` must be at least 1"),
+            Self::SecondaryCounts => f.write_str("the secondary encoder needs counts_per_rev ≥ 1"),
+            Self::SlcanBitrate(b) => write!(f, "SLCAN cannot select {b}"),
+            Self::SweepNotSupported => f.write_str(
+                "the sweep runs on the motor's position loop; the rig session drives torque (step or sine)",
+            ),
+        }
+    }
+}

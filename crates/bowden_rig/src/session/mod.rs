@@ -1,0 +1,630 @@
+//! The 200 Hz rig loop, independent of transport and clock.
+//!
+//! A [`RigSession`] owns the adapter codec, the core's
+//! [`ControlLoop`](bowden_core::control_loop::ControlLoop) and
+//! [`Experiment`](bowden_core::experiment::Experiment), and the safety
+//! logic. The caller moves bytes: it feeds what the serial port read to
+//! [`RigSession::receive`], calls [`RigSession::tick`] once per control
+//! period, and writes whatever [`RigSession::poll_output`] returns. Every
+//! call takes the caller's time `now_secs`.
+//!
+//! Each period sends one torque command (0xA1) and the motor answers it with
+//! its state at that moment; the next period's command is computed from that
+//! answer. So the loop runs on feedback one period old, a transport delay the
+//! simulator does not have (it measures and applies at the same instant).
+//! Angles are zeroed at arming: the experiment's 60° step is relative to
+//! where the arm rested.
+//!
+//! ## Safety
+//! - Every command is clamped to the smallest of the configured limit, the
+//!   scenario's `tau_max_nm` and the motor's peak (2.5 N·m), then rounded to
+//!   iqControl and clamped to ±2048.
+//! - Soft angle limits (on the measured angle and on the motor's) and a
+//!   velocity limit, checked on every reply while armed or running: beyond
+//!   either, stop.
+//! - A watchdog: after `watchdog_periods` (3) periods with no valid reply,
+//!   stop. With a secondary encoder, the same for its frames.
+//! - Error flags: state 1 (0x9A) is read every `state1_every` (20) periods;
+//!   any flag set, or the motor reporting itself off, stops.
+//! - An SLCAN error reply (BEL) while the motor is armed stops.
+//! - **Every exit** (`stop()`, `disconnect()`, a fault, the end of the run)
+//!   sends motor off (0x80), closes the adapter and ends
+//!   [`SessionState::Idle`], with a [`StopReason`]. `stop()` and faults pass
+//!   through [`SessionState::Stopping`] until the motor echoes 0x80 (or
+//!   `off_attempts` frames went unanswered); `disconnect()` is immediate.
+
+mod config;
+mod feedback;
+mod recording;
+mod state;
+
+pub use config::{ConfigError, FeedbackSource, RigConfig};
+pub use feedback::{Feedback, LinkStats};
+pub use recording::{Recording, RigSample, CSV_HEADER};
+pub use state::{SessionError, SessionState, StopReason};
+
+use alloc::vec::Vec;
+use core::f64::consts::PI;
+
+use bowden_core::control_loop::ControlLoop;
+use bowden_core::experiment::Experiment;
+use bowden_core::{ExperimentKind, Scenario};
+
+use crate::adapter::{HostAdapter, LinkEvent};
+use crate::frame::CanFrame;
+use crate::lk::{EncoderUnwrapper, LkCommand, LkReply, MotorState, State1, State2};
+use crate::secondary_encoder::SecondaryEncoderFrame;
+
+/// The latest motor reply, as received.
+#[derive(Clone, Copy, Debug)]
+struct MotorReading {
+    state: State2,
+    counts: i64,
+    received_secs: f64,
+}
+
+/// The control loop of a run, from `start()` until it ends.
+#[derive(Clone, Debug)]
+struct Run {
+    control: ControlLoop,
+    experiment: Experiment,
+    t0_secs: f64,
+}
+
+/// The rig loop: state machine, safety and recording. See the
+/// [module docs](self).
+///
+/// ```
+/// use bowden_core::Scenario;
+/// use bowden_rig::{RigConfig, RigSession, SessionState, StopReason};
+/// let mut s = RigSession::new(&Scenario::default(), RigConfig::default()).unwrap();
+/// s.connect(0.0).unwrap();
+/// assert_eq!(s.poll_output().unwrap(), b"C\rS8\rO\r");
+/// s.arm(0.0).unwrap();
+/// assert_eq!(s.state(), SessionState::Arming);
+/// assert!(s.poll_output().unwrap().starts_with(b"t14188800000000000000\r"));
+/// // Nobody answers: after three unanswered periods the watchdog stops it,
+/// // sending motor off until it gives up on the echo and closes.
+/// for k in 1..=3 {
+///     s.tick(k as f64 * 0.005);
+/// }
+/// assert_eq!(s.stop_reason(), Some(StopReason::Watchdog { periods: 3 }));
+/// assert_eq!(s.state(), SessionState::Stopping);
+/// for k in 4..=6 {
+///     s.tick(k as f64 * 0.005);
+/// }
+/// assert_eq!(s.state(), SessionState::Idle);
+/// let out = s.poll_output().unwrap();
+/// let off = b"t14188000000000000000\r";
+/// assert!(out.ends_with(&[&off[..], off, off, b"C\r"].concat()));
+/// ```
+#[derive(Clone, Debug)]
+pub struct RigSession {
+    config: RigConfig,
+    scenario: Scenario,
+    torque_limit_nm: f64,
+    adapter: HostAdapter,
+    state: SessionState,
+    stop_reason: Option<StopReason>,
+    out: Vec<u8>,
+    open_replies_expected: usize,
+    open_replies_pending: usize,
+    unwrapper: EncoderUnwrapper,
+    motor: Option<MotorReading>,
+    secondary_counts: Option<i64>,
+    zero_motor_counts: i64,
+    zero_secondary_counts: i64,
+    run_echo_seen: bool,
+    silent_periods: u32,
+    secondary_silent_periods: u32,
+    periods: u64,
+    off_sent: u32,
+    run: Option<Run>,
+    recording: Recording,
+    stats: LinkStats,
+    last_state1: Option<State1>,
+}
+
+impl RigSession {
+    /// A session that will run `scenario` (a step or a sine) on the rig of
+    /// `config`.
+    pub fn new(scenario: &Scenario, config: RigConfig) -> Result<Self, ConfigError> {
+        config.validate()?;
+        if scenario.exp == ExperimentKind::Sweep {
+            return Err(ConfigError::SweepNotSupported);
+        }
+        let torque_limit_nm = config
+            .torque_limit_nm
+            .min(config.motor.peak_torque_nm)
+            .min(scenario.tau_max_nm);
+        // The loop clamps to the scenario's limit and advances its observer
+        // under the clamped torque: give it the rig's limit.
+        let mut scenario = scenario.clone();
+        scenario.tau_max_nm = torque_limit_nm;
+        Ok(Self {
+            unwrapper: EncoderUnwrapper::new(config.motor.encoder_bits),
+            adapter: HostAdapter::new(config.adapter),
+            config,
+            scenario,
+            torque_limit_nm,
+            state: SessionState::Idle,
+            stop_reason: None,
+            out: Vec::new(),
+            open_replies_expected: 0,
+            open_replies_pending: 0,
+            motor: None,
+            secondary_counts: None,
+            zero_motor_counts: 0,
+            zero_secondary_counts: 0,
+            run_echo_seen: false,
+            silent_periods: 0,
+            secondary_silent_periods: 0,
+            periods: 0,
+            off_sent: 0,
+            run: None,
+            recording: Recording::default(),
+            stats: LinkStats::default(),
+            last_state1: None,
+        })
+    }
+
+    /// Where the session is.
+    pub fn state(&self) -> SessionState {
+        self.state
+    }
+
+    /// Why the last run stopped, until the next `connect()`.
+    pub fn stop_reason(&self) -> Option<StopReason> {
+        self.stop_reason
+    }
+
+    /// The torque limit in force, N·m: the smallest of the configured
+    /// limit, the scenario's `tau_max_nm` and the motor's peak.
+    pub fn torque_limit_nm(&self) -> f64 {
+        self.torque_limit_nm
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &RigConfig {
+        &self.config
+    }
+
+    /// The samples of the current (or last) run.
+    pub fn recording(&self) -> &Recording {
+        &self.recording
+    }
+
+    /// Counters of what came over the link.
+    pub fn stats(&self) -> LinkStats {
+        self.stats
+    }
+
+    /// The latest state-1 reply (temperature, voltage, flags), if any.
+    pub fn last_state1(&self) -> Option<State1> {
+        self.last_state1
+    }
+
+    /// The latest feedback, once a motor reply has arrived (and, with a
+    /// secondary encoder, one of its frames).
+    pub fn feedback(&self) -> Option<Feedback> {
+        let m = self.motor?;
+        let motor = &self.config.motor;
+        let theta_motor_rad = motor.output_angle_rad(m.counts - self.zero_motor_counts);
+        let theta_rad = match self.config.feedback {
+            FeedbackSource::MotorEncoder => theta_motor_rad,
+            FeedbackSource::SecondaryEncoder { counts_per_rev, .. } => {
+                let counts = self.secondary_counts? - self.zero_secondary_counts;
+                counts as f64 / f64::from(counts_per_rev) * (2.0 * PI)
+            }
+        };
+        Some(Feedback {
+            theta_rad,
+            theta_motor_rad,
+            omega_rad_s: motor.output_velocity_rad_s(m.state.speed_dps),
+            iq_a: motor.iq_a(m.state.iq_raw),
+            temperature_c: m.state.temperature_c,
+            received_secs: m.received_secs,
+        })
+    }
+
+    /// The bytes to write to the serial port, if there are any.
+    pub fn poll_output(&mut self) -> Option<Vec<u8>> {
+        if self.out.is_empty() {
+            None
+        } else {
+            Some(core::mem::take(&mut self.out))
+        }
+    }
+
+    /// Idle → Connected: opens the adapter at the configured bitrate.
+    pub fn connect(&mut self, _now_secs: f64) -> Result<(), SessionError> {
+        self.expect(SessionState::Idle, "connect")?;
+        self.stop_reason = None;
+        self.out
+            .extend_from_slice(&self.adapter.open_bytes(self.config.bitrate));
+        self.open_replies_expected = self.adapter.open_replies();
+        self.open_replies_pending = self.open_replies_expected;
+        self.state = SessionState::Connected;
+        Ok(())
+    }
+
+    /// Connected → Arming: tells the motor to run (0x88) and reads state 2;
+    /// Armed follows when both have answered.
+    pub fn arm(&mut self, _now_secs: f64) -> Result<(), SessionError> {
+        self.expect(SessionState::Connected, "arm")?;
+        self.reset_feedback();
+        self.send(LkCommand::MotorRun);
+        self.send(LkCommand::ReadState2);
+        self.silent_periods = 1;
+        self.secondary_silent_periods = 1;
+        self.state = SessionState::Arming;
+        Ok(())
+    }
+
+    /// Armed → Running: builds the control loop at the measured angle and
+    /// sends the first torque command, at t = 0.
+    pub fn start(&mut self, now_secs: f64) -> Result<(), SessionError> {
+        self.expect(SessionState::Armed, "start")?;
+        let y0 = self.feedback().map_or(0.0, |f| f.theta_rad);
+        self.run = Some(Run {
+            control: ControlLoop::from_scenario(&self.scenario, y0),
+            experiment: Experiment::from_scenario(&self.scenario),
+            t0_secs: now_secs,
+        });
+        self.recording.clear();
+        self.state = SessionState::Running;
+        self.control_period(now_secs);
+        Ok(())
+    }
+
+    /// Stops the motor (0x80) and ends the session: through Stopping, then
+    /// Idle once the motor echoes (or after `off_attempts` frames). Nothing
+    /// happens when Idle.
+    pub fn stop(&mut self, _now_secs: f64) {
+        self.begin_stop(StopReason::Requested);
+    }
+
+    /// Sends motor off (0x80), closes the adapter and goes Idle at once,
+    /// from any state but Idle: for when the port is about to go away.
+    pub fn disconnect(&mut self, _now_secs: f64) {
+        if self.state == SessionState::Idle {
+            return;
+        }
+        if self.state != SessionState::Stopping {
+            self.stop_reason = Some(StopReason::Disconnected);
+        }
+        self.send(LkCommand::MotorOff);
+        self.finish();
+    }
+
+    /// One control period; call it every `h` seconds.
+    pub fn tick(&mut self, now_secs: f64) {
+        match self.state {
+            SessionState::Idle | SessionState::Connected => {}
+            SessionState::Arming => {
+                if self.watchdog_expired() {
+                    return;
+                }
+                if !self.run_echo_seen {
+                    self.send(LkCommand::MotorRun);
+                }
+                self.send(LkCommand::ReadState2);
+                self.expect_reply();
+            }
+            SessionState::Armed => {
+                if self.watchdog_expired() {
+                    return;
+                }
+                self.send(LkCommand::ReadState2);
+                self.poll_state1();
+                self.expect_reply();
+            }
+            SessionState::Running => {
+                if self.watchdog_expired() {
+                    return;
+                }
+                self.control_period(now_secs);
+            }
+            SessionState::Stopping => {
+                if self.off_sent >= self.config.off_attempts {
+                    self.finish();
+                } else {
+                    self.send(LkCommand::MotorOff);
+                    self.off_sent += 1;
+                }
+            }
+        }
+    }
+
+    /// Bytes read from the serial port, in any chunking.
+    pub fn receive(&mut self, bytes: &[u8], now_secs: f64) {
+        for event in self.adapter.decode(bytes) {
+            match event {
+                LinkEvent::Frame(frame) => self.receive_frame(&frame, now_secs),
+                LinkEvent::Ack => self.on_adapter_reply(false),
+                LinkEvent::Error => self.on_adapter_reply(true),
+                LinkEvent::Garbage { bytes } => self.stats.garbage_bytes += bytes,
+                LinkEvent::Other => {}
+            }
+        }
+    }
+
+    /// One frame from the bus, already decoded.
+    pub fn receive_frame(&mut self, frame: &CanFrame, now_secs: f64) {
+        self.stats.frames += 1;
+        if let FeedbackSource::SecondaryEncoder { id, .. } = self.config.feedback {
+            if frame.standard_id() == Some(id) {
+                match SecondaryEncoderFrame::from_frame(frame) {
+                    Some(reading) => self.on_secondary(reading),
+                    None => self.stats.ignored_frames += 1,
+                }
+                return;
+            }
+        }
+        match LkReply::from_frame(frame) {
+            Ok((motor, reply)) if motor == self.config.motor_id => {
+                self.stats.replies += 1;
+                self.on_reply(reply, now_secs);
+            }
+            _ => self.stats.ignored_frames += 1,
+        }
+    }
+
+    fn expect(&self, state: SessionState, action: &'static str) -> Result<(), SessionError> {
+        if self.state == state {
+            Ok(())
+        } else {
+            Err(SessionError {
+                action,
+                state: self.state,
+            })
+        }
+    }
+
+    fn is_armed(&self) -> bool {
+        matches!(
+            self.state,
+            SessionState::Arming | SessionState::Armed | SessionState::Running
+        )
+    }
+
+    fn send(&mut self, command: LkCommand) {
+        let frame = command.to_frame(self.config.motor_id);
+        self.out
+            .extend_from_slice(&self.adapter.frame_bytes(&frame));
+    }
+
+    /// A request went out this period; its reply resets the count.
+    fn expect_reply(&mut self) {
+        self.silent_periods = self.silent_periods.saturating_add(1);
+        if matches!(
+            self.config.feedback,
+            FeedbackSource::SecondaryEncoder { .. }
+        ) {
+            self.secondary_silent_periods = self.secondary_silent_periods.saturating_add(1);
+        }
+    }
+
+    fn poll_state1(&mut self) {
+        if self
+            .periods
+            .is_multiple_of(u64::from(self.config.state1_every))
+        {
+            self.send(LkCommand::ReadState1);
+        }
+        self.periods += 1;
+    }
+
+    /// Stops, and returns true, when a watchdog has run out.
+    fn watchdog_expired(&mut self) -> bool {
+        let periods = self.config.watchdog_periods;
+        // The count is of requests sent since the last valid reply: N of
+        // them, each given a whole period, went unanswered.
+        if self.silent_periods >= periods {
+            self.begin_stop(StopReason::Watchdog { periods });
+            return true;
+        }
+        if self.secondary_silent_periods >= periods {
+            self.begin_stop(StopReason::SecondaryWatchdog { periods });
+            return true;
+        }
+        false
+    }
+
+    /// Computes and sends one torque command, and records the sample.
+    fn control_period(&mut self, now_secs: f64) {
+        let h = self.scenario.h_secs();
+        let feedback = self.feedback();
+        let (Some(run), Some(feedback)) = (self.run.as_mut(), feedback) else {
+            self.begin_stop(StopReason::Watchdog {
+                periods: self.config.watchdog_periods,
+            });
+            return;
+        };
+        let t_s = now_secs - run.t0_secs;
+        if t_s > self.scenario.dur_s + 0.5 * h {
+            self.begin_stop(StopReason::Completed);
+            return;
+        }
+        let reference = run.experiment.reference(t_s);
+        let out = run.control.step(feedback.theta_rad, reference);
+        let limit = self.torque_limit_nm;
+        let tau_cmd_nm = if out.tau_nm.is_finite() {
+            out.tau_nm.clamp(-limit, limit)
+        } else {
+            0.0
+        };
+        let iq = self.config.motor.iq_control_for_torque(tau_cmd_nm);
+        self.send(LkCommand::Torque(iq));
+        self.poll_state1();
+        self.expect_reply();
+        self.recording.push(RigSample {
+            t_s,
+            ref_rad: reference.pos_rad,
+            theta_rad: feedback.theta_rad,
+            theta_motor_rad: feedback.theta_motor_rad,
+            omega_rad_s: feedback.omega_rad_s,
+            vel_hat_rad_s: out.vel_hat_rad_s,
+            tau_cmd_nm,
+            iq_control: f64::from(iq.get()),
+            iq_a: feedback.iq_a,
+            temperature_c: f64::from(feedback.temperature_c),
+        });
+    }
+
+    fn on_adapter_reply(&mut self, error: bool) {
+        if self.open_replies_pending > 0 {
+            let index = self.open_replies_expected - self.open_replies_pending;
+            self.open_replies_pending -= 1;
+            // The first line closes a channel that may not be open; Lawicel
+            // answers that with BEL. A BEL to `Sn` or `O` is a real refusal.
+            if error && index > 0 {
+                self.stats.adapter_errors += 1;
+                self.abort(StopReason::AdapterRefusedOpen);
+            }
+            return;
+        }
+        if error {
+            self.stats.adapter_errors += 1;
+            if self.is_armed() {
+                self.begin_stop(StopReason::AdapterError);
+            }
+        }
+    }
+
+    fn on_reply(&mut self, reply: LkReply, now_secs: f64) {
+        match self.state {
+            SessionState::Idle | SessionState::Connected => return,
+            SessionState::Stopping => {
+                if reply == LkReply::MotorOff {
+                    self.finish();
+                }
+                return;
+            }
+            SessionState::Arming | SessionState::Armed | SessionState::Running => {}
+        }
+        self.silent_periods = 0;
+        match reply {
+            LkReply::MotorRun => self.run_echo_seen = true,
+            LkReply::State2(state) | LkReply::Torque(state) => {
+                let counts = self.unwrapper.update(state.encoder);
+                self.motor = Some(MotorReading {
+                    state,
+                    counts,
+                    received_secs: now_secs,
+                });
+                self.check_limits();
+            }
+            LkReply::State1(s) | LkReply::ErrorsCleared(s) => {
+                self.last_state1 = Some(s);
+                if !s.errors.is_empty() {
+                    self.begin_stop(StopReason::MotorError(s.errors));
+                } else if s.motor_state == MotorState::Off && self.state != SessionState::Arming {
+                    self.begin_stop(StopReason::MotorReportedOff);
+                }
+            }
+            LkReply::MotorOff | LkReply::MotorStop | LkReply::MultiTurnAngle(_) => {}
+        }
+        self.maybe_armed();
+    }
+
+    fn on_secondary(&mut self, reading: SecondaryEncoderFrame) {
+        if !self.is_armed() {
+            return;
+        }
+        if reading.flags.is_fault() {
+            self.begin_stop(StopReason::SecondaryFault);
+            return;
+        }
+        self.secondary_silent_periods = 0;
+        self.secondary_counts = Some(i64::from(reading.counts));
+        self.check_limits();
+        self.maybe_armed();
+    }
+
+    /// Arming → Armed once the run echo and the feedback are in; the angle
+    /// there becomes zero.
+    fn maybe_armed(&mut self) {
+        if self.state != SessionState::Arming || !self.run_echo_seen {
+            return;
+        }
+        let Some(motor) = self.motor else { return };
+        let secondary_ready = match self.config.feedback {
+            FeedbackSource::MotorEncoder => true,
+            FeedbackSource::SecondaryEncoder { .. } => self.secondary_counts.is_some(),
+        };
+        if !secondary_ready {
+            return;
+        }
+        self.zero_motor_counts = motor.counts;
+        self.zero_secondary_counts = self.secondary_counts.unwrap_or(0);
+        self.periods = 0;
+        self.state = SessionState::Armed;
+    }
+
+    fn check_limits(&mut self) {
+        if !matches!(self.state, SessionState::Armed | SessionState::Running) {
+            return;
+        }
+        let Some(f) = self.feedback() else { return };
+        let c = &self.config;
+        let limits = c.angle_min_rad..=c.angle_max_rad;
+        // Both angles: with a secondary encoder, a slipping cable shows as
+        // the motor running away while θs stays put.
+        if let Some(theta_rad) = [f.theta_rad, f.theta_motor_rad]
+            .into_iter()
+            .find(|theta| !limits.contains(theta))
+        {
+            self.begin_stop(StopReason::AngleLimit { theta_rad });
+        } else if f.omega_rad_s.abs() > c.velocity_limit_rad_s {
+            self.begin_stop(StopReason::VelocityLimit {
+                omega_rad_s: f.omega_rad_s,
+            });
+        }
+    }
+
+    /// Sends motor off and enters Stopping (from any state but Idle and
+    /// Stopping).
+    fn begin_stop(&mut self, reason: StopReason) {
+        if matches!(self.state, SessionState::Idle | SessionState::Stopping) {
+            return;
+        }
+        self.stop_reason = Some(reason);
+        self.run = None;
+        self.send(LkCommand::MotorOff);
+        self.off_sent = 1;
+        self.state = SessionState::Stopping;
+    }
+
+    /// Sends motor off, closes and goes Idle at once.
+    fn abort(&mut self, reason: StopReason) {
+        if self.state == SessionState::Idle {
+            return;
+        }
+        self.stop_reason = Some(reason);
+        self.send(LkCommand::MotorOff);
+        self.finish();
+    }
+
+    /// Closes the adapter and goes Idle.
+    fn finish(&mut self) {
+        self.out.extend_from_slice(&self.adapter.close_bytes());
+        self.run = None;
+        self.open_replies_pending = 0;
+        self.reset_feedback();
+        self.state = SessionState::Idle;
+    }
+
+    fn reset_feedback(&mut self) {
+        self.unwrapper.reset();
+        self.motor = None;
+        self.secondary_counts = None;
+        self.zero_motor_counts = 0;
+        self.zero_secondary_counts = 0;
+        self.run_echo_seen = false;
+        self.silent_periods = 0;
+        self.secondary_silent_periods = 0;
+        self.periods = 0;
+        self.off_sent = 0;
+    }
+}

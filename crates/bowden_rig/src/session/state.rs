@@ -1,0 +1,139 @@
+//! The session's states, why it stopped, and calls made in the wrong state.
+
+use core::fmt;
+
+use crate::lk::ErrorFlags;
+
+/// Where a session is.
+///
+/// ```text
+/// Idle --connect--> Connected --arm--> Arming --(run echo + state 2)--> Armed
+///   ^                                                                     | start
+///   +---- Stopping <--(stop, watchdog, limit, motor error, done)----- Running
+/// ```
+/// `disconnect()` goes straight to Idle from anywhere.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SessionState {
+    /// The adapter is closed and the motor was last told off.
+    Idle,
+    /// The adapter is open; the motor has not been told to run.
+    Connected,
+    /// Run (0x88) sent; waiting for its echo and a state-2 reply.
+    Arming,
+    /// The motor runs with no torque command; state 2 (0x9C) is read every
+    /// period to keep the feedback fresh.
+    Armed,
+    /// Every period sends a torque command (0xA1) from the control loop.
+    Running,
+    /// Motor off (0x80) sent; waiting for its echo, resending a few times.
+    Stopping,
+}
+
+impl fmt::Display for SessionState {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Idle => "idle",
+            Self::Connected => "connected",
+            Self::Arming => "arming",
+            Self::Armed => "armed",
+            Self::Running => "running",
+            Self::Stopping => "stopping",
+        })
+    }
+}
+
+/// Why a session stopped. Every one of these sends motor off (0x80) and ends
+/// Idle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StopReason {
+    /// `stop()` was called.
+    Requested,
+    /// The experiment's duration `dur_s` elapsed.
+    Completed,
+    /// `disconnect()` was called.
+    Disconnected,
+    /// No valid motor reply for this many periods.
+    Watchdog {
+        /// The watchdog's length in periods.
+        periods: u32,
+    },
+    /// No secondary-encoder frame for this many periods.
+    SecondaryWatchdog {
+        /// The watchdog's length in periods.
+        periods: u32,
+    },
+    /// The measured angle left the soft limits.
+    AngleLimit {
+        /// The angle, rad, relative to the angle at arming.
+        theta_rad: f64,
+    },
+    /// The motor's speed exceeded the velocity limit.
+    VelocityLimit {
+        /// The output speed, rad/s.
+        omega_rad_s: f64,
+    },
+    /// The motor reported error flags (0x9A).
+    MotorError(ErrorFlags),
+    /// The motor reported itself off (motorState 0x10) while armed.
+    MotorReportedOff,
+    /// The secondary-encoder node flagged its reading invalid.
+    SecondaryFault,
+    /// The adapter answered a command with an error (SLCAN BEL).
+    AdapterError,
+    /// The adapter refused to set the bitrate or to open.
+    AdapterRefusedOpen,
+}
+
+impl StopReason {
+    /// True for the reasons that are faults rather than requests.
+    pub fn is_fault(&self) -> bool {
+        !matches!(self, Self::Requested | Self::Completed | Self::Disconnected)
+    }
+}
+
+impl fmt::Display for StopReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::Requested => f.write_str("stopped on request"),
+            Self::Completed => f.write_str("the experiment finished"),
+            Self::Disconnected => f.write_str("disconnected"),
+            Self::Watchdog { periods } => {
+                write!(f, "watchdog: no valid motor reply for {periods} periods")
+            }
+            Self::SecondaryWatchdog { periods } => write!(
+                f,
+                "watchdog: no secondary-encoder frame for {periods} periods"
+            ),
+            Self::AngleLimit { theta_rad } => write!(
+                f,
+                "angle limit: {:.1}° is outside the soft limits",
+                bowden_core::math::rad_to_deg(theta_rad)
+            ),
+            Self::VelocityLimit { omega_rad_s } => write!(
+                f,
+                "velocity limit: {:.1}°/s is beyond the limit",
+                bowden_core::math::rad_to_deg(omega_rad_s)
+            ),
+            Self::MotorError(flags) => write!(f, "motor error: {flags}"),
+            Self::MotorReportedOff => f.write_str("the motor reported itself off"),
+            Self::SecondaryFault => f.write_str("the secondary encoder reported a fault"),
+            Self::AdapterError => f.write_str("the adapter answered with an error"),
+            Self::AdapterRefusedOpen => f.write_str("the adapter refused to open the channel"),
+        }
+    }
+}
+
+/// A call made in a state that does not allow it. Nothing changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SessionError {
+    /// What was asked: `"connect"`, `"arm"` or `"start"`.
+    pub action: &'static str,
+    /// The state the session was in.
+    pub state: SessionState,
+}
+
+impl fmt::Display for SessionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "cannot {} while {}", self.action, self.state)
+    }
+}

@@ -1,0 +1,390 @@
+//! Every safety path of the rig session, each ending with motor off (0x80)
+//! written, nothing but motor off after it (then the adapter's close), and
+//! the session Idle with the reason named.
+
+mod common;
+
+use bowden_core::Scenario;
+use bowden_rig::lk::{ErrorFlags, LkCommand, LkReply, MotorState, State1};
+use bowden_rig::secondary_encoder::{SecondaryEncoderFrame, SecondaryFlags};
+use bowden_rig::virtual_rig::SecondaryNode;
+use bowden_rig::{
+    AdapterKind, FeedbackSource, RigConfig, SessionState, StopReason, VirtualRigConfig,
+};
+use common::{armed, assert_exit, reply, state1_ok, state2, wrote, Bench, Wrote};
+
+const BOTH: [AdapterKind; 2] = [AdapterKind::Slcan, AdapterKind::UsbCanA];
+
+fn bench(scenario: &Scenario, adapter: AdapterKind, config: RigConfig) -> Bench {
+    Bench::new(
+        scenario,
+        RigConfig { adapter, ..config },
+        VirtualRigConfig {
+            adapter,
+            ..VirtualRigConfig::default()
+        },
+    )
+}
+
+/// Every torque command the session wrote, in iqControl counts.
+fn torques(adapter: AdapterKind, bytes: &[u8]) -> Vec<i16> {
+    wrote(adapter, bytes)
+        .into_iter()
+        .filter_map(|w| match w {
+            Wrote::Command(LkCommand::Torque(iq)) => Some(iq.get()),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Runs until the session leaves Running, or `periods` pass.
+fn run(b: &mut Bench, periods: usize) {
+    for _ in 0..periods {
+        if b.session.state() != SessionState::Running {
+            break;
+        }
+        b.step();
+    }
+}
+
+#[test]
+fn stop_writes_motor_off_and_ends_idle() {
+    for adapter in BOTH {
+        let mut b = bench(&Scenario::default(), adapter, RigConfig::default());
+        b.start();
+        run(&mut b, 20);
+        b.take_written();
+        b.session.stop(b.now);
+        b.pump();
+        assert_eq!(b.session.stop_reason(), Some(StopReason::Requested));
+        assert_exit(&b.session, adapter, &b.written);
+        assert!(!b.rig.is_motor_on());
+        assert_eq!(b.rig.torque_nm(), 0.0);
+    }
+}
+
+#[test]
+fn disconnect_writes_motor_off_and_ends_idle_at_once() {
+    for adapter in BOTH {
+        for periods in [0, 20] {
+            let mut b = bench(&Scenario::default(), adapter, RigConfig::default());
+            b.start();
+            run(&mut b, periods);
+            b.take_written();
+            b.session.disconnect(b.now);
+            // No pump: the port is going away; the bytes are already queued.
+            let bytes = b.session.poll_output().unwrap();
+            assert_eq!(b.session.stop_reason(), Some(StopReason::Disconnected));
+            assert_exit(&b.session, adapter, &bytes);
+        }
+        // From Connected too: the motor may have been left on.
+        let mut b = bench(&Scenario::default(), adapter, RigConfig::default());
+        b.session.connect(0.0).unwrap();
+        b.session.poll_output();
+        b.session.disconnect(0.0);
+        assert_exit(
+            &b.session,
+            adapter,
+            &b.session.clone().poll_output().unwrap(),
+        );
+    }
+}
+
+#[test]
+fn torque_is_clamped_to_the_configured_limit() {
+    for adapter in BOTH {
+        let config = RigConfig {
+            torque_limit_nm: 0.5,
+            ..RigConfig::default()
+        };
+        let mut b = bench(&Scenario::default(), adapter, config);
+        assert_eq!(b.session.torque_limit_nm(), 0.5);
+        b.start();
+        run(&mut b, 100);
+        let r = b.session.recording();
+        assert!(r.tau_cmd_nm.iter().all(|t| t.abs() <= 0.5));
+        assert!(
+            r.tau_cmd_nm.contains(&0.5),
+            "the limit should bind on a 60° step"
+        );
+        let sent = torques(adapter, &b.written);
+        assert_eq!(sent.len(), 101);
+        // 0.5 N·m is 51.7 counts, rounded to 52.
+        assert!(sent.iter().all(|iq| iq.abs() <= 52), "{sent:?}");
+        assert_eq!(sent.iter().max(), Some(&52));
+    }
+}
+
+#[test]
+fn torque_is_clamped_to_the_scenarios_limit() {
+    let mut scenario = Scenario::default();
+    scenario.set("tau_max_nm", "0.3").unwrap();
+    let mut b = bench(&scenario, AdapterKind::Slcan, RigConfig::default());
+    assert_eq!(b.session.torque_limit_nm(), 0.3);
+    b.start();
+    run(&mut b, 100);
+    let sent = torques(AdapterKind::Slcan, &b.written);
+    // 0.3 N·m is 31.03 counts.
+    assert_eq!(sent.iter().map(|iq| iq.abs()).max(), Some(31));
+}
+
+#[test]
+fn torque_above_the_motors_peak_is_refused() {
+    let config = RigConfig {
+        torque_limit_nm: 2.51,
+        ..RigConfig::default()
+    };
+    assert!(bowden_rig::RigSession::new(&Scenario::default(), config).is_err());
+}
+
+#[test]
+fn leaving_the_soft_angle_limits_stops() {
+    for adapter in BOTH {
+        let config = RigConfig {
+            angle_min_rad: -0.2,
+            angle_max_rad: 30f64.to_radians(),
+            ..RigConfig::default()
+        };
+        let mut b = bench(&Scenario::default(), adapter, config);
+        b.start();
+        run(&mut b, 200);
+        let Some(StopReason::AngleLimit { theta_rad }) = b.session.stop_reason() else {
+            panic!("{:?}", b.session.stop_reason())
+        };
+        assert!(theta_rad > 30f64.to_radians() && theta_rad < 35f64.to_radians());
+        assert_exit(&b.session, adapter, &b.written);
+    }
+}
+
+#[test]
+fn exceeding_the_velocity_limit_stops() {
+    for adapter in BOTH {
+        let config = RigConfig {
+            velocity_limit_rad_s: 2.0,
+            ..RigConfig::default()
+        };
+        let mut b = bench(&Scenario::default(), adapter, config);
+        b.start();
+        run(&mut b, 200);
+        let Some(StopReason::VelocityLimit { omega_rad_s }) = b.session.stop_reason() else {
+            panic!("{:?}", b.session.stop_reason())
+        };
+        assert!(omega_rad_s > 2.0 && omega_rad_s < 3.0, "{omega_rad_s}");
+        assert_exit(&b.session, adapter, &b.written);
+    }
+}
+
+#[test]
+fn three_silent_periods_trip_the_watchdog_while_running() {
+    for adapter in BOTH {
+        let mut b = bench(&Scenario::default(), adapter, RigConfig::default());
+        b.start();
+        run(&mut b, 10);
+        b.take_written();
+        // The next three torque commands go unanswered; the motor answers
+        // again by the time motor off arrives.
+        b.rig.drop_replies(3);
+        for _ in 0..3 {
+            b.step();
+            assert_eq!(b.session.state(), SessionState::Running);
+        }
+        b.step();
+        assert_eq!(
+            b.session.stop_reason(),
+            Some(StopReason::Watchdog { periods: 3 })
+        );
+        assert_exit(&b.session, adapter, &b.written);
+        assert_eq!(torques(adapter, &b.written).len(), 3);
+    }
+}
+
+#[test]
+fn the_watchdog_also_guards_arming() {
+    let mut s = bowden_rig::RigSession::new(&Scenario::default(), RigConfig::default()).unwrap();
+    s.connect(0.0).unwrap();
+    s.arm(0.0).unwrap();
+    for k in 1..=6 {
+        s.tick(k as f64 * 0.005);
+    }
+    assert_eq!(s.stop_reason(), Some(StopReason::Watchdog { periods: 3 }));
+    assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}
+
+#[test]
+fn a_disconnected_rig_trips_the_watchdog() {
+    for adapter in BOTH {
+        let mut b = bench(&Scenario::default(), adapter, RigConfig::default());
+        b.start();
+        run(&mut b, 10);
+        b.rig.disconnect();
+        b.take_written();
+        for _ in 0..10 {
+            b.step();
+        }
+        assert_eq!(
+            b.session.stop_reason(),
+            Some(StopReason::Watchdog { periods: 3 })
+        );
+        // Nobody echoes: three motor-off frames, then the close.
+        assert_exit(&b.session, adapter, &b.written);
+        assert_eq!(common::count(&b.written, &common::motor_off(adapter)), 3);
+    }
+}
+
+#[test]
+fn a_motor_error_flag_stops_within_one_state1_poll() {
+    for adapter in BOTH {
+        let mut b = bench(&Scenario::default(), adapter, RigConfig::default());
+        b.start();
+        run(&mut b, 5);
+        b.take_written();
+        b.rig.raise_errors(ErrorFlags::OVER_CURRENT);
+        run(&mut b, 21);
+        assert_eq!(
+            b.session.stop_reason(),
+            Some(StopReason::MotorError(ErrorFlags::OVER_CURRENT))
+        );
+        assert_eq!(
+            b.session.stop_reason().unwrap().to_string(),
+            "motor error: over-current"
+        );
+        assert_exit(&b.session, adapter, &b.written);
+    }
+}
+
+#[test]
+fn every_error_bit_stops() {
+    for bit in 0..8 {
+        let mut s = armed(&Scenario::default(), RigConfig::default(), 0);
+        s.start(0.0).unwrap();
+        let flags = ErrorFlags(1 << bit);
+        let s1 = State1 {
+            errors: flags,
+            ..state1_ok()
+        };
+        s.receive_frame(&reply(LkReply::State1(s1)), 0.001);
+        assert_eq!(s.stop_reason(), Some(StopReason::MotorError(flags)));
+        s.receive_frame(&reply(LkReply::MotorOff), 0.002);
+        assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+    }
+}
+
+#[test]
+fn a_motor_that_reports_itself_off_stops() {
+    let mut s = armed(&Scenario::default(), RigConfig::default(), 0);
+    s.start(0.0).unwrap();
+    let off = State1 {
+        motor_state: MotorState::Off,
+        ..state1_ok()
+    };
+    s.receive_frame(&reply(LkReply::State1(off)), 0.001);
+    assert_eq!(s.stop_reason(), Some(StopReason::MotorReportedOff));
+    s.receive_frame(&reply(LkReply::MotorOff), 0.002);
+    assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}
+
+#[test]
+fn an_adapter_error_while_armed_stops() {
+    let mut s = armed(&Scenario::default(), RigConfig::default(), 0);
+    // The open sequence's three acks, then one per frame.
+    s.receive(b"\r\r\rz\rz\r", 0.0);
+    s.start(0.0).unwrap();
+    s.receive(b"\x07", 0.001);
+    assert_eq!(s.stop_reason(), Some(StopReason::AdapterError));
+    s.receive_frame(&reply(LkReply::MotorOff), 0.002);
+    assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+    assert_eq!(s.stats().adapter_errors, 1);
+}
+
+#[test]
+fn an_adapter_that_refuses_to_open_ends_idle() {
+    let mut s = bowden_rig::RigSession::new(&Scenario::default(), RigConfig::default()).unwrap();
+    s.connect(0.0).unwrap();
+    s.poll_output();
+    // Lawicel answers BEL to `C` on a closed channel: harmless. BEL to `O`
+    // is not.
+    s.receive(b"\x07\r", 0.0);
+    assert_eq!(s.state(), SessionState::Connected);
+    s.receive(b"\x07", 0.0);
+    assert_eq!(s.stop_reason(), Some(StopReason::AdapterRefusedOpen));
+    assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}
+
+fn secondary_config() -> (RigConfig, VirtualRigConfig) {
+    let feedback = FeedbackSource::secondary(8192);
+    let FeedbackSource::SecondaryEncoder { id, counts_per_rev } = feedback else {
+        unreachable!()
+    };
+    (
+        RigConfig {
+            feedback,
+            ..RigConfig::default()
+        },
+        VirtualRigConfig {
+            secondary: Some(SecondaryNode { id, counts_per_rev }),
+            ..VirtualRigConfig::default()
+        },
+    )
+}
+
+#[test]
+fn a_secondary_encoder_fault_stops() {
+    let (config, _) = secondary_config();
+    let FeedbackSource::SecondaryEncoder { id, .. } = config.feedback else {
+        unreachable!()
+    };
+    let mut s = bowden_rig::RigSession::new(&Scenario::default(), config).unwrap();
+    s.connect(0.0).unwrap();
+    s.arm(0.0).unwrap();
+    s.receive_frame(&reply(LkReply::MotorRun), 0.0);
+    s.receive_frame(&reply(state2(0, 0)), 0.0);
+    assert_eq!(s.state(), SessionState::Arming, "waits for the secondary");
+    let ok = SecondaryEncoderFrame {
+        counts: 100,
+        sequence: 1,
+        flags: SecondaryFlags::default(),
+    };
+    s.receive_frame(&ok.to_frame(id), 0.0);
+    assert_eq!(s.state(), SessionState::Armed);
+    let fault = SecondaryEncoderFrame {
+        flags: SecondaryFlags(SecondaryFlags::FAULT),
+        sequence: 2,
+        ..ok
+    };
+    s.receive_frame(&fault.to_frame(id), 0.005);
+    assert_eq!(s.stop_reason(), Some(StopReason::SecondaryFault));
+    s.receive_frame(&reply(LkReply::MotorOff), 0.006);
+    assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}
+
+#[test]
+fn a_silent_secondary_encoder_trips_its_watchdog() {
+    let (config, _) = secondary_config();
+    let FeedbackSource::SecondaryEncoder { id, .. } = config.feedback else {
+        unreachable!()
+    };
+    let mut s = bowden_rig::RigSession::new(&Scenario::default(), config).unwrap();
+    s.connect(0.0).unwrap();
+    s.arm(0.0).unwrap();
+    s.receive_frame(&reply(LkReply::MotorRun), 0.0);
+    s.receive_frame(&reply(state2(0, 0)), 0.0);
+    let ok = SecondaryEncoderFrame {
+        counts: 0,
+        sequence: 1,
+        flags: SecondaryFlags::default(),
+    };
+    s.receive_frame(&ok.to_frame(id), 0.0);
+    s.start(0.0).unwrap();
+    // The motor keeps answering; the encoder node has gone quiet.
+    for k in 1..=5 {
+        let now = k as f64 * 0.005;
+        s.receive_frame(&reply(state2(0, 0)), now);
+        s.tick(now);
+    }
+    assert_eq!(
+        s.stop_reason(),
+        Some(StopReason::SecondaryWatchdog { periods: 3 })
+    );
+    s.receive_frame(&reply(LkReply::MotorOff), 0.03);
+    assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}

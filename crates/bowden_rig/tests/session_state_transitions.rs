@@ -1,0 +1,280 @@
+//! Every transition of the rig session: Idle → Connected → Arming → Armed →
+//! Running → Stopping → Idle, what each writes, and the calls each refuses.
+
+mod common;
+
+use bowden_core::Scenario;
+use bowden_rig::lk::{LkCommand, LkReply, MotorId, ReplyIdBase};
+use bowden_rig::usbcana::Settings;
+use bowden_rig::{
+    AdapterKind, Bitrate, ConfigError, FeedbackSource, RigConfig, RigSession, SessionError,
+    SessionState, StopReason,
+};
+use common::{armed, assert_exit, command_bytes, reply, state2, wrote, Bench, Wrote};
+
+const BOTH: [AdapterKind; 2] = [AdapterKind::Slcan, AdapterKind::UsbCanA];
+
+fn config(adapter: AdapterKind) -> RigConfig {
+    RigConfig {
+        adapter,
+        ..RigConfig::default()
+    }
+}
+
+#[test]
+fn connect_opens_the_adapter_at_1_mbit() {
+    let s = Scenario::default();
+    let mut slcan = RigSession::new(&s, config(AdapterKind::Slcan)).unwrap();
+    slcan.connect(0.0).unwrap();
+    assert_eq!(slcan.state(), SessionState::Connected);
+    assert_eq!(slcan.poll_output().unwrap(), b"C\rS8\rO\r");
+
+    let mut usb = RigSession::new(&s, config(AdapterKind::UsbCanA)).unwrap();
+    usb.connect(0.0).unwrap();
+    assert_eq!(
+        usb.poll_output().unwrap(),
+        Settings::new(Bitrate::Mbps1).encode()
+    );
+}
+
+#[test]
+fn arming_waits_for_the_run_echo_and_a_state2_reply() {
+    for adapter in BOTH {
+        let mut s = RigSession::new(&Scenario::default(), config(adapter)).unwrap();
+        s.connect(0.0).unwrap();
+        s.poll_output();
+        s.arm(0.0).unwrap();
+        assert_eq!(s.state(), SessionState::Arming);
+        let expected = [
+            command_bytes(adapter, LkCommand::MotorRun),
+            command_bytes(adapter, LkCommand::ReadState2),
+        ]
+        .concat();
+        assert_eq!(s.poll_output().unwrap(), expected);
+        // Until the echo, each period asks again.
+        s.tick(0.005);
+        assert_eq!(s.poll_output().unwrap(), expected);
+        s.receive_frame(&reply(state2(1234, 0)), 0.005);
+        assert_eq!(s.state(), SessionState::Arming);
+        s.receive_frame(&reply(LkReply::MotorRun), 0.006);
+        assert_eq!(s.state(), SessionState::Armed);
+        // The angle at arming is zero.
+        assert_eq!(s.feedback().unwrap().theta_rad, 0.0);
+    }
+}
+
+#[test]
+fn armed_reads_state2_every_period_and_state1_every_20() {
+    let mut s = armed(&Scenario::default(), RigConfig::default(), 100);
+    let mut state1 = 0;
+    for k in 1..=40 {
+        s.tick(k as f64 * 0.005);
+        let w = wrote(AdapterKind::Slcan, &s.poll_output().unwrap());
+        assert!(w.contains(&Wrote::Command(LkCommand::ReadState2)));
+        state1 += w
+            .iter()
+            .filter(|c| **c == Wrote::Command(LkCommand::ReadState1))
+            .count();
+        s.receive_frame(&reply(state2(100, 0)), k as f64 * 0.005);
+    }
+    assert_eq!(state1, 2);
+    assert_eq!(s.state(), SessionState::Armed);
+}
+
+#[test]
+fn start_sends_torque_at_once_and_every_period() {
+    let mut s = armed(&Scenario::default(), RigConfig::default(), 100);
+    s.start(1.0).unwrap();
+    assert_eq!(s.state(), SessionState::Running);
+    let w = wrote(AdapterKind::Slcan, &s.poll_output().unwrap());
+    assert!(matches!(w[0], Wrote::Command(LkCommand::Torque(iq)) if iq.get() > 0));
+    assert_eq!(s.recording().len(), 1);
+    assert_eq!(s.recording().t_s[0], 0.0);
+    for k in 1..=5 {
+        s.receive_frame(&reply(state2(100, 0)), 1.0 + k as f64 * 0.005);
+        s.tick(1.0 + k as f64 * 0.005);
+        let w = wrote(AdapterKind::Slcan, &s.poll_output().unwrap());
+        assert!(matches!(w[0], Wrote::Command(LkCommand::Torque(_))));
+    }
+    assert_eq!(s.recording().len(), 6);
+}
+
+#[test]
+fn stop_passes_through_stopping_until_the_echo() {
+    for adapter in BOTH {
+        let mut s = armed(&Scenario::default(), config(adapter), 0);
+        s.start(0.0).unwrap();
+        s.poll_output();
+        s.stop(0.005);
+        assert_eq!(s.state(), SessionState::Stopping);
+        assert_eq!(s.stop_reason(), Some(StopReason::Requested));
+        // Replies to earlier commands do not end it; the echo does.
+        s.receive_frame(&reply(state2(0, 0)), 0.006);
+        assert_eq!(s.state(), SessionState::Stopping);
+        s.receive_frame(&reply(LkReply::MotorOff), 0.006);
+        assert_exit(&s, adapter, &s.clone().poll_output().unwrap());
+    }
+}
+
+#[test]
+fn stopping_gives_up_on_the_echo_after_three_frames() {
+    let mut s = armed(&Scenario::default(), RigConfig::default(), 0);
+    s.stop(0.0);
+    for k in 1..=3 {
+        assert_eq!(s.state(), SessionState::Stopping);
+        s.tick(k as f64 * 0.005);
+    }
+    let bytes = s.poll_output().unwrap();
+    assert_exit(&s, AdapterKind::Slcan, &bytes);
+    assert_eq!(
+        common::count(&bytes, &common::motor_off(AdapterKind::Slcan)),
+        3
+    );
+}
+
+#[test]
+fn a_finished_experiment_stops_itself() {
+    let mut scenario = Scenario::default();
+    scenario.set("dur_s", "0.1").unwrap();
+    for adapter in BOTH {
+        let mut b = Bench::with_adapter(&scenario, adapter);
+        b.start();
+        for _ in 0..30 {
+            b.step();
+        }
+        assert_eq!(b.session.stop_reason(), Some(StopReason::Completed));
+        assert_exit(&b.session, adapter, &b.written);
+        // t = 0, 0.005 … 0.1: the simulator's 21 rows.
+        assert_eq!(b.session.recording().len(), 21);
+    }
+}
+
+#[test]
+fn calls_in_the_wrong_state_are_refused_and_change_nothing() {
+    let mut s = RigSession::new(&Scenario::default(), RigConfig::default()).unwrap();
+    let refused = |action, state| Err(SessionError { action, state });
+    assert_eq!(s.arm(0.0), refused("arm", SessionState::Idle));
+    assert_eq!(s.start(0.0), refused("start", SessionState::Idle));
+    s.stop(0.0);
+    s.disconnect(0.0);
+    assert_eq!(s.poll_output(), None);
+    s.connect(0.0).unwrap();
+    assert_eq!(s.connect(0.0), refused("connect", SessionState::Connected));
+    assert_eq!(s.start(0.0), refused("start", SessionState::Connected));
+    s.arm(0.0).unwrap();
+    assert_eq!(s.start(0.0), refused("start", SessionState::Arming));
+    assert_eq!(
+        s.start(0.0).unwrap_err().to_string(),
+        "cannot start while arming"
+    );
+    assert_eq!(s.state(), SessionState::Arming);
+}
+
+#[test]
+fn after_idle_a_session_connects_again() {
+    let mut b = Bench::with_adapter(&Scenario::default(), AdapterKind::Slcan);
+    b.start();
+    b.step();
+    b.session.stop(b.now);
+    b.pump();
+    assert_eq!(b.session.state(), SessionState::Idle);
+    b.start();
+    assert_eq!(b.session.stop_reason(), None);
+    assert_eq!(b.session.recording().len(), 1);
+}
+
+#[test]
+fn replies_from_other_motors_are_ignored() {
+    let mut s = RigSession::new(&Scenario::default(), RigConfig::default()).unwrap();
+    s.connect(0.0).unwrap();
+    s.arm(0.0).unwrap();
+    let other = MotorId::new(2).unwrap();
+    s.receive_frame(&LkReply::MotorRun.to_frame(other, ReplyIdBase::V236), 0.0);
+    s.receive_frame(
+        &state2(5, 0).to_frame(other, ReplyIdBase::SameAsCommand),
+        0.0,
+    );
+    assert_eq!(s.state(), SessionState::Arming);
+    assert_eq!(s.stats().ignored_frames, 2);
+    // Motor 1 on the V2.35 identifier counts.
+    let me = MotorId::new(1).unwrap();
+    s.receive_frame(
+        &LkReply::MotorRun.to_frame(me, ReplyIdBase::SameAsCommand),
+        0.0,
+    );
+    s.receive_frame(&state2(5, 0).to_frame(me, ReplyIdBase::SameAsCommand), 0.0);
+    assert_eq!(s.state(), SessionState::Armed);
+}
+
+#[test]
+fn bad_configurations_name_the_problem() {
+    let s = Scenario::default();
+    let cases: &[(RigConfig, &str)] = &[
+        (
+            RigConfig {
+                torque_limit_nm: 2.6,
+                ..RigConfig::default()
+            },
+            "torque limit 2.6 N·m is outside (0, 2.5] N·m",
+        ),
+        (
+            RigConfig {
+                torque_limit_nm: 0.0,
+                ..RigConfig::default()
+            },
+            "torque limit 0 N·m is outside (0, 2.5] N·m",
+        ),
+        (
+            RigConfig {
+                angle_min_rad: 0.5,
+                ..RigConfig::default()
+            },
+            "angle limits [0.5, 3.141592653589793] rad must satisfy min < 0 < max",
+        ),
+        (
+            RigConfig {
+                velocity_limit_rad_s: f64::NAN,
+                ..RigConfig::default()
+            },
+            "velocity limit NaN rad/s must be positive",
+        ),
+        (
+            RigConfig {
+                watchdog_periods: 0,
+                ..RigConfig::default()
+            },
+            "`watchdog_periods` must be at least 1",
+        ),
+        (
+            RigConfig {
+                bitrate: Bitrate::Kbps400,
+                ..RigConfig::default()
+            },
+            "SLCAN cannot select 400 kbit/s",
+        ),
+        (
+            RigConfig {
+                feedback: FeedbackSource::secondary(0),
+                ..RigConfig::default()
+            },
+            "the secondary encoder needs counts_per_rev ≥ 1",
+        ),
+    ];
+    for (config, message) in cases {
+        let err = RigSession::new(&s, *config).unwrap_err();
+        assert_eq!(err.to_string(), *message);
+    }
+    let mut sweep = Scenario::default();
+    sweep.set("exp", "sweep").unwrap();
+    assert_eq!(
+        RigSession::new(&sweep, RigConfig::default()).unwrap_err(),
+        ConfigError::SweepNotSupported
+    );
+    // USB-CAN-A can do 400k.
+    let usb = RigConfig {
+        adapter: AdapterKind::UsbCanA,
+        bitrate: Bitrate::Kbps400,
+        ..RigConfig::default()
+    };
+    assert!(RigSession::new(&s, usb).is_ok());
+}

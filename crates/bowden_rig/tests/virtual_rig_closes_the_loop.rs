@@ -1,0 +1,162 @@
+//! A rig session and a virtual rig wired back to back, bytes of one fed to
+//! the other, 5 ms per period: the simulator's default scenario (the paper's
+//! twisting controller stepping to 60°) arms, runs and converges on the
+//! rig's feedback through either adapter.
+
+mod common;
+
+use bowden_core::Scenario;
+use bowden_rig::lk::ReplyIdBase;
+use bowden_rig::virtual_rig::{SecondaryNode, SlcanFlavor};
+use bowden_rig::{
+    AdapterKind, FeedbackSource, RigConfig, SessionState, StopReason, VirtualRigConfig,
+};
+use common::Bench;
+
+/// Runs `b` to the end of its experiment and returns the recording's final
+/// angle error, degrees.
+fn run_to_completion(b: &mut Bench) -> f64 {
+    b.start();
+    while b.session.state() == SessionState::Running {
+        b.step();
+    }
+    assert_eq!(b.session.stop_reason(), Some(StopReason::Completed));
+    assert_eq!(b.session.state(), SessionState::Idle);
+    let r = b.session.recording();
+    let last = r.len() - 1;
+    (r.theta_rad[last] - r.ref_rad[last]).to_degrees()
+}
+
+#[test]
+fn steps_to_60_degrees_through_either_adapter() {
+    let scenario = Scenario::default();
+    for adapter in [AdapterKind::Slcan, AdapterKind::UsbCanA] {
+        let mut b = Bench::with_adapter(&scenario, adapter);
+        let error_deg = run_to_completion(&mut b);
+        let r = b.session.recording();
+        assert_eq!(r.len(), 601);
+        assert!(error_deg.abs() < 2.0, "{adapter:?}: {error_deg}°");
+        // It got there within a second and stayed within a few degrees.
+        let settled = r.t_s.iter().position(|&t| t >= 1.0).unwrap();
+        for (t, (theta, reference)) in r.t_s[settled..]
+            .iter()
+            .zip(r.theta_rad[settled..].iter().zip(&r.ref_rad[settled..]))
+        {
+            assert!((theta - reference).to_degrees().abs() < 3.0, "{t} s");
+        }
+        // The plant agrees with what the session measured (θm ≈ θs).
+        assert!((b.rig.angle_rad().to_degrees() - 60.0).abs() < 2.0);
+        assert!(r.tau_cmd_nm.iter().all(|t| t.abs() <= 2.5));
+        assert_eq!(b.session.stats().garbage_bytes, 0);
+    }
+}
+
+#[test]
+fn both_adapters_give_the_same_run_bit_for_bit() {
+    let scenario = Scenario::default();
+    let mut slcan = Bench::with_adapter(&scenario, AdapterKind::Slcan);
+    let mut usb = Bench::with_adapter(&scenario, AdapterKind::UsbCanA);
+    run_to_completion(&mut slcan);
+    run_to_completion(&mut usb);
+    assert_eq!(slcan.session.recording(), usb.session.recording());
+}
+
+#[test]
+fn a_run_is_deterministic() {
+    let scenario = Scenario::default();
+    let mut a = Bench::with_adapter(&scenario, AdapterKind::Slcan);
+    let mut b = Bench::with_adapter(&scenario, AdapterKind::Slcan);
+    run_to_completion(&mut a);
+    run_to_completion(&mut b);
+    assert_eq!(a.written, b.written);
+    assert_eq!(
+        a.session.recording().to_csv(),
+        b.session.recording().to_csv()
+    );
+}
+
+#[test]
+fn converges_from_near_the_encoder_wrap_on_the_v235_reply_id() {
+    let scenario = Scenario::default();
+    let mut b = Bench::new(
+        &scenario,
+        RigConfig::default(),
+        VirtualRigConfig {
+            encoder_offset_counts: 65_500,
+            reply_id_base: ReplyIdBase::SameAsCommand,
+            slcan_flavor: SlcanFlavor::Canable,
+            ..VirtualRigConfig::default()
+        },
+    );
+    assert!(run_to_completion(&mut b).abs() < 2.0);
+}
+
+#[test]
+fn closes_the_loop_on_a_secondary_encoder() {
+    let scenario = Scenario::default();
+    let feedback = FeedbackSource::secondary(8192);
+    let FeedbackSource::SecondaryEncoder { id, counts_per_rev } = feedback else {
+        unreachable!()
+    };
+    let mut b = Bench::new(
+        &scenario,
+        RigConfig {
+            feedback,
+            ..RigConfig::default()
+        },
+        VirtualRigConfig {
+            secondary: Some(SecondaryNode { id, counts_per_rev }),
+            ..VirtualRigConfig::default()
+        },
+    );
+    let error_deg = run_to_completion(&mut b);
+    assert!(error_deg.abs() < 2.0, "{error_deg}°");
+    let r = b.session.recording();
+    let last = r.len() - 1;
+    // θs and θm differ by the cable's stretch, a small fraction of a degree.
+    assert!(
+        (r.theta_rad[last] - r.theta_motor_rad[last])
+            .to_degrees()
+            .abs()
+            < 0.5
+    );
+}
+
+#[test]
+fn tracks_a_sine() {
+    let mut scenario = Scenario::default();
+    scenario.set("exp", "sine").unwrap();
+    let mut b = Bench::with_adapter(&scenario, AdapterKind::Slcan);
+    run_to_completion(&mut b);
+    let r = b.session.recording();
+    let worst_after_1s = r
+        .t_s
+        .iter()
+        .zip(r.theta_rad.iter().zip(&r.ref_rad))
+        .filter(|(t, _)| **t >= 1.0)
+        .map(|(_, (y, yd))| (y - yd).to_degrees().abs())
+        .fold(0.0, f64::max);
+    assert!(worst_after_1s < 5.0, "{worst_after_1s}°");
+}
+
+#[test]
+fn survives_garbage_and_a_dropped_reply() {
+    let scenario = Scenario::default();
+    let mut b = Bench::with_adapter(&scenario, AdapterKind::Slcan);
+    b.start();
+    for k in 0..600 {
+        if k == 100 {
+            b.rig.inject_garbage(b"\x00\xFFnoise\r");
+        }
+        if k == 200 {
+            b.rig.drop_replies(1);
+        }
+        b.step();
+    }
+    b.step();
+    assert_eq!(b.session.stop_reason(), Some(StopReason::Completed));
+    assert_eq!(b.session.stats().garbage_bytes, 8);
+    let r = b.session.recording();
+    let last = r.len() - 1;
+    assert!((r.theta_rad[last] - r.ref_rad[last]).to_degrees().abs() < 2.0);
+}
