@@ -9,6 +9,7 @@ import { Mechanism } from './mechanism.js';
 import { fillTable, showGainCheck, showMetrics, showTable1, METRIC_ROWS } from './panels.js';
 import { figurePlot, phasePlot, timePlot } from './plots.js';
 import { fragmentOf, urlFor } from './url.js';
+import { setupRigPanel } from './rig-panel.js';
 
 const $ = (id) => document.getElementById(id);
 const status = $('status');
@@ -406,6 +407,7 @@ async function main() {
   simulate();
   performance.mark('bowden-first-plot');
   requestAnimationFrame(tick);
+  setupRigPanel({ getLink: () => sim.link(), download });
   document.body.dataset.ready = 'true';
   // The amplitude response costs a few hundred ms: once, after the first paint.
   setTimeout(computeFig6, 300);

@@ -11,6 +11,10 @@
 // No unwrap on anything a user can send; tests may.
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
+mod rig;
+
+pub use rig::{recording_columns, recording_csv, Recording, Rig, VirtualRig};
+
 use bowden_core::figures::figure as core_figure;
 use bowden_core::{export, gain_check, link, run, table1, Metrics, Scenario, Trajectory, PARAMS};
 use js_sys::{Array, Float64Array};

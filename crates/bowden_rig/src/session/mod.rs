@@ -40,7 +40,7 @@ mod state;
 
 pub use config::{ConfigError, FeedbackSource, RigConfig};
 pub use feedback::{Feedback, LinkStats};
-pub use recording::{Recording, RigSample, CSV_HEADER};
+pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
 pub use state::{SessionError, SessionState, StopReason};
 
 use alloc::vec::Vec;

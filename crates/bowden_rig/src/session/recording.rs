@@ -129,3 +129,129 @@ impl Recording {
         out
     }
 }
+
+/// Why a CSV could not be read back as a [`Recording`]. The message names the
+/// line and what was wrong.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum CsvError {
+    /// The first line is not [`CSV_HEADER`].
+    Header,
+    /// Line `line` (1-based) does not have one finite number per column.
+    Row {
+        /// The 1-based line number.
+        line: usize,
+    },
+    /// More rows than [`MAX_CSV_ROWS`].
+    TooLong,
+}
+
+impl core::fmt::Display for CsvError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Header => write!(
+                f,
+                "not a Bowden Lab rig recording: the first line must be `{CSV_HEADER}`"
+            ),
+            Self::Row { line } => write!(
+                f,
+                "line {line}: expected {} finite numbers separated by commas",
+                Recording::COLUMNS.len()
+            ),
+            Self::TooLong => write!(f, "more than {MAX_CSV_ROWS} rows"),
+        }
+    }
+}
+
+/// The most rows [`Recording::from_csv`] reads: an hour at 200 Hz.
+pub const MAX_CSV_ROWS: usize = 720_000;
+
+impl Recording {
+    /// Reads back what [`Recording::to_csv`] wrote (degrees back to radians).
+    ///
+    /// ```
+    /// use bowden_rig::{Recording, RigSample};
+    /// let mut r = Recording::default();
+    /// r.push(RigSample { t_s: 0.005, ref_rad: 1.0, theta_rad: 0.5, ..Default::default() });
+    /// let back = Recording::from_csv(&r.to_csv()).unwrap();
+    /// assert_eq!(back.len(), 1);
+    /// assert!((back.theta_rad[0] - 0.5).abs() < 1e-15);
+    /// assert!(Recording::from_csv("t_s\n1\n").is_err());
+    /// ```
+    pub fn from_csv(text: &str) -> Result<Self, CsvError> {
+        let mut lines = text.lines();
+        if lines.next().map(str::trim) != Some(CSV_HEADER) {
+            return Err(CsvError::Header);
+        }
+        let deg = |v: f64| bowden_core::math::deg_to_rad(v);
+        let mut out = Recording::default();
+        for (i, line) in lines.enumerate() {
+            if line.trim().is_empty() {
+                continue;
+            }
+            if out.len() >= MAX_CSV_ROWS {
+                return Err(CsvError::TooLong);
+            }
+            let mut values = [0.0; 10];
+            let mut fields = line.split(',');
+            for slot in &mut values {
+                *slot = fields
+                    .next()
+                    .and_then(|f| f.trim().parse::<f64>().ok())
+                    .filter(|v| v.is_finite())
+                    .ok_or(CsvError::Row { line: i + 2 })?;
+            }
+            if fields.next().is_some() {
+                return Err(CsvError::Row { line: i + 2 });
+            }
+            let [t, r, th, thm, om, vh, tau, iqc, iqa, temp] = values;
+            out.push(RigSample {
+                t_s: t,
+                ref_rad: deg(r),
+                theta_rad: deg(th),
+                theta_motor_rad: deg(thm),
+                omega_rad_s: deg(om),
+                vel_hat_rad_s: deg(vh),
+                tau_cmd_nm: tau,
+                iq_control: iqc,
+                iq_a: iqa,
+                temperature_c: temp,
+            });
+        }
+        Ok(out)
+    }
+
+    /// The recording as a core [`Trajectory`](bowden_core::Trajectory), so
+    /// that the simulator's metrics apply to it unchanged: the measured angle
+    /// as θs, the motor's as θm, its reported speed as θ̇s, the loop's
+    /// estimate as x̂2, the backward difference of the measurement as the
+    /// baseline velocity, the command as τa and the reported iq as the current.
+    pub fn to_trajectory(&self) -> bowden_core::Trajectory {
+        let n = self.len();
+        let mut traj = bowden_core::Trajectory::with_capacity(n);
+        for i in 0..n {
+            let (Some(s), prev) = (
+                self.sample(i),
+                i.checked_sub(1).and_then(|j| self.sample(j)),
+            ) else {
+                break;
+            };
+            let vel_bd = match prev {
+                Some(p) if s.t_s > p.t_s => (s.theta_rad - p.theta_rad) / (s.t_s - p.t_s),
+                _ => 0.0,
+            };
+            traj.push(bowden_core::trajectory::Row {
+                t_s: s.t_s,
+                ref_rad: s.ref_rad,
+                theta_s_rad: s.theta_rad,
+                theta_m_rad: s.theta_motor_rad,
+                omega_s_rad_s: s.omega_rad_s,
+                theta_hat_rad: s.theta_rad,
+                vel_hat_rad_s: s.vel_hat_rad_s,
+                vel_bd_rad_s: vel_bd,
+                tau_nm: s.tau_cmd_nm,
+                current_a: s.iq_a,
+            });
+        }
+        traj
+    }
+}

@@ -1,0 +1,336 @@
+//! Handles over `bowden_rig` for the hardware worker: the rig loop, the
+//! virtual rig at the other end of the wire, and recordings read back from
+//! CSV. Conversions only; the loop's logic and its safety live in the crate.
+
+use bowden_core::{link, Metrics, Scenario};
+use bowden_rig::lk::ErrorFlags;
+use bowden_rig::{AdapterKind, MotorId, RigConfig, RigSession, VirtualRigConfig};
+use js_sys::Float64Array;
+use wasm_bindgen::prelude::*;
+
+use crate::to_js;
+
+fn adapter(name: &str) -> Result<AdapterKind, JsError> {
+    match name {
+        "slcan" => Ok(AdapterKind::Slcan),
+        "usbcana" => Ok(AdapterKind::UsbCanA),
+        _ => Err(JsError::new(&format!(
+            "unknown adapter `{name}`; allowed: slcan, usbcana"
+        ))),
+    }
+}
+
+fn motor_id(id: u8) -> Result<MotorId, JsError> {
+    MotorId::new(id)
+        .ok_or_else(|| JsError::new(&format!("motor id {id} is out of range; allowed: 1 to 32")))
+}
+
+fn scenario(link: &str) -> Result<Scenario, JsError> {
+    link::decode(link).map_err(|e| JsError::new(&e.to_string()))
+}
+
+fn column_from(col: Option<&[f64]>, name: &str, from: usize) -> Result<Float64Array, JsError> {
+    let col = col.ok_or_else(|| {
+        JsError::new(&format!(
+            "unknown column `{name}`; allowed: {}",
+            bowden_rig::Recording::COLUMNS.join(", ")
+        ))
+    })?;
+    Ok(Float64Array::from(col.get(from..).unwrap_or(&[])))
+}
+
+/// The 200 Hz rig loop (`bowden_rig::RigSession`): the worker feeds it the
+/// port's bytes and the time, ticks it every period and writes what it
+/// returns. Its controller and observer are the simulator's, built from the
+/// same link.
+#[wasm_bindgen]
+pub struct Rig {
+    session: RigSession,
+    scenario: Scenario,
+}
+
+#[wasm_bindgen]
+impl Rig {
+    /// A session for the scenario of `link`, through `adapter` (`slcan` or
+    /// `usbcana`), to LK motor `motor_id` (1–32).
+    #[wasm_bindgen(constructor)]
+    pub fn new(link: &str, adapter_name: &str, motor_id_raw: u8) -> Result<Rig, JsError> {
+        let scenario = scenario(link)?;
+        let config = RigConfig {
+            adapter: adapter(adapter_name)?,
+            motor_id: motor_id(motor_id_raw)?,
+            ..RigConfig::default()
+        };
+        let session =
+            RigSession::new(&scenario, config).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Rig { session, scenario })
+    }
+
+    /// Opens the adapter (its bytes are queued for `takeOutput`).
+    pub fn connect(&mut self, now_secs: f64) -> Result<(), JsError> {
+        self.session
+            .connect(now_secs)
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Turns the motor on and starts reading its state.
+    pub fn arm(&mut self, now_secs: f64) -> Result<(), JsError> {
+        self.session
+            .arm(now_secs)
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Starts the scenario's experiment (step or sine).
+    pub fn start(&mut self, now_secs: f64) -> Result<(), JsError> {
+        self.session
+            .start(now_secs)
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Stops: motor off, then idle.
+    pub fn stop(&mut self, now_secs: f64) {
+        self.session.stop(now_secs);
+    }
+
+    /// The port is gone: motor off is queued at once and the session is idle.
+    pub fn disconnect(&mut self, now_secs: f64) {
+        self.session.disconnect(now_secs);
+    }
+
+    /// Bytes the port read, with the time they arrived.
+    pub fn receive(&mut self, bytes: &[u8], now_secs: f64) {
+        self.session.receive(bytes, now_secs);
+    }
+
+    /// One control period.
+    pub fn tick(&mut self, now_secs: f64) {
+        self.session.tick(now_secs);
+    }
+
+    /// The bytes to write to the port now, if any.
+    #[wasm_bindgen(js_name = takeOutput)]
+    pub fn take_output(&mut self) -> Option<Vec<u8>> {
+        self.session.poll_output()
+    }
+
+    /// `idle`, `connected`, `arming`, `armed`, `running` or `stopping`.
+    pub fn state(&self) -> String {
+        self.session.state().to_string()
+    }
+
+    /// Why the last run ended, if it did.
+    #[wasm_bindgen(js_name = stopReason)]
+    pub fn stop_reason(&self) -> Option<String> {
+        self.session.stop_reason().map(|r| r.to_string())
+    }
+
+    /// The number of recorded samples.
+    #[wasm_bindgen(getter)]
+    pub fn len(&self) -> usize {
+        self.session.recording().len()
+    }
+
+    /// True when nothing is recorded yet.
+    #[wasm_bindgen(js_name = isEmpty)]
+    pub fn is_empty(&self) -> bool {
+        self.session.recording().is_empty()
+    }
+
+    /// Recording column `name` from sample `from` on (for incremental plots).
+    pub fn column(&self, name: &str, from: usize) -> Result<Float64Array, JsError> {
+        column_from(self.session.recording().column(name), name, from)
+    }
+
+    /// The recording as CSV (`bowden_rig::CSV_HEADER`).
+    pub fn csv(&self) -> String {
+        self.session.recording().to_csv()
+    }
+
+    /// The Table-I metrics of the recording, computed as for a simulation.
+    pub fn metrics(&self) -> Result<JsValue, JsError> {
+        to_js(&Metrics::of(
+            &self.session.recording().to_trajectory(),
+            &self.scenario,
+        ))
+    }
+
+    /// Link counters: `{frames, replies, garbage_bytes, adapter_errors, ignored_frames}`.
+    pub fn stats(&self) -> Result<JsValue, JsError> {
+        let s = self.session.stats();
+        let out = js_sys::Object::new();
+        for (k, v) in [
+            ("frames", s.frames),
+            ("replies", s.replies),
+            ("garbage_bytes", s.garbage_bytes),
+            ("adapter_errors", s.adapter_errors),
+            ("ignored_frames", s.ignored_frames),
+        ] {
+            js_sys::Reflect::set(&out, &k.into(), &JsValue::from(v as f64))
+                .map_err(|_| JsError::new("cannot build the stats object"))?;
+        }
+        Ok(out.into())
+    }
+}
+
+/// The virtual rig: an LK motor emulator behind an emulated adapter, on the
+/// simulator's plant. It speaks the same bytes as the real adapter.
+#[wasm_bindgen]
+pub struct VirtualRig {
+    rig: bowden_rig::VirtualRig,
+}
+
+#[wasm_bindgen]
+impl VirtualRig {
+    /// A virtual rig with the plant of `link`'s scenario behind `adapter`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(link: &str, adapter_name: &str, motor_id_raw: u8) -> Result<VirtualRig, JsError> {
+        let scenario = scenario(link)?;
+        let config = VirtualRigConfig {
+            adapter: adapter(adapter_name)?,
+            motor_id: motor_id(motor_id_raw)?,
+            ..VirtualRigConfig::default()
+        };
+        Ok(VirtualRig {
+            rig: bowden_rig::VirtualRig::new(&scenario, config),
+        })
+    }
+
+    /// Bytes the host wrote, at time `now_secs`.
+    pub fn receive(&mut self, bytes: &[u8], now_secs: f64) {
+        self.rig.receive(bytes, now_secs);
+    }
+
+    /// Advances the plant to `now_secs`.
+    pub fn advance(&mut self, now_secs: f64) {
+        self.rig.advance(now_secs);
+    }
+
+    /// The bytes the adapter sends back, if any.
+    #[wasm_bindgen(js_name = takeOutput)]
+    pub fn take_output(&mut self) -> Option<Vec<u8>> {
+        self.rig.poll_output()
+    }
+
+    /// Fault: drop the next `n` replies.
+    #[wasm_bindgen(js_name = dropReplies)]
+    pub fn drop_replies(&mut self, n: u32) {
+        self.rig.drop_replies(n);
+    }
+
+    /// Fault: put `bytes` on the wire.
+    #[wasm_bindgen(js_name = injectGarbage)]
+    pub fn inject_garbage(&mut self, bytes: &[u8]) {
+        self.rig.inject_garbage(bytes);
+    }
+
+    /// Fault: raise the motor's error flags (errorState bits, V2.36).
+    #[wasm_bindgen(js_name = raiseErrors)]
+    pub fn raise_errors(&mut self, bits: u8) {
+        self.rig.raise_errors(ErrorFlags(bits));
+    }
+
+    /// Fault: the device disappears (stops answering).
+    pub fn disconnect(&mut self) {
+        self.rig.disconnect();
+    }
+
+    /// True while the device answers.
+    #[wasm_bindgen(js_name = isConnected)]
+    pub fn is_connected(&self) -> bool {
+        self.rig.is_connected()
+    }
+
+    /// True while the emulated motor is on (after 0x88, before 0x80).
+    #[wasm_bindgen(js_name = isMotorOn)]
+    pub fn is_motor_on(&self) -> bool {
+        self.rig.is_motor_on()
+    }
+
+    /// The secondary angle of the plant, deg.
+    #[wasm_bindgen(js_name = angleDeg)]
+    pub fn angle_deg(&self) -> f64 {
+        bowden_core::math::rad_to_deg(self.rig.angle_rad())
+    }
+}
+
+/// The recording CSV of flat rows in `bowden_rig::Recording::COLUMNS` order
+/// (SI, as the worker streams them), exactly as `Rig.csv()` writes it: so a
+/// recording kept in the browser exports the same bytes as the live one.
+#[wasm_bindgen(js_name = recordingCsv)]
+pub fn recording_csv(rows: &[f64]) -> Result<String, JsError> {
+    let n = bowden_rig::Recording::COLUMNS.len();
+    if !rows.len().is_multiple_of(n) {
+        return Err(JsError::new(&format!(
+            "{} values is not a whole number of {n}-column rows",
+            rows.len()
+        )));
+    }
+    let mut r = bowden_rig::Recording::default();
+    for row in rows.chunks_exact(n) {
+        let v = |i: usize| row.get(i).copied().unwrap_or(0.0);
+        r.push(bowden_rig::RigSample {
+            t_s: v(0),
+            ref_rad: v(1),
+            theta_rad: v(2),
+            theta_motor_rad: v(3),
+            omega_rad_s: v(4),
+            vel_hat_rad_s: v(5),
+            tau_cmd_nm: v(6),
+            iq_control: v(7),
+            iq_a: v(8),
+            temperature_c: v(9),
+        });
+    }
+    Ok(r.to_csv())
+}
+
+/// The recording's column names, in the order the worker streams them.
+#[wasm_bindgen(js_name = recordingColumns)]
+pub fn recording_columns() -> Vec<String> {
+    bowden_rig::Recording::COLUMNS
+        .iter()
+        .map(|c| c.to_string())
+        .collect()
+}
+
+/// A recording read back from its CSV, for the page to reopen.
+#[wasm_bindgen]
+pub struct Recording {
+    recording: bowden_rig::Recording,
+}
+
+#[wasm_bindgen]
+impl Recording {
+    /// Reads a CSV written by `Rig.csv()`; the error names the bad line.
+    #[wasm_bindgen(js_name = fromCsv)]
+    pub fn from_csv(text: &str) -> Result<Recording, JsError> {
+        bowden_rig::Recording::from_csv(text)
+            .map(|recording| Recording { recording })
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// The number of samples.
+    #[wasm_bindgen(getter)]
+    pub fn len(&self) -> usize {
+        self.recording.len()
+    }
+
+    /// True when it has no samples.
+    #[wasm_bindgen(js_name = isEmpty)]
+    pub fn is_empty(&self) -> bool {
+        self.recording.is_empty()
+    }
+
+    /// Column `name`.
+    pub fn column(&self, name: &str) -> Result<Float64Array, JsError> {
+        column_from(self.recording.column(name), name, 0)
+    }
+
+    /// Its metrics, for the scenario of `link`.
+    pub fn metrics(&self, link: &str) -> Result<JsValue, JsError> {
+        to_js(&Metrics::of(
+            &self.recording.to_trajectory(),
+            &scenario(link)?,
+        ))
+    }
+}

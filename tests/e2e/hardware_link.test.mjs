@@ -1,0 +1,136 @@
+// The hardware link end to end in headless Chromium, with a fake
+// navigator.serial whose port is a VirtualRig compiled to wasm: connect,
+// arm, step to 60°; unplug mid-run; garbage on the wire.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { ARTIFACTS, BASE_URL, collectErrors, launch } from './browser.mjs';
+
+const HERE = new URL('.', import.meta.url).pathname;
+let browser;
+
+before(async () => {
+  browser = await launch();
+  const { context } = browser;
+  await context.addInitScript({ path: join(HERE, 'fake-serial-page.js') });
+  // The worker gets its fake by a prepended import: init scripts do not run
+  // in workers.
+  await context.route('**/web/rig-worker.js', async (route) => {
+    const response = await route.fetch();
+    const body = `import '/__fake__/fake-serial-worker.js';\n${await response.text()}`;
+    await route.fulfill({ response, body });
+  });
+  await context.route('**/__fake__/fake-serial-worker.js', (route) =>
+    route.fulfill({ contentType: 'text/javascript', body: readFileSync(join(HERE, 'fake-serial-worker.js'), 'utf8') }),
+  );
+});
+
+after(async () => {
+  await browser?.close();
+});
+
+async function open() {
+  const page = await browser.context.newPage();
+  await page.setViewportSize({ width: 1440, height: 900 });
+  const errors = collectErrors(page);
+  await page.goto(BASE_URL);
+  await page.waitForSelector('body[data-ready="true"]');
+  // Collect what the worker wrote to the fake port.
+  await page.evaluate(() => {
+    window.__written = [];
+    new BroadcastChannel('bowden-fake-serial').addEventListener('message', (e) => {
+      if (e.data.type === 'written') window.__written.push(e.data);
+    });
+  });
+  return { page, errors };
+}
+
+const stateIs = (page, state, timeout = 8000) =>
+  page.waitForFunction((s) => document.getElementById('rig-panel').dataset.state === s, state, { timeout });
+
+async function connectAndArm(page) {
+  await page.selectOption('#rig-transport', 'canable');
+  await page.click('#rig-connect');
+  await stateIs(page, 'connected');
+  await page.click('#rig-arm');
+  await stateIs(page, 'armed');
+}
+
+test('connect, arm and step to 60 degrees through Web Serial', async () => {
+  const { page, errors } = await open();
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'running');
+  await stateIs(page, 'idle', 10000);
+  assert.match(await page.textContent('#rig-status'), /the experiment finished/i);
+  const sse = Number(await page.getAttribute('#rig-metrics [data-metric="sse_deg"]', 'data-value'));
+  assert.ok(Math.abs(sse) < 2, `steady-state error ${sse}°`);
+  assert.ok(Number(await page.getAttribute('#rig-panel', 'data-samples')) >= 600);
+  const written = await page.evaluate(() => window.__written.map((w) => String.fromCharCode(...w.bytes)).join(''));
+  assert.ok(written.startsWith('C\rS8\rO\r'), written.slice(0, 40));
+  assert.match(written, /t1418A1/, 'torque commands went out');
+  assert.ok(written.includes('t14188000000000000000\r'), 'motor off at the end');
+  await page.locator('#rig-panel').screenshot({ path: join(ARTIFACTS, 'rig-step.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('unplugging mid-run writes motor off, says so, and keeps the recording', async () => {
+  const { page } = await open();
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'running');
+  await page.waitForTimeout(600);
+  await page.evaluate(() => new BroadcastChannel('bowden-fake-serial').postMessage({ type: 'unplug' }));
+  await page.waitForFunction(() => /disconnected/.test(document.getElementById('rig-status').textContent), null, { timeout: 5000 });
+  assert.match(await page.textContent('#rig-status'), /Motor off was sent.*recording \(\d+ samples\) is kept/);
+  const after = await page.evaluate(() =>
+    window.__written.filter((w) => !w.plugged).map((w) => String.fromCharCode(...w.bytes)).join(''),
+  );
+  assert.ok(after.includes('t14188000000000000000\r'), `after the unplug the worker wrote: ${JSON.stringify(after)}`);
+  const samples = Number(await page.getAttribute('#rig-panel', 'data-samples'));
+  assert.ok(samples > 50, `${samples}`);
+  // Kept in IndexedDB: it survives a reload.
+  await page.waitForTimeout(300);
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction(() => document.querySelectorAll('#rig-recordings li').length > 0);
+  const first = await page.textContent('#rig-recordings li');
+  const kept = Number(/(\d+) samples/.exec(first)?.[1]);
+  assert.ok(kept >= samples - 8 && kept > 50, `${first} (saw ${samples})`);
+  await page.close();
+});
+
+test('garbage on the wire does not crash the loop, which resynchronises and finishes', async () => {
+  const { page, errors } = await open();
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'running');
+  await page.evaluate(() => {
+    const ch = new BroadcastChannel('bowden-fake-serial');
+    // No BEL (0x07) in it: an SLCAN error reply is a safety stop, not garbage.
+    const junk = [0xff, 0x00, 0x41, 0x0d, 0xaa, 0x55, 0x74, 0x31, 0x0d, 0x80, 0xfe, 0x54, 0x39];
+    for (let i = 0; i < 20; i++) ch.postMessage({ type: 'garbage', bytes: junk });
+  });
+  await stateIs(page, 'idle', 10000);
+  const text = await page.textContent('#rig-status');
+  assert.match(text, /the experiment finished/i);
+  const garbage = Number(/(\d+) garbage bytes/.exec(text)?.[1]);
+  assert.ok(garbage > 0, text);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('an adapter error reply (BEL) while armed stops the motor', async () => {
+  const { page } = await open();
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'running');
+  await page.evaluate(() => new BroadcastChannel('bowden-fake-serial').postMessage({ type: 'garbage', bytes: [0x07] }));
+  await stateIs(page, 'idle', 5000);
+  assert.match(await page.textContent('#rig-status'), /Stopped: .*error.*Motor off was sent/);
+  const written = await page.evaluate(() => window.__written.map((w) => String.fromCharCode(...w.bytes)).join(''));
+  assert.ok(written.endsWith('t14188000000000000000\rC\r') || written.includes('t14188000000000000000\r'), 'motor off');
+  await page.close();
+});

@@ -1,0 +1,246 @@
+// The hardware panel: connect (virtual rig or Web Serial), arm, run, stop,
+// the live plot with the simulated run drawn over it, metrics, and the
+// recordings kept in IndexedDB. The worker owns the port and runs the loop;
+// this file moves messages and draws. It decides nothing about the motor.
+
+import { recordingColumns, recordingCsv, Recording, Sim } from '../pkg/bowden_wasm.js';
+import { toDegrees } from './format.js';
+import { showMetrics } from './panels.js';
+import { timePlot } from './plots.js';
+import { openStore } from './recording-store.js';
+
+const $ = (id) => document.getElementById(id);
+
+/** USB filters of the adapters the page knows (hardware.md, §2). */
+const TRANSPORTS = {
+  canable: {
+    adapter: 'slcan',
+    filters: [
+      { usbVendorId: 0xad50, usbProductId: 0x60c4 },
+      { usbVendorId: 0x16d0, usbProductId: 0x117e },
+    ],
+  },
+  ch340: { adapter: 'usbcana', filters: [{ usbVendorId: 0x1a86, usbProductId: 0x7523 }] },
+  any: { adapter: null, filters: [] },
+};
+
+export function setupRigPanel({ getLink, download }) {
+  const worker = new Worker(new URL('./rig-worker.js', import.meta.url), { type: 'module' });
+  const columns = recordingColumns();
+  const ncols = columns.length;
+  const status = $('rig-status');
+  const plot = timePlot($('plot-rig'), 'angle (deg)', [
+    { label: 'θd', color: '--ref', dash: [6, 4] },
+    { label: 'θ measured (rig)', color: '--theta', width: 2 },
+    { label: 'θs simulated, same settings', color: '--accent', dash: [3, 3] },
+  ]);
+  let store = null;
+  let runId = null;
+  let live = null;
+  let sim = null;
+  let state = 'closed';
+  let connectedLink = null;
+  let transport = 'virtual';
+  let lastStatus = null;
+  let lostDetail = null;
+
+  openStore()
+    .then((s) => {
+      store = s;
+      return refreshList();
+    })
+    .catch((err) => say(`Recordings cannot be kept in this browser: ${err?.message ?? err}`, true));
+
+  function say(text, alarm = false) {
+    status.textContent = text;
+    status.classList.toggle('alarm', alarm);
+  }
+
+  function buttons() {
+    const open = state !== 'closed';
+    $('rig-connect').disabled = open;
+    $('rig-disconnect').disabled = !open;
+    $('rig-arm').disabled = state !== 'connected' && state !== 'idle';
+    $('rig-run').disabled = state !== 'armed';
+    $('rig-stop').disabled = !['arming', 'armed', 'running', 'stopping'].includes(state);
+    $('rig-faults').hidden = !(open && transport === 'virtual');
+    $('rig-panel').dataset.state = state;
+  }
+
+  function beginLive() {
+    live = Object.fromEntries(columns.map((c) => [c, []]));
+    sim = new Sim();
+    sim.loadLink(connectedLink);
+    sim.run();
+  }
+
+  function drawLive() {
+    if (!live) return;
+    const t = live.t_s;
+    const simT = sim.column('t_s');
+    const simTheta = toDegrees(sim.column('theta_s_rad'));
+    // The simulated run, sampled at the recording's times (same h).
+    const overlay = t.map((_, i) => (i < simT.length ? simTheta[i] : null));
+    plot.setData([t, toDegrees(live.ref_rad), toDegrees(live.theta_rad), overlay]);
+    $('plot-rig').dataset.points = String(t.length);
+  }
+
+  async function onSamples({ from, cols }) {
+    if (!live) beginLive();
+    const n = cols[columns[0]].length;
+    for (const c of columns) for (const v of cols[c]) live[c].push(v);
+    drawLive();
+    if (store && runId !== null) {
+      const rows = new Float64Array(n * ncols);
+      for (let i = 0; i < n; i++) for (let j = 0; j < ncols; j++) rows[i * ncols + j] = cols[columns[j]][i];
+      await store.append(runId, rows, ncols).catch(() => {});
+    }
+    $('rig-panel').dataset.samples = String(from + n);
+  }
+
+  function onState(m) {
+    const before = state;
+    state = m.state;
+    lastStatus = m;
+    buttons();
+    const jitter = m.jitter ? `, period jitter p99 ${m.jitter.p99Ms.toFixed(2)} ms (max period ${m.jitter.maxPeriodMs.toFixed(1)} ms)` : '';
+    const stats = m.stats ? `; ${m.stats.replies} replies, ${m.stats.garbage_bytes} garbage bytes` : '';
+    if (m.event === 'disconnected') lostDetail = m.detail;
+    if (m.event === 'disconnected' || (state === 'idle' && /disconnect/i.test(m.stopReason ?? ''))) {
+      say(`The device disconnected (${lostDetail ?? 'unknown cause'}). Motor off was sent; the session is idle. The recording (${m.samples} samples) is kept.`, true);
+    } else if (m.stopReason && state === 'idle') {
+      say(`Stopped: ${m.stopReason}. Motor off was sent. ${m.samples} samples recorded${stats}.`, !/finished|requested/i.test(m.stopReason));
+    } else {
+      say(`State: ${state}${state === 'running' ? ` (${m.samples} samples)` : ''}${stats}${jitter}.`);
+    }
+    if (before === 'running' && state !== 'running') {
+      worker.postMessage({ type: 'metrics' });
+      refreshList();
+    }
+  }
+
+  worker.addEventListener('message', (e) => {
+    const m = e.data;
+    if (m.type === 'state') onState(m);
+    else if (m.type === 'samples') onSamples(m);
+    else if (m.type === 'metrics' && m.metrics) showMetrics($('rig-metrics'), m.metrics);
+    else if (m.type === 'csv') download('bowden-rig-run.csv', m.text, 'text/csv');
+    else if (m.type === 'refused') say(`Refused (${m.request}): ${m.message}`, true);
+    else if (m.type === 'error') say(m.message, true);
+  });
+  worker.addEventListener('error', (e) => {
+    say(`The hardware worker failed: ${e.message}. Motor off was requested.`, true);
+    worker.postMessage({ type: 'stop' });
+  });
+
+  async function connect() {
+    lostDetail = null;
+    transport = $('rig-transport').value;
+    const adapterChoice = $('rig-adapter').value;
+    const motorId = Number($('rig-motor-id').value);
+    connectedLink = getLink();
+    const msg = { type: 'open', link: connectedLink, motorId, periodMs: 5 };
+    if (transport === 'virtual') {
+      Object.assign(msg, { transport: 'virtual', adapter: adapterChoice });
+    } else {
+      if (!('serial' in navigator)) {
+        say('This browser has no Web Serial (use Chrome or Edge on a desktop, from localhost or https). The virtual rig works everywhere.', true);
+        return;
+      }
+      const t = TRANSPORTS[transport];
+      let port;
+      try {
+        port = await navigator.serial.requestPort({ filters: t.filters });
+      } catch (err) {
+        say(`No port chosen (${err?.message ?? err}).`);
+        return;
+      }
+      Object.assign(msg, { transport: 'serial', adapter: t.adapter ?? adapterChoice, portInfo: port.getInfo() });
+    }
+    say('Connecting…');
+    worker.postMessage(msg);
+  }
+
+  async function run() {
+    runId = store ? await store.begin({ link: connectedLink, transport }) : null;
+    beginLive();
+    worker.postMessage({ type: 'start' });
+  }
+
+  const stop = () => worker.postMessage({ type: 'stop' });
+
+  $('rig-connect').addEventListener('click', connect);
+  $('rig-disconnect').addEventListener('click', () => worker.postMessage({ type: 'close' }));
+  $('rig-arm').addEventListener('click', () => worker.postMessage({ type: 'arm' }));
+  $('rig-run').addEventListener('click', run);
+  $('rig-stop').addEventListener('click', stop);
+  $('rig-transport').addEventListener('change', (e) => {
+    const t = TRANSPORTS[e.target.value];
+    if (t?.adapter) $('rig-adapter').value = t.adapter;
+  });
+  for (const b of document.querySelectorAll('[data-fault]')) {
+    b.addEventListener('click', () => worker.postMessage({ type: 'fault', kind: b.dataset.fault }));
+  }
+  // The motor goes off whenever the page cannot watch it.
+  document.addEventListener('keydown', (e) => {
+    if (e.key === 'Escape') stop();
+  });
+  document.addEventListener('visibilitychange', () => {
+    if (document.visibilityState === 'hidden') stop();
+  });
+  window.addEventListener('pagehide', stop);
+
+  async function refreshList() {
+    if (!store) return;
+    const list = $('rig-recordings');
+    list.replaceChildren();
+    for (const run of await store.list()) {
+      const li = document.createElement('li');
+      li.textContent = `#${run.id} · ${run.started.replace('T', ' ').slice(0, 19)} · ${run.samples} samples · ${run.transport}`;
+      const show = button('Show', async () => {
+        const rows = await store.rows(run.id);
+        const rec = Recording.fromCsv(recordingCsv(rows));
+        showRecording(rec, run.link);
+      });
+      const csv = button('CSV', async () => download(`bowden-rig-run-${run.id}.csv`, recordingCsv(await store.rows(run.id)), 'text/csv'));
+      const del = button('Delete', async () => {
+        await store.remove(run.id);
+        refreshList();
+      });
+      li.append(show, csv, del);
+      list.append(li);
+    }
+  }
+
+  function button(text, onClick) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.className = 'secondary';
+    b.textContent = text;
+    b.addEventListener('click', onClick);
+    return b;
+  }
+
+  function showRecording(rec, link) {
+    connectedLink = link;
+    beginLive();
+    live = Object.fromEntries(columns.map((c) => [c, Array.from(rec.column(c))]));
+    drawLive();
+    showMetrics($('rig-metrics'), rec.metrics(link));
+    rec.free();
+  }
+
+  $('rig-open').addEventListener('change', async (e) => {
+    const file = e.target.files?.[0];
+    if (!file) return;
+    try {
+      showRecording(Recording.fromCsv(await file.text()), getLink());
+      say(`Reopened ${file.name}.`);
+    } catch (err) {
+      say(`${file.name}: ${err?.message ?? err}`, true);
+    }
+  });
+
+  buttons();
+  return { worker, get lastStatus() { return lastStatus; } };
+}
