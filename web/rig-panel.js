@@ -26,6 +26,8 @@ const TRANSPORTS = {
 
 export function setupRigPanel({ getLink, download }) {
   const worker = new Worker(new URL('./rig-worker.js', import.meta.url), { type: 'module' });
+  // For the benchmark script, which reads the loop's period statistics.
+  window.__bowdenRigWorker = worker;
   const columns = recordingColumns();
   const ncols = columns.length;
   const status = $('rig-status');
@@ -85,16 +87,36 @@ export function setupRigPanel({ getLink, download }) {
     $('plot-rig').dataset.points = String(t.length);
   }
 
-  async function onSamples({ from, cols }) {
+  // The plot redraws at most 10 times a second and the store takes a batch
+  // 4 times a second: the page's main thread shares two cores with the loop.
+  let drawQueued = false;
+  let pending = [];
+  let saveTimer = null;
+
+  function queueDraw() {
+    if (drawQueued) return;
+    drawQueued = true;
+    setTimeout(() => {
+      drawQueued = false;
+      drawLive();
+    }, 100);
+  }
+
+  function save() {
+    saveTimer = null;
+    if (!store || runId === null || pending.length === 0) return;
+    const rows = pending.flat();
+    pending = [];
+    store.append(runId, Float64Array.from(rows), ncols).catch(() => {});
+  }
+
+  function onSamples({ from, cols }) {
     if (!live) beginLive();
     const n = cols[columns[0]].length;
     for (const c of columns) for (const v of cols[c]) live[c].push(v);
-    drawLive();
-    if (store && runId !== null) {
-      const rows = new Float64Array(n * ncols);
-      for (let i = 0; i < n; i++) for (let j = 0; j < ncols; j++) rows[i * ncols + j] = cols[columns[j]][i];
-      await store.append(runId, rows, ncols).catch(() => {});
-    }
+    for (let i = 0; i < n; i++) pending.push(columns.map((c) => cols[c][i]));
+    if (saveTimer === null) saveTimer = setTimeout(save, 250);
+    queueDraw();
     $('rig-panel').dataset.samples = String(from + n);
   }
 
@@ -114,6 +136,9 @@ export function setupRigPanel({ getLink, download }) {
       say(`State: ${state}${state === 'running' ? ` (${m.samples} samples)` : ''}${stats}${jitter}.`);
     }
     if (before === 'running' && state !== 'running') {
+      clearTimeout(saveTimer);
+      save();
+      drawLive();
       worker.postMessage({ type: 'metrics' });
       refreshList();
     }
@@ -188,7 +213,10 @@ export function setupRigPanel({ getLink, download }) {
   document.addEventListener('visibilitychange', () => {
     if (document.visibilityState === 'hidden') stop();
   });
-  window.addEventListener('pagehide', stop);
+  window.addEventListener('pagehide', () => {
+    stop();
+    save();
+  });
 
   async function refreshList() {
     if (!store) return;

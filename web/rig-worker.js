@@ -19,7 +19,12 @@ let tick = 0;
 let periodMs = 5;
 let lastTickMs = null;
 let posted = 0;
-let periods = [];
+/** |period − h| in 0.05 ms bins, and the longest period: O(1) to update. */
+const BIN_MS = 0.05;
+let histogram = new Uint32Array(2000);
+let periodCount = 0;
+let maxPeriodMs = 0;
+let maxStepMs = 0;
 let columns = [];
 let closing = false;
 
@@ -66,8 +71,11 @@ function lost(why) {
 function step() {
   const t = performance.now();
   if (lastTickMs !== null) {
-    periods.push(t - lastTickMs);
-    if (periods.length > 12000) periods.shift();
+    const period = t - lastTickMs;
+    const bin = Math.min(histogram.length - 1, Math.floor(Math.abs(period - periodMs) / BIN_MS));
+    histogram[bin] += 1;
+    periodCount += 1;
+    if (period > maxPeriodMs) maxPeriodMs = period;
   }
   lastTickMs = t;
   const s = now();
@@ -81,11 +89,23 @@ function step() {
   rig.tick(s);
   flush();
   if (tick % 4 === 0) sendSamples();
+  const took = performance.now() - t;
+  if (took > maxStepMs) maxStepMs = took;
   tick += 1;
-  // Drift-free: the k-th period starts at t0 + k·h, whatever the last took.
+  // The next timer is set from a message task, not from this timer's
+  // callback: chained timeouts are clamped to 4 ms after five levels of
+  // nesting, and a message task starts a new chain.
+  rearm.postMessage(null);
+}
+
+// Drift-free: the k-th period starts at t0 + k·h, whatever the last took.
+const rearmChannel = new MessageChannel();
+const rearm = rearmChannel.port2;
+rearmChannel.port1.onmessage = () => {
+  if (!rig || closing) return;
   const next = t0 + tick * periodMs;
   timer = setTimeout(guarded, Math.max(0, next - performance.now()));
-}
+};
 
 function sendSamples() {
   const n = rig.len;
@@ -98,13 +118,15 @@ function sendSamples() {
 }
 
 function jitterStats() {
-  if (periods.length < 2) return null;
-  const dev = periods.map((p) => Math.abs(p - periodMs)).sort((a, b) => a - b);
-  return {
-    p99Ms: dev[Math.floor(0.99 * (dev.length - 1))],
-    maxPeriodMs: Math.max(...periods),
-    n: periods.length,
-  };
+  if (periodCount < 2) return null;
+  const target = 0.99 * periodCount;
+  let seen = 0;
+  let bin = 0;
+  for (; bin < histogram.length; bin++) {
+    seen += histogram[bin];
+    if (seen >= target) break;
+  }
+  return { p99Ms: (bin + 1) * BIN_MS, maxPeriodMs, maxStepMs, n: periodCount, histogram: Array.from(histogram.slice(0, 200)) };
 }
 
 function guarded() {
@@ -196,7 +218,10 @@ const handlers = {
     t0 = performance.now();
     tick = 0;
     posted = 0;
-    periods = [];
+    histogram = new Uint32Array(2000);
+    periodCount = 0;
+    maxPeriodMs = 0;
+    maxStepMs = 0;
     lastTickMs = null;
     rig.connect(now());
     flush();
