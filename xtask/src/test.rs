@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use crate::install::{self, WASM_TARGET};
-use crate::proc::{run_captured, Result};
+use crate::proc::{first_line, run, run_captured, Result};
 use crate::{serve, site};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -193,6 +193,7 @@ fn end_to_end(r: &mut Run) {
     ) {
         return;
     }
+    python_can_interop(r);
     let dir = root.join("target/site");
     let Some(dir) = r.setup("build the site", site::build(&root, &dir)) else {
         return;
@@ -215,6 +216,77 @@ fn end_to_end(r: &mut Run) {
         &mut cmd,
         parse_node,
     );
+}
+
+/// The python-can release the interop layer pins, and pyserial, the serial
+/// backend its `slcan` and `seeedstudio` interfaces need.
+const PYTHON_CAN: &str = "4.6.1";
+const PYSERIAL: &str = "3.5";
+
+/// python-can, a client we did not write, against `bowden rig --pty`
+/// through its `slcan` and `seeedstudio` interfaces.
+fn python_can_interop(r: &mut Run) {
+    let root = r.root.clone();
+    let Some(python) = r.setup("install python-can", python_can_venv(&root)) else {
+        return;
+    };
+    let mut cmd = Command::new(python);
+    cmd.arg(root.join("tests/interop/python_can_talks_to_the_pty_rig.py"))
+        .arg(root.join("target/debug/bowden"));
+    r.tests(
+        "python-can interop (slcan, seeedstudio)",
+        &mut cmd,
+        parse_unittest,
+    );
+}
+
+/// A venv at `target/python` with python-can and pyserial at the pinned
+/// versions; skipped quickly when they import at that version. Its Python.
+fn python_can_venv(root: &Path) -> Result<PathBuf> {
+    let venv = root.join("target/python");
+    let python = if cfg!(windows) {
+        venv.join("Scripts/python.exe")
+    } else {
+        venv.join("bin/python")
+    };
+    let installed = || {
+        first_line(
+            &python,
+            &["-c", "import can, serial; print(can.__version__)"],
+        )
+    };
+    if installed().as_deref() == Some(PYTHON_CAN) {
+        return Ok(python);
+    }
+    if !python.exists() {
+        run(Command::new("python3").args(["-m", "venv"]).arg(&venv)).map_err(|e| {
+            format!(
+                "{e}: cannot create a venv at {} (on Debian: apt-get install python3-venv)",
+                venv.display()
+            )
+        })?;
+    }
+    run(Command::new(&python).args([
+        "-m",
+        "pip",
+        "install",
+        "--disable-pip-version-check",
+        "--quiet",
+        &format!("python-can=={PYTHON_CAN}"),
+        &format!("pyserial=={PYSERIAL}"),
+    ]))
+    .map_err(|e| {
+        format!(
+            "{e}: cannot install python-can {PYTHON_CAN} from PyPI, which the interop layer needs"
+        )
+    })?;
+    match installed() {
+        Some(v) if v == PYTHON_CAN => Ok(python),
+        other => Err(format!(
+            "pip installed python-can {PYTHON_CAN} but the venv imports {}",
+            other.as_deref().unwrap_or("nothing")
+        )),
+    }
 }
 
 fn cargo() -> Command {
@@ -315,6 +387,44 @@ fn parse_node(out: &str) -> Tally {
     t
 }
 
+/// Reads unittest's closing lines: `Ran N tests in …`, then `OK`, or
+/// `FAILED (failures=F, errors=E)`, either with `skipped=S` in parentheses.
+fn parse_unittest(out: &str) -> Tally {
+    let mut ran = 0;
+    let mut t = Tally::default();
+    for line in out.lines().map(str::trim) {
+        if let Some(rest) = line.strip_prefix("Ran ") {
+            if let Some(Ok(n)) = rest.split_whitespace().next().map(str::parse::<usize>) {
+                ran += n;
+            }
+            continue;
+        }
+        let Some(counts) = ["OK", "FAILED"].into_iter().find_map(|status| {
+            let rest = line.strip_prefix(status)?;
+            if rest.is_empty() {
+                Some("")
+            } else {
+                rest.strip_prefix(" (")?.strip_suffix(')')
+            }
+        }) else {
+            continue;
+        };
+        for pair in counts.split(',') {
+            let Some((label, n)) = pair.trim().split_once('=') else {
+                continue;
+            };
+            let Ok(n) = n.parse::<usize>() else { continue };
+            match label {
+                "failures" | "errors" | "unexpected successes" => t.failed += n,
+                "skipped" => t.skipped += n,
+                _ => {}
+            }
+        }
+    }
+    t.passed = ran.saturating_sub(t.failed + t.skipped);
+    t
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -344,6 +454,32 @@ mod tests {
                 failed: 1,
                 skipped: 1
             }
+        );
+    }
+
+    #[test]
+    fn unittest_summary_is_read() {
+        let ok = "test_a (__main__.A.test_a) ... ok\n\n------\nRan 6 tests in 1.585s\n\nOK\n";
+        assert_eq!(
+            parse_unittest(ok),
+            Tally {
+                passed: 6,
+                failed: 0,
+                skipped: 0
+            }
+        );
+        let failed = "Ran 6 tests in 1.4s\n\nFAILED (failures=2, errors=1, skipped=1)\n";
+        assert_eq!(
+            parse_unittest(failed),
+            Tally {
+                passed: 2,
+                failed: 3,
+                skipped: 1
+            }
+        );
+        assert_eq!(
+            parse_unittest("Traceback …\nModuleNotFoundError: can\n"),
+            Tally::default()
         );
     }
 

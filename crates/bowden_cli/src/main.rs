@@ -1,11 +1,25 @@
 //! `bowden`: runs Bowden Lab scenarios natively, with the same numbers as the page.
 //!
 //! Bad input exits with code 2 and one line that says what is wrong.
+//!
+//! `bowden rig --pty` serves the virtual rig on a pseudo-terminal and
+//! `bowden drive` runs the rig session over a serial port; see
+//! [`serve_rig`] and [`drive`] for their output and exit codes.
 
 // No unwrap on anything a user can send; tests may.
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
+mod drive;
+#[cfg(unix)]
+mod pty;
 mod report;
+mod rig_args;
+#[cfg(unix)]
+mod rig_log;
+mod schedule;
+mod serial_link;
+mod serve_rig;
+mod signals;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -67,6 +81,16 @@ enum Command {
     },
     /// Write docs/REPRODUCTION.md: Table I, Figs. 6 and 11 and the trends, regenerated.
     Reproduce,
+    /// Serve the virtual rig (emulated adapter and LK motor on the scenario's plant) on a pty until Ctrl-C.
+    ///
+    /// Prints the tty path alone on the first line; logs `bowden rig: <t> s: motor on|off`
+    /// and `adapter open|closed` to stderr. Unix only.
+    Rig(serve_rig::RigArgs),
+    /// Run the experiment on a rig over a serial port (a real adapter or `bowden rig --pty`).
+    ///
+    /// Exits 0 when the experiment finished, 1 on a safety stop, 2 on bad input,
+    /// 130 on Ctrl-C (after sending motor off).
+    Drive(drive::DriveArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -90,6 +114,8 @@ enum FigureFormat {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let output = match cli.command {
+        Command::Rig(args) => return exit_code(serve_rig::serve(&args)),
+        Command::Drive(args) => return exit_code(drive::drive(&args)),
         Command::Run { scenario, format } => scenario.build().map(|s| run_output(&s, format)),
         Command::Table1 { scenario, format } => scenario.build().map(|s| {
             let t = table1::table1(&s);
@@ -136,6 +162,14 @@ impl ScenarioArgs {
         }
         Ok(scenario)
     }
+}
+
+/// The code of a command that ran, or 2 with one line for bad input.
+fn exit_code(result: Result<ExitCode, String>) -> ExitCode {
+    result.unwrap_or_else(|message| {
+        eprintln!("bowden: {message}");
+        ExitCode::from(2)
+    })
 }
 
 fn run_output(scenario: &Scenario, format: RunFormat) -> String {

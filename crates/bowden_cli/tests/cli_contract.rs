@@ -45,6 +45,47 @@ fn bad_input_exits_2_with_one_line_that_names_the_problem() {
             &["table1", "--link", "v=1&ctrl=lqr"][..],
             "allowed: twisting, pid, adaptive",
         ),
+        (
+            &[
+                "drive",
+                "--port",
+                "/dev/no-such-port",
+                "--adapter",
+                "slcan",
+                "--out",
+                "run.csv",
+            ][..],
+            "--port /dev/no-such-port:",
+        ),
+        (
+            &[
+                "drive",
+                "--port",
+                "/dev/no-such-port",
+                "--adapter",
+                "usbcana",
+                "--out",
+                "run.csv",
+                "--link",
+                "v=1&exp=sweep",
+            ][..],
+            "the rig session drives torque",
+        ),
+        (
+            &[
+                "drive",
+                "--port",
+                "/dev/no-such-port",
+                "--adapter",
+                "slcan",
+                "--out",
+                "run.csv",
+                "--duration-s",
+                "-1",
+            ][..],
+            "`dur_s`",
+        ),
+        (&["rig"][..], "--pty"),
     ] {
         let out = bowden(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");

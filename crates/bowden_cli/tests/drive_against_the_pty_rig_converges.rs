@@ -1,0 +1,231 @@
+//! `bowden drive` against `bowden rig --pty`, two processes and a real
+//! pseudo-terminal between them: the default step to 60° converges through
+//! either adapter protocol, Ctrl-C mid-run exits 130 after the rig saw
+//! motor off, and the rig keeps serving when a client closes the port and
+//! another opens it.
+//!
+//! The rig's stderr log (`bowden rig: <t> s: motor off`, see the CLI's
+//! `rig_log` module) is how a test sees what reached the motor.
+#![cfg(unix)]
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Output, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use bowden_rig::session::CSV_HEADER;
+use nix::sys::signal::{kill, Signal};
+use nix::unistd::Pid;
+
+const BOWDEN: &str = env!("CARGO_BIN_EXE_bowden");
+
+/// A `bowden rig --pty` process, stopped with SIGTERM when dropped.
+struct Rig {
+    child: Child,
+    tty: String,
+    log: Arc<Mutex<Vec<String>>>,
+}
+
+impl Rig {
+    fn spawn(adapter: &str) -> Self {
+        let mut child = Command::new(BOWDEN)
+            .args(["rig", "--pty", "--adapter", adapter])
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("bowden rig starts");
+        let mut stdout = BufReader::new(child.stdout.take().expect("piped stdout"));
+        let mut tty = String::new();
+        stdout.read_line(&mut tty).expect("the rig prints its tty");
+        let tty = tty.trim().to_string();
+        assert!(tty.starts_with("/dev/"), "first line: {tty:?}");
+        let log = Arc::new(Mutex::new(Vec::new()));
+        let lines = Arc::clone(&log);
+        let stderr = child.stderr.take().expect("piped stderr");
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                lines.lock().expect("log lock").push(line);
+            }
+        });
+        Self { child, tty, log }
+    }
+
+    fn log(&self) -> Vec<String> {
+        self.log.lock().expect("log lock").clone()
+    }
+
+    /// Waits up to `timeout` for a log line ending in `event`; returns the
+    /// lines logged so far.
+    fn wait_for(&self, event: &str, timeout: Duration) -> Vec<String> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let log = self.log();
+            if log.iter().any(|l| l.ends_with(event)) || Instant::now() > deadline {
+                return log;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    /// SIGTERM, then the exit status (it must go within a second).
+    fn stop(&mut self) -> ExitStatus {
+        let pid = Pid::from_raw(i32::try_from(self.child.id()).expect("pid fits"));
+        kill(pid, Signal::SIGTERM).ok();
+        let deadline = Instant::now() + Duration::from_secs(1);
+        loop {
+            if let Some(status) = self.child.try_wait().expect("wait for the rig") {
+                return status;
+            }
+            if Instant::now() > deadline {
+                self.child.kill().ok();
+                panic!("the rig ignored SIGTERM");
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+}
+
+impl Drop for Rig {
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            self.child.kill().ok();
+            self.child.wait().ok();
+        }
+    }
+}
+
+fn drive_command(rig: &Rig, adapter: &str, out: &Path, link: &str) -> Command {
+    let mut cmd = Command::new(BOWDEN);
+    cmd.args([
+        "drive",
+        "--port",
+        &rig.tty,
+        "--adapter",
+        adapter,
+        "--link",
+        link,
+    ])
+    .arg("--out")
+    .arg(out)
+    .stdin(Stdio::null());
+    cmd
+}
+
+fn out_path(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    dir.join(name)
+}
+
+/// The CSV's header and its last row's `theta_deg` and `t_s`.
+fn read_csv(path: &Path) -> (String, f64, f64) {
+    let csv = std::fs::read_to_string(path).expect("the recording was written");
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap_or_default().to_string();
+    let last = lines.last().expect("at least one sample");
+    let fields: Vec<f64> = last
+        .split(',')
+        .map(|f| f.parse().expect("a number"))
+        .collect();
+    (header, fields[2], fields[0])
+}
+
+fn converges_through(adapter: &str) {
+    let mut rig = Rig::spawn(adapter);
+    let out = out_path(&format!("converges_{adapter}.csv"));
+    let Output {
+        status,
+        stdout,
+        stderr,
+    } = drive_command(&rig, adapter, &out, "v=1&dur_s=2")
+        .output()
+        .expect("bowden drive runs");
+    let summary = String::from_utf8_lossy(&stdout);
+    assert_eq!(
+        status.code(),
+        Some(0),
+        "{summary}{}",
+        String::from_utf8_lossy(&stderr)
+    );
+    assert!(summary.contains("the experiment finished"), "{summary}");
+    let (header, theta_deg, t_s) = read_csv(&out);
+    assert_eq!(header, CSV_HEADER);
+    assert!((theta_deg - 60.0).abs() < 4.0, "final angle {theta_deg}°");
+    assert!((1.9..=2.01).contains(&t_s), "last sample at {t_s} s");
+    let log = rig.wait_for(": motor off", Duration::from_secs(1));
+    assert!(log.iter().any(|l| l.ends_with(": motor off")), "{log:?}");
+    assert!(rig.stop().success(), "the rig exits 0 on SIGTERM");
+}
+
+#[test]
+fn slcan_drive_steps_to_60_degrees() {
+    converges_through("slcan");
+}
+
+#[test]
+fn usbcana_drive_steps_to_60_degrees() {
+    converges_through("usbcana");
+}
+
+#[test]
+fn ctrl_c_mid_run_sends_motor_off_and_exits_130() {
+    let mut rig = Rig::spawn("slcan");
+    let out = out_path("ctrl_c.csv");
+    let drive = drive_command(&rig, "slcan", &out, "v=1&dur_s=5")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("bowden drive starts");
+    let log = rig.wait_for(": adapter open", Duration::from_secs(2));
+    assert!(log.iter().any(|l| l.ends_with(": adapter open")), "{log:?}");
+    assert!(!log.iter().any(|l| l.ends_with(": motor off")), "{log:?}");
+    std::thread::sleep(Duration::from_millis(500));
+    let pid = Pid::from_raw(i32::try_from(drive.id()).expect("pid fits"));
+    kill(pid, Signal::SIGINT).expect("SIGINT sent");
+    let Output {
+        status,
+        stdout,
+        stderr,
+    } = drive.wait_with_output().expect("drive ends");
+    let summary = String::from_utf8_lossy(&stdout);
+    assert_eq!(
+        status.code(),
+        Some(130),
+        "{summary}{}",
+        String::from_utf8_lossy(&stderr)
+    );
+    assert!(summary.contains("stopped on request"), "{summary}");
+    let log = rig.wait_for(": motor off", Duration::from_secs(1));
+    assert!(log.iter().any(|l| l.ends_with(": motor off")), "{log:?}");
+    // It stopped early and still wrote what it recorded.
+    let (header, _, t_s) = read_csv(&out);
+    assert_eq!(header, CSV_HEADER);
+    assert!(t_s > 0.2 && t_s < 4.0, "last sample at {t_s} s");
+    assert!(rig.stop().success(), "the rig exits 0 on SIGTERM");
+}
+
+#[test]
+fn a_client_can_close_and_reopen_the_pty() {
+    let mut rig = Rig::spawn("slcan");
+    for run in 0..2 {
+        let out = out_path(&format!("reopen_{run}.csv"));
+        let done = drive_command(&rig, "slcan", &out, "v=1&dur_s=0.5")
+            .output()
+            .expect("bowden drive runs");
+        assert_eq!(
+            done.status.code(),
+            Some(0),
+            "run {run}: {}",
+            String::from_utf8_lossy(&done.stderr)
+        );
+    }
+    let opened = rig
+        .log()
+        .iter()
+        .filter(|l| l.ends_with(": adapter open"))
+        .count();
+    assert_eq!(opened, 2, "{:?}", rig.log());
+    assert!(rig.stop().success(), "the rig exits 0 on SIGTERM");
+}
