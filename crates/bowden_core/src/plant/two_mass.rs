@@ -171,8 +171,18 @@ impl Plant for TwoMass {
         let m0 = a * self.omega_m + tau_nm - rho * spring;
         // Secondary, with ω_m' eliminated: D ω_s' = Q − T_f.
         let q = b * self.omega_s + spring - p.load_torque(self.theta_s) + rc_over_am * m0;
-        let (stick, slide) = self.friction_levels();
-        let omega_s = friction_step_scaled(q, inv_d, stick, slide);
+        let omega_s = if self.coulomb_base_nm == 0.0 && self.coulomb_share == 0.0 {
+            // A straight sheath (φ = 0): no Coulomb friction at all; the
+            // set-valued step reduces to this, to the bit (0 at q = 0).
+            if q == 0.0 {
+                0.0
+            } else {
+                q * inv_d
+            }
+        } else {
+            let (stick, slide) = self.friction_levels();
+            friction_step_scaled(q, inv_d, stick, slide)
+        };
         let omega_m = (m0 + rho * c * omega_s) * inv_am;
 
         self.tau_c = spring + c * (rho * omega_m - omega_s);
