@@ -45,6 +45,7 @@ export function setupRigPanel({ getLink, download }) {
   let transport = 'virtual';
   let lastStatus = null;
   let lostDetail = null;
+  let lastSaid = 0;
 
   openStore()
     .then((s) => {
@@ -71,23 +72,32 @@ export function setupRigPanel({ getLink, download }) {
 
   function beginLive() {
     live = Object.fromEntries(columns.map((c) => [c, []]));
+    plotted = { t: [], ref: [], theta: [], sim: [] };
     sim = new Sim();
     sim.loadLink(connectedLink);
     sim.run();
+    simTheta = toDegrees(sim.column('theta_s_rad'));
   }
 
+  const DEG = 180 / Math.PI;
+  let plotted = null;
+  let simTheta = null;
+
+  /** Appends the samples not yet plotted (in degrees) and redraws. */
   function drawLive() {
     if (!live) return;
-    const t = live.t_s;
-    const simT = sim.column('t_s');
-    const simTheta = toDegrees(sim.column('theta_s_rad'));
-    // The simulated run, sampled at the recording's times (same h).
-    const overlay = t.map((_, i) => (i < simT.length ? simTheta[i] : null));
-    plot.setData([t, toDegrees(live.ref_rad), toDegrees(live.theta_rad), overlay]);
-    $('plot-rig').dataset.points = String(t.length);
+    for (let i = plotted.t.length; i < live.t_s.length; i++) {
+      plotted.t.push(live.t_s[i]);
+      plotted.ref.push(live.ref_rad[i] * DEG);
+      plotted.theta.push(live.theta_rad[i] * DEG);
+      // The simulated run, sampled at the recording's periods (same h).
+      plotted.sim.push(i < simTheta.length ? simTheta[i] : null);
+    }
+    plot.setData([plotted.t, plotted.ref, plotted.theta, plotted.sim]);
+    $('plot-rig').dataset.points = String(plotted.t.length);
   }
 
-  // The plot redraws at most 10 times a second and the store takes a batch
+  // The plot redraws at most 4 times a second and the store takes a batch
   // 4 times a second: the page's main thread shares two cores with the loop.
   let drawQueued = false;
   let pending = [];
@@ -99,7 +109,7 @@ export function setupRigPanel({ getLink, download }) {
     setTimeout(() => {
       drawQueued = false;
       drawLive();
-    }, 100);
+    }, 250);
   }
 
   function save() {
@@ -132,7 +142,10 @@ export function setupRigPanel({ getLink, download }) {
       say(`The device disconnected (${lostDetail ?? 'unknown cause'}). Motor off was sent; the session is idle. The recording (${m.samples} samples) is kept.`, true);
     } else if (m.stopReason && state === 'idle') {
       say(`Stopped: ${m.stopReason}. Motor off was sent. ${m.samples} samples recorded${stats}.`, !/finished|requested/i.test(m.stopReason));
-    } else {
+    } else if (before !== state || performance.now() - lastSaid > 500) {
+      // Routine updates at 2 Hz: every repaint of the page costs the loop's
+      // two cores something.
+      lastSaid = performance.now();
       say(`State: ${state}${state === 'running' ? ` (${m.samples} samples)` : ''}${stats}${jitter}.`);
     }
     if (before === 'running' && state !== 'running') {

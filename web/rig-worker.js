@@ -88,7 +88,7 @@ function step() {
   }
   rig.tick(s);
   flush();
-  if (tick % 4 === 0) sendSamples();
+  if (tick % 10 === 0) sendSamples();
   const took = performance.now() - t;
   if (took > maxStepMs) maxStepMs = took;
   tick += 1;
@@ -101,10 +101,18 @@ function step() {
 // Drift-free: the k-th period starts at t0 + k·h, whatever the last took.
 const rearmChannel = new MessageChannel();
 const rearm = rearmChannel.port2;
+// A worker's timer wakes up to about a millisecond late: it is set a little
+// early and the rest is waited out (about a sixth of a core while connected).
+const EARLY_MS = 0.8;
 rearmChannel.port1.onmessage = () => {
   if (!rig || closing) return;
   const next = t0 + tick * periodMs;
-  timer = setTimeout(guarded, Math.max(0, next - performance.now()));
+  timer = setTimeout(() => {
+    while (performance.now() < next) {
+      // The period starts at `next`.
+    }
+    guarded();
+  }, Math.max(0, next - performance.now() - EARLY_MS));
 };
 
 function sendSamples() {
@@ -126,7 +134,7 @@ function jitterStats() {
     seen += histogram[bin];
     if (seen >= target) break;
   }
-  return { p99Ms: (bin + 1) * BIN_MS, maxPeriodMs, maxStepMs, n: periodCount, histogram: Array.from(histogram.slice(0, 200)) };
+  return { p99Ms: (bin + 1) * BIN_MS, maxPeriodMs, maxStepMs, n: periodCount };
 }
 
 function guarded() {
