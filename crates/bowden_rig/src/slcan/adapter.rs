@@ -3,7 +3,7 @@
 
 use alloc::vec::Vec;
 
-use super::line::{LineBuffer, Push};
+use super::line::LineBuffer;
 use super::{frame_text, SlcanError, BEL, CR};
 use crate::error::Garbage;
 use crate::frame::CanFrame;
@@ -180,21 +180,7 @@ impl SlcanAdapterDecoder {
                 out.push(Ok(AdapterEvent::Error));
                 continue;
             }
-            match self.lines.push(b) {
-                Push::Pending => {}
-                Push::Line => {
-                    let line = self.lines.line();
-                    out.push(AdapterEvent::parse(line).map_err(|error| Garbage {
-                        bytes: line.len() + 1,
-                        error,
-                    }));
-                    self.lines.clear();
-                }
-                Push::Overflow(bytes) => out.push(Err(Garbage {
-                    bytes,
-                    error: SlcanError::LineTooLong,
-                })),
-            }
+            self.lines.feed(b, AdapterEvent::parse, &mut out);
         }
         out
     }

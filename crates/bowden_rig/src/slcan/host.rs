@@ -2,7 +2,7 @@
 
 use alloc::vec::Vec;
 
-use super::line::{LineBuffer, Push};
+use super::line::LineBuffer;
 use super::{frame_text, SlcanBitrate, SlcanError, CR};
 use crate::error::Garbage;
 use crate::frame::CanFrame;
@@ -138,21 +138,7 @@ impl SlcanHostDecoder {
     pub fn decode(&mut self, bytes: &[u8]) -> Vec<Result<HostCommand, Garbage<SlcanError>>> {
         let mut out = Vec::new();
         for &b in bytes {
-            match self.lines.push(b) {
-                Push::Pending => {}
-                Push::Line => {
-                    let line = self.lines.line();
-                    out.push(HostCommand::parse(line).map_err(|error| Garbage {
-                        bytes: line.len() + 1,
-                        error,
-                    }));
-                    self.lines.clear();
-                }
-                Push::Overflow(bytes) => out.push(Err(Garbage {
-                    bytes,
-                    error: SlcanError::LineTooLong,
-                })),
-            }
+            self.lines.feed(b, HostCommand::parse, &mut out);
         }
         out
     }

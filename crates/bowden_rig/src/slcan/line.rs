@@ -2,7 +2,8 @@
 
 use alloc::vec::Vec;
 
-use super::CR;
+use super::{SlcanError, CR};
+use crate::error::Garbage;
 
 /// The longest line either decoder holds, in bytes without the CR. The
 /// longest valid line is an extended frame with eight bytes and a timestamp:
@@ -63,6 +64,31 @@ impl LineBuffer {
         }
         self.buf.push(b);
         Push::Pending
+    }
+
+    /// Pushes `b`, and when it completes a line (or overflows one), parses
+    /// it with `parse` into `out`: the one loop step both decoders share.
+    pub(super) fn feed<T>(
+        &mut self,
+        b: u8,
+        parse: impl Fn(&[u8]) -> Result<T, SlcanError>,
+        out: &mut Vec<Result<T, Garbage<SlcanError>>>,
+    ) {
+        match self.push(b) {
+            Push::Pending => {}
+            Push::Line => {
+                let line = self.line();
+                out.push(parse(line).map_err(|error| Garbage {
+                    bytes: line.len() + 1,
+                    error,
+                }));
+                self.clear();
+            }
+            Push::Overflow(bytes) => out.push(Err(Garbage {
+                bytes,
+                error: SlcanError::LineTooLong,
+            })),
+        }
     }
 
     /// The completed line, without its CR.
