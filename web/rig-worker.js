@@ -25,6 +25,7 @@ let histogram = new Uint32Array(2000);
 let periodCount = 0;
 let maxPeriodMs = 0;
 let maxStepMs = 0;
+let skipped = 0;
 let columns = [];
 let closing = false;
 
@@ -106,6 +107,15 @@ const rearm = rearmChannel.port2;
 const EARLY_MS = 0.8;
 rearmChannel.port1.onmessage = () => {
   if (!rig || closing) return;
+  // Never catch up: after a stall (a busy core, a collection), periods that
+  // were missed are skipped rather than run back to back, so the loop never
+  // outpaces the motor's replies and its watchdog counts real periods.
+  const late = performance.now() - (t0 + tick * periodMs);
+  if (late > periodMs) {
+    const missed = Math.floor(late / periodMs);
+    tick += missed;
+    skipped += missed;
+  }
   const next = t0 + tick * periodMs;
   timer = setTimeout(() => {
     while (performance.now() < next) {
@@ -134,7 +144,7 @@ function jitterStats() {
     seen += histogram[bin];
     if (seen >= target) break;
   }
-  return { p99Ms: (bin + 1) * BIN_MS, maxPeriodMs, maxStepMs, n: periodCount };
+  return { p99Ms: (bin + 1) * BIN_MS, maxPeriodMs, maxStepMs, n: periodCount, skipped };
 }
 
 function guarded() {
@@ -230,6 +240,7 @@ const handlers = {
     periodCount = 0;
     maxPeriodMs = 0;
     maxStepMs = 0;
+    skipped = 0;
     lastTickMs = null;
     rig.connect(now());
     flush();

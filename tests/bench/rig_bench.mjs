@@ -66,6 +66,7 @@ try {
     console.log(`| p99 of |period − 5 ms| | ${jitter.p99Ms.toFixed(3)} ms (target ≤ 1 ms) |`);
     console.log(`| longest period | ${jitter.maxPeriodMs.toFixed(3)} ms (target: none over 10 ms) |`);
     console.log(`| longest work in one period (the worker's own) | ${jitter.maxStepMs.toFixed(3)} ms |`);
+    console.log(`| periods skipped after a stall | ${jitter.skipped} |`);
   }
   console.log(`| JS heap, 2 s into the run → end | ${heapStart.toFixed(2)} MB → ${heapEnd.toFixed(2)} MB (page) |`);
   console.log(`| final status | ${last} |`);

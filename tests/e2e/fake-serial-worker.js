@@ -36,6 +36,9 @@ class FakePort extends EventTarget {
         channel.postMessage({ type: 'written', bytes: Array.from(chunk), plugged: this.plugged });
         if (!this.plugged) throw new DOMException('The device has been lost.', 'NetworkError');
         this.rig.receive(chunk, now());
+        // A real adapter answers within a fraction of a millisecond.
+        const out = this.rig.takeOutput();
+        if (out) this.controller.enqueue(out);
       },
     });
   }
