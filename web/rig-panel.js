@@ -177,7 +177,16 @@ export function setupRigPanel({ getLink, download }) {
     const adapterChoice = $('rig-adapter').value;
     const motorId = Number($('rig-motor-id').value);
     connectedLink = getLink();
-    const msg = { type: 'open', link: connectedLink, motorId, periodMs: 5 };
+    const id = $('rig-secondary-id').value.trim();
+    const limits = {
+      torqueLimitNm: Number($('rig-torque-limit').value),
+      angleLimitDeg: Number($('rig-angle-limit').value),
+      velocityLimitDegS: Number($('rig-velocity-limit').value),
+      ...($('rig-feedback').value === 'secondary'
+        ? { secondaryEncoderId: Number(id), secondaryEncoderCpr: Number($('rig-secondary-cpr').value) }
+        : {}),
+    };
+    const msg = { type: 'open', link: connectedLink, motorId, periodMs: 5, limits };
     if (transport === 'virtual') {
       Object.assign(msg, { transport: 'virtual', adapter: adapterChoice });
     } else {

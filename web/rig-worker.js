@@ -230,7 +230,7 @@ const handlers = {
     if (rig) await close();
     columns = recordingColumns();
     periodMs = m.periodMs ?? 5;
-    rig = new Rig(m.link, m.adapter, m.motorId);
+    rig = Rig.withOptions(m.link, { adapter: m.adapter, motorId: m.motorId, ...(m.limits ?? {}) });
     if (m.transport === 'virtual') virtualRig = new VirtualRig(m.link, m.adapter, m.motorId);
     else await openSerial(m);
     t0 = performance.now();
@@ -287,7 +287,8 @@ self.addEventListener('message', async (e) => {
   try {
     await handlers[m.type]?.(m);
   } catch (err) {
-    post({ type: 'refused', request: m.type, message: err?.message ?? String(err) });
+    // The state first, then why: the page keeps the last message on screen.
     status();
+    post({ type: 'refused', request: m.type, message: err?.message ?? String(err) });
   }
 });

@@ -134,3 +134,26 @@ test('an adapter error reply (BEL) while armed stops the motor', async () => {
   assert.ok(written.endsWith('t14188000000000000000\rC\r') || written.includes('t14188000000000000000\r'), 'motor off');
   await page.close();
 });
+
+test('a velocity limit set in the page stops the motor when the step exceeds it', async () => {
+  const { page } = await open();
+  await page.click('.rig-setup summary');
+  await page.fill('#rig-velocity-limit', '100');
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'idle', 8000);
+  const text = await page.textContent('#rig-status');
+  assert.match(text, /Stopped: .*velocity.*Motor off was sent/i);
+  await page.close();
+});
+
+test('a torque limit above the motor is refused with a message that names it', async () => {
+  const { page } = await open();
+  await page.click('.rig-setup summary');
+  await page.fill('#rig-torque-limit', '3');
+  await page.selectOption('#rig-transport', 'canable');
+  await page.click('#rig-connect');
+  await page.waitForFunction(() => /Refused/.test(document.getElementById('rig-status').textContent));
+  assert.match(await page.textContent('#rig-status'), /torque limit 3 N·m is outside \(0, 2\.5\] N·m/);
+  await page.close();
+});

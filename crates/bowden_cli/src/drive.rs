@@ -56,6 +56,63 @@ pub struct DriveArgs {
     /// Stop bits on the serial line: 2 for usbcana (as canusb.c), 1 for slcan, unless given.
     #[arg(long, value_name = "1|2")]
     stop_bits: Option<u8>,
+    /// Torque limit, N·m (at most the motor's 2.5; the scenario's tau_max_nm also applies).
+    #[arg(long, value_name = "NM")]
+    torque_limit_nm: Option<f64>,
+    /// Soft angle limit, ± degrees from the angle at arming (default 180).
+    #[arg(long, value_name = "DEG")]
+    angle_limit_deg: Option<f64>,
+    /// Velocity limit at the output, deg/s (default 1146, 20 rad/s).
+    #[arg(long, value_name = "DEG_S")]
+    velocity_limit_deg_s: Option<f64>,
+    /// Take the angle from a secondary-encoder node with this CAN id (e.g. 0x300) instead of the motor's encoder.
+    #[arg(long, value_name = "ID", value_parser = parse_can_id)]
+    secondary_encoder_id: Option<u16>,
+    /// The secondary encoder's counts per output turn (AMT102: 8192).
+    #[arg(long, value_name = "N", default_value_t = 8192)]
+    secondary_encoder_cpr: u32,
+}
+
+/// A standard CAN id, decimal or 0x-hex.
+fn parse_can_id(text: &str) -> Result<u16, String> {
+    let parsed = match text.strip_prefix("0x").or_else(|| text.strip_prefix("0X")) {
+        Some(hex) => u16::from_str_radix(hex, 16),
+        None => text.parse::<u16>(),
+    };
+    parsed
+        .ok()
+        .filter(|id| *id <= 0x7FF)
+        .ok_or_else(|| format!("`{text}` is not a standard CAN id; allowed: 0 to 0x7FF"))
+}
+
+/// The rig's set-up from the flags; the session validates the limits.
+fn rig_config(args: &DriveArgs, adapter: bowden_rig::AdapterKind) -> Result<RigConfig, String> {
+    let mut config = RigConfig {
+        adapter,
+        motor_id: motor_id(args.motor_id)?,
+        ..RigConfig::default()
+    };
+    if let Some(t) = args.torque_limit_nm {
+        config.torque_limit_nm = t;
+    }
+    if let Some(a) = args.angle_limit_deg {
+        let a = bowden_core::math::deg_to_rad(a);
+        config.angle_min_rad = -a;
+        config.angle_max_rad = a;
+    }
+    if let Some(v) = args.velocity_limit_deg_s {
+        config.velocity_limit_rad_s = bowden_core::math::deg_to_rad(v);
+    }
+    if let Some(id) = args.secondary_encoder_id {
+        let id = bowden_rig::StandardId::new(id)
+            .ok_or("--secondary-encoder-id: not a standard CAN id")?;
+        config.feedback = bowden_rig::FeedbackSource::SecondaryEncoder {
+            id,
+            counts_per_rev: args.secondary_encoder_cpr,
+        };
+    }
+    config.validate().map_err(|e| format!("rig limits: {e}"))?;
+    Ok(config)
 }
 
 /// How the loop ended, beyond the session's own stop reason.
@@ -76,11 +133,7 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
             .map_err(|e| format!("--duration-s: {e}"))?;
     }
     let adapter = args.adapter.kind();
-    let config = RigConfig {
-        adapter,
-        motor_id: motor_id(args.motor_id)?,
-        ..RigConfig::default()
-    };
+    let config = rig_config(args, adapter)?;
     let mut session = RigSession::new(&scenario, config).map_err(|e| e.to_string())?;
     let stop_bits = args.stop_bits.unwrap_or_else(|| default_stop_bits(adapter));
     let mut link = SerialLink::open(&args.port, adapter, stop_bits)?;

@@ -229,3 +229,44 @@ fn a_client_can_close_and_reopen_the_pty() {
     assert_eq!(opened, 2, "{:?}", rig.log());
     assert!(rig.stop().success(), "the rig exits 0 on SIGTERM");
 }
+
+#[test]
+fn a_velocity_limit_from_the_command_line_stops_the_motor_and_exits_1() {
+    // The 60° step peaks near 500 °/s; a 100 °/s limit must stop it.
+    let mut rig = Rig::spawn("slcan");
+    let out = out_path("velocity_limit.csv");
+    let Output { status, stdout, .. } = drive_command(&rig, "slcan", &out, "v=1&dur_s=2")
+        .args(["--velocity-limit-deg-s", "100"])
+        .output()
+        .expect("bowden drive runs");
+    let summary = String::from_utf8_lossy(&stdout);
+    assert_eq!(status.code(), Some(1), "{summary}");
+    assert!(summary.to_lowercase().contains("velocity"), "{summary}");
+    let log = rig.wait_for(": motor off", Duration::from_secs(1));
+    assert!(log.iter().any(|l| l.ends_with(": motor off")), "{log:?}");
+    let (header, _, _) = read_csv(&out);
+    assert_eq!(
+        header, CSV_HEADER,
+        "the recording is written after a safety stop"
+    );
+    assert!(rig.stop().success());
+}
+
+#[test]
+fn a_torque_limit_above_the_motors_is_refused_before_anything_is_sent() {
+    let rig = Rig::spawn("slcan");
+    let out = out_path("torque_limit.csv");
+    let Output { status, stderr, .. } = drive_command(&rig, "slcan", &out, "v=1")
+        .args(["--torque-limit-nm", "3"])
+        .output()
+        .expect("bowden drive runs");
+    assert_eq!(status.code(), Some(2));
+    let err = String::from_utf8_lossy(&stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("2.5"), "{err}");
+    assert!(
+        !rig.log().iter().any(|l| l.contains("adapter open")),
+        "nothing was sent: {:?}",
+        rig.log()
+    );
+}

@@ -39,6 +39,55 @@ fn column_from(col: Option<&[f64]>, name: &str, from: usize) -> Result<Float64Ar
     Ok(Float64Array::from(col.get(from..).unwrap_or(&[])))
 }
 
+/// The set-up the page chooses for a session, as a plain JS object:
+/// `{adapter, motorId, torqueLimitNm?, angleLimitDeg?, velocityLimitDegS?,
+/// secondaryEncoderId?, secondaryEncoderCpr?}`. Missing limits keep the
+/// rig's defaults; the session validates them.
+#[derive(serde::Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct RigOptions {
+    adapter: String,
+    motor_id: u8,
+    torque_limit_nm: Option<f64>,
+    angle_limit_deg: Option<f64>,
+    velocity_limit_deg_s: Option<f64>,
+    secondary_encoder_id: Option<u16>,
+    secondary_encoder_cpr: Option<u32>,
+}
+
+impl RigOptions {
+    fn config(&self) -> Result<RigConfig, JsError> {
+        let mut c = RigConfig {
+            adapter: adapter(&self.adapter)?,
+            motor_id: motor_id(self.motor_id)?,
+            ..RigConfig::default()
+        };
+        if let Some(t) = self.torque_limit_nm {
+            c.torque_limit_nm = t;
+        }
+        if let Some(a) = self.angle_limit_deg {
+            let a = bowden_core::math::deg_to_rad(a);
+            c.angle_min_rad = -a;
+            c.angle_max_rad = a;
+        }
+        if let Some(v) = self.velocity_limit_deg_s {
+            c.velocity_limit_rad_s = bowden_core::math::deg_to_rad(v);
+        }
+        if let Some(id) = self.secondary_encoder_id {
+            let id = bowden_rig::StandardId::new(id).ok_or_else(|| {
+                JsError::new(&format!(
+                    "secondary encoder id {id:#x} is not a standard CAN id; allowed: 0 to 0x7FF"
+                ))
+            })?;
+            c.feedback = bowden_rig::FeedbackSource::SecondaryEncoder {
+                id,
+                counts_per_rev: self.secondary_encoder_cpr.unwrap_or(8192),
+            };
+        }
+        Ok(c)
+    }
+}
+
 /// The 200 Hz rig loop (`bowden_rig::RigSession`): the worker feeds it the
 /// port's bytes and the time, ticks it every period and writes what it
 /// returns. Its controller and observer are the simulator's, built from the
@@ -63,6 +112,19 @@ impl Rig {
         };
         let session =
             RigSession::new(&scenario, config).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Rig { session, scenario })
+    }
+
+    /// A session with the page's set-up (see the options above): limits and
+    /// feedback source. A limit outside what the motor allows is an error
+    /// that names it.
+    #[wasm_bindgen(js_name = withOptions)]
+    pub fn with_options(link: &str, options: JsValue) -> Result<Rig, JsError> {
+        let scenario = scenario(link)?;
+        let options: RigOptions = serde_wasm_bindgen::from_value(options)
+            .map_err(|e| JsError::new(&format!("rig options: {e}")))?;
+        let session = RigSession::new(&scenario, options.config()?)
+            .map_err(|e| JsError::new(&e.to_string()))?;
         Ok(Rig { session, scenario })
     }
 
