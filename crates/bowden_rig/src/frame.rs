@@ -71,6 +71,25 @@ pub enum Id {
 }
 
 impl Id {
+    /// The identifier `raw` of the given width, if it fits (11 or 29 bits).
+    ///
+    /// ```
+    /// use bowden_rig::Id;
+    /// assert!(Id::new(0x141, false).is_some());
+    /// assert!(Id::new(0x800, false).is_none());
+    /// assert!(Id::new(0x800, true).is_some());
+    /// ```
+    pub fn new(raw: u32, extended: bool) -> Option<Self> {
+        if extended {
+            ExtendedId::new(raw).map(Self::Extended)
+        } else {
+            u16::try_from(raw)
+                .ok()
+                .and_then(StandardId::new)
+                .map(Self::Standard)
+        }
+    }
+
     /// The raw value, whichever width.
     pub const fn as_raw(self) -> u32 {
         match self {

@@ -4,7 +4,7 @@
 use alloc::vec::Vec;
 
 use super::SlcanError;
-use crate::frame::{CanFrame, ExtendedId, Id, StandardId};
+use crate::frame::{CanFrame, Id};
 use crate::hex;
 
 /// Parses a frame line (without its CR). `timestamps` admits the optional
@@ -27,15 +27,7 @@ pub(super) fn parse(line: &[u8], timestamps: bool) -> Result<(CanFrame, Option<u
     let id_len = if extended { 8 } else { 3 };
     let (id_digits, rest) = rest.split_at_checked(id_len).ok_or(bad_length)?;
     let raw = hex::parse(id_digits).ok_or(SlcanError::BadHex)?;
-    let id = if extended {
-        ExtendedId::new(raw).map(Id::from)
-    } else {
-        u16::try_from(raw)
-            .ok()
-            .and_then(StandardId::new)
-            .map(Id::from)
-    }
-    .ok_or(SlcanError::IdOutOfRange(raw))?;
+    let id = Id::new(raw, extended).ok_or(SlcanError::IdOutOfRange(raw))?;
     let (&dlc_digit, rest) = rest.split_first().ok_or(bad_length)?;
     let dlc = hex::nibble(dlc_digit).ok_or(SlcanError::BadHex)?;
     if usize::from(dlc) > CanFrame::MAX_DATA {

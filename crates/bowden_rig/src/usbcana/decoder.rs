@@ -7,7 +7,7 @@ use super::{
     STATUS_CODE,
 };
 use crate::error::Garbage;
-use crate::frame::{CanFrame, ExtendedId, Id, StandardId};
+use crate::frame::{CanFrame, Id};
 
 /// Bytes taken from the input per parsing pass, so that one huge chunk does
 /// not grow the buffer beyond a packet plus this.
@@ -146,15 +146,7 @@ fn scan(b: &[u8]) -> Scan {
         .iter()
         .rev()
         .fold(0u32, |acc, &x| (acc << 8) | u32::from(x));
-    let id = if extended {
-        ExtendedId::new(raw).map(Id::from)
-    } else {
-        u16::try_from(raw)
-            .ok()
-            .and_then(StandardId::new)
-            .map(Id::from)
-    };
-    let Some(id) = id else {
+    let Some(id) = Id::new(raw, extended) else {
         return Scan::Skip(UsbCanAError::IdOutOfRange(raw));
     };
     let frame = if remote {
