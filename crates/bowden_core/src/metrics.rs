@@ -119,15 +119,25 @@ pub fn mean_abs_error(t: &[f64], y: &[f64], r: &[f64], t_from: f64) -> Option<f6
 
 /// The largest lag between the reference's and the response's zero
 /// crossings (either direction) after `t_from`, in s. Each reference
-/// crossing is paired with the response's next crossing in the same
-/// direction. `None` if there is no pair.
+/// crossing is paired with the response's nearest crossing in the same
+/// direction, before or after it: a response that leads by a millisecond
+/// has a delay of −1 ms, not of a whole period. A lag is therefore measured
+/// up to half a period. Only reference crossings after `t_from` count.
+/// `None` if there is no pair.
 pub fn max_delay(t: &[f64], y: &[f64], r: &[f64], t_from: f64) -> Option<f64> {
     let ref_crossings = crossings(t, r, t_from);
-    let out_crossings = crossings(t, y, t_from);
+    // The response's from the start: its crossing just before `t_from` may
+    // be the one nearest the reference's first.
+    let out_crossings = crossings(t, y, f64::NEG_INFINITY);
     let mut worst: Option<f64> = None;
     for (tr, up) in ref_crossings {
-        if let Some((ty, _)) = out_crossings.iter().find(|(ty, u)| *u == up && *ty >= tr) {
-            worst = Some(worst.map_or(ty - tr, |w: f64| w.max(ty - tr)));
+        let nearest = out_crossings
+            .iter()
+            .filter(|(_, u)| *u == up)
+            .map(|(ty, _)| ty - tr)
+            .min_by(|a, b| libm::fabs(*a).total_cmp(&libm::fabs(*b)));
+        if let Some(lag) = nearest {
+            worst = Some(worst.map_or(lag, |w: f64| w.max(lag)));
         }
     }
     worst

@@ -117,3 +117,27 @@ fn max_delay_of_a_shifted_sine_is_the_shift() {
     let got = max_delay(&t, &y, &r, 1.0).unwrap();
     assert!((got - d).abs() < 1e-6, "{got}");
 }
+
+#[test]
+fn a_response_that_leads_by_a_hair_has_a_tiny_negative_delay_not_a_period() {
+    // Falling crossings (t = k + ½) early by 2 ms, rising ones (t = k) late
+    // by 1 ms; the shift changes at the peaks, away from any crossing. The
+    // largest delay is the 1 ms lag: pairing each reference crossing with
+    // the response's next one made the early ones a whole period (1 s) late.
+    let w = 2.0 * std::f64::consts::PI;
+    let t = samples(1e-4, 4.0);
+    let r: Vec<f64> = t.iter().map(|t| (w * t).sin()).collect();
+    let shift = |t: f64| {
+        if (0.25..0.75).contains(&(t % 1.0)) {
+            -0.002
+        } else {
+            0.001
+        }
+    };
+    let y: Vec<f64> = t.iter().map(|&t| (w * (t - shift(t))).sin()).collect();
+    let got = max_delay(&t, &y, &r, 1.0).unwrap();
+    assert!((got - 0.001).abs() < 1e-5, "{got}");
+    let all_lead: Vec<f64> = t.iter().map(|t| (w * (t + 0.002)).sin()).collect();
+    let lead = max_delay(&t, &all_lead, &r, 1.0).unwrap();
+    assert!((lead + 0.002).abs() < 1e-6, "{lead}");
+}
