@@ -4,6 +4,7 @@
 // this file moves messages and draws. It decides nothing about the motor.
 
 import { recordingColumns, recordingCsv, Recording, Sim } from '../pkg/bowden_wasm.js';
+import { envelope } from './envelope.js';
 import { toDegrees } from './format.js';
 import { showMetrics } from './panels.js';
 import { timePlot } from './plots.js';
@@ -77,11 +78,14 @@ export function setupRigPanel({ getLink, download }) {
     sim.loadLink(connectedLink);
     sim.run();
     simTheta = toDegrees(sim.column('theta_s_rad'));
+    const simT = sim.column('t_s');
+    simH = simT.length > 1 ? simT[1] - simT[0] : 0;
   }
 
   const DEG = 180 / Math.PI;
   let plotted = null;
   let simTheta = null;
+  let simH = 0;
 
   /** Appends the samples not yet plotted (in degrees) and redraws. */
   function drawLive() {
@@ -90,10 +94,15 @@ export function setupRigPanel({ getLink, download }) {
       plotted.t.push(live.t_s[i]);
       plotted.ref.push(live.ref_rad[i] * DEG);
       plotted.theta.push(live.theta_rad[i] * DEG);
-      // The simulated run, sampled at the recording's periods (same h).
-      plotted.sim.push(i < simTheta.length ? simTheta[i] : null);
+      // The simulated run at the recording's own times: a period that
+      // started late moved the rig's grid, so sample i is not always at i·h.
+      const j = simH > 0 ? Math.round(live.t_s[i] / simH) : -1;
+      plotted.sim.push(j >= 0 && j < simTheta.length ? simTheta[j] : null);
     }
-    plot.setData([plotted.t, plotted.ref, plotted.theta, plotted.sim]);
+    const series = [plotted.ref, plotted.theta, plotted.sim];
+    // While the loop runs, two points a pixel: the same picture, for a
+    // fraction of the drawing on the cores the loop shares.
+    plot.setData(state === 'running' ? envelope(plotted.t, series, Math.max(100, Math.round(plot.width))) : [plotted.t, ...series]);
     $('plot-rig').dataset.points = String(plotted.t.length);
   }
 
@@ -135,7 +144,7 @@ export function setupRigPanel({ getLink, download }) {
     state = m.state;
     lastStatus = m;
     buttons();
-    const jitter = m.jitter ? `, period jitter p99 ${m.jitter.p99Ms.toFixed(2)} ms (max period ${m.jitter.maxPeriodMs.toFixed(1)} ms)` : '';
+    const jitter = m.jitter?.n > 0 ? `, period jitter p99 ${m.jitter.p99Ms.toFixed(2)} ms (max period ${m.jitter.maxPeriodMs.toFixed(1)} ms)` : '';
     const stats = m.stats ? `; ${m.stats.replies} replies, ${m.stats.garbage_bytes} garbage bytes` : '';
     if (m.event === 'disconnected') lostDetail = m.detail;
     if (m.event === 'disconnected' || (state === 'idle' && /disconnect/i.test(m.stopReason ?? ''))) {

@@ -1,31 +1,26 @@
 // The hardware loop's worker. It owns the serial port (or the virtual rig)
-// and paces the 200 Hz loop on a drift-free schedule. It only moves bytes
+// and runs the 200 Hz loop on the schedule of pacer.js. It only moves bytes
 // between the port and bowden_wasm and reports what the core decided: the
 // controller, the observer, the state machine and every safety rule are the
 // Rust RigSession's.
 
 import init, { recordingColumns, Rig, VirtualRig } from '../pkg/bowden_wasm.js';
+import { Pacer } from './pacer.js';
 
-const ready = init();
+let wasmMemory = null;
+const ready = init().then((exports) => {
+  wasmMemory = exports.memory;
+});
 let rig = null;
 let virtualRig = null;
 let port = null;
 let reader = null;
 let writer = null;
-let inbox = [];
-let timer = null;
+const inbox = [];
+let pacer = null;
 let t0 = 0;
 let tick = 0;
-let periodMs = 5;
-let lastTickMs = null;
 let posted = 0;
-/** |period − h| in 0.05 ms bins, and the longest period: O(1) to update. */
-const BIN_MS = 0.05;
-let histogram = new Uint32Array(2000);
-let periodCount = 0;
-let maxPeriodMs = 0;
-let maxStepMs = 0;
-let skipped = 0;
 let columns = [];
 let closing = false;
 
@@ -43,17 +38,13 @@ function status(extra = {}) {
   });
 }
 
-async function write(bytes) {
+function write(bytes) {
   if (!bytes) return;
   if (virtualRig) {
     virtualRig.receive(bytes, now());
     return;
   }
-  try {
-    await writer?.write(bytes);
-  } catch (err) {
-    lost(`write failed: ${err?.message ?? err}`);
-  }
+  writer?.write(bytes).catch((err) => lost(`write failed: ${err?.message ?? err}`));
 }
 
 function flush() {
@@ -70,18 +61,11 @@ function lost(why) {
 }
 
 function step() {
-  const t = performance.now();
-  if (lastTickMs !== null) {
-    const period = t - lastTickMs;
-    const bin = Math.min(histogram.length - 1, Math.floor(Math.abs(period - periodMs) / BIN_MS));
-    histogram[bin] += 1;
-    periodCount += 1;
-    if (period > maxPeriodMs) maxPeriodMs = period;
-  }
-  lastTickMs = t;
   const s = now();
-  for (const { bytes, at } of inbox) rig.receive(bytes, at);
-  inbox = [];
+  if (inbox.length) {
+    for (const { bytes, at } of inbox) rig.receive(bytes, at);
+    inbox.length = 0;
+  }
   if (virtualRig) {
     virtualRig.advance(s);
     const back = virtualRig.takeOutput();
@@ -90,40 +74,8 @@ function step() {
   rig.tick(s);
   flush();
   if (tick % 10 === 0) sendSamples();
-  const took = performance.now() - t;
-  if (took > maxStepMs) maxStepMs = took;
   tick += 1;
-  // The next timer is set from a message task, not from this timer's
-  // callback: chained timeouts are clamped to 4 ms after five levels of
-  // nesting, and a message task starts a new chain.
-  rearm.postMessage(null);
 }
-
-// Drift-free: the k-th period starts at t0 + k·h, whatever the last took.
-const rearmChannel = new MessageChannel();
-const rearm = rearmChannel.port2;
-// A worker's timer wakes up to about a millisecond late: it is set a little
-// early and the rest is waited out (about a sixth of a core while connected).
-const EARLY_MS = 0.8;
-rearmChannel.port1.onmessage = () => {
-  if (!rig || closing) return;
-  // Never catch up: after a stall (a busy core, a collection), periods that
-  // were missed are skipped rather than run back to back, so the loop never
-  // outpaces the motor's replies and its watchdog counts real periods.
-  const late = performance.now() - (t0 + tick * periodMs);
-  if (late > periodMs) {
-    const missed = Math.floor(late / periodMs);
-    tick += missed;
-    skipped += missed;
-  }
-  const next = t0 + tick * periodMs;
-  timer = setTimeout(() => {
-    while (performance.now() < next) {
-      // The period starts at `next`.
-    }
-    guarded();
-  }, Math.max(0, next - performance.now() - EARLY_MS));
-};
 
 function sendSamples() {
   const n = rig.len;
@@ -135,22 +87,18 @@ function sendSamples() {
   status({ jitter: jitterStats() });
 }
 
+/** The run's period statistics, and the worker's wasm memory. */
 function jitterStats() {
-  if (periodCount < 2) return null;
-  const target = 0.99 * periodCount;
-  let seen = 0;
-  let bin = 0;
-  for (; bin < histogram.length; bin++) {
-    seen += histogram[bin];
-    if (seen >= target) break;
-  }
-  return { p99Ms: (bin + 1) * BIN_MS, maxPeriodMs, maxStepMs, n: periodCount, skipped };
+  return { ...(pacer?.stats() ?? {}), wasmBytes: wasmMemory?.buffer.byteLength ?? 0 };
 }
 
 function guarded() {
+  if (!rig || closing) return;
   try {
     step();
   } catch (err) {
+    // The loop ends with the motor off; Connect starts a new one.
+    pacer?.stop();
     emergency(err);
   }
 }
@@ -202,8 +150,8 @@ async function openSerial(m) {
 
 async function close() {
   closing = true;
-  clearTimeout(timer);
-  timer = null;
+  pacer?.stop();
+  pacer = null;
   try {
     await reader?.cancel();
   } catch {
@@ -229,22 +177,17 @@ const handlers = {
     await ready;
     if (rig) await close();
     columns = recordingColumns();
-    periodMs = m.periodMs ?? 5;
     rig = Rig.withOptions(m.link, { adapter: m.adapter, motorId: m.motorId, ...(m.limits ?? {}) });
     if (m.transport === 'virtual') virtualRig = new VirtualRig(m.link, m.adapter, m.motorId);
     else await openSerial(m);
     t0 = performance.now();
     tick = 0;
     posted = 0;
-    histogram = new Uint32Array(2000);
-    periodCount = 0;
-    maxPeriodMs = 0;
-    maxStepMs = 0;
-    skipped = 0;
-    lastTickMs = null;
     rig.connect(now());
     flush();
-    timer = setTimeout(guarded, periodMs);
+    // The statistics are the run's: periods while torque commands are sent.
+    pacer = new Pacer({ periodMs: m.periodMs ?? 5, step: guarded, measuring: () => rig?.isRunning() ?? false });
+    pacer.start();
     status({ event: 'opened' });
   },
   arm() {
@@ -255,6 +198,8 @@ const handlers = {
   },
   start() {
     posted = 0;
+    // The period statistics are the run's.
+    pacer.resetStats();
     rig.start(now());
     flush();
   },

@@ -1,12 +1,20 @@
 // Benchmark of the hardware loop (not a test: it asserts nothing and prints
 // figures for docs/BENCHMARKS.md).
 //
-//   node tests/bench/rig_bench.mjs [URL] [SECONDS]   (serve the site first)
+//   node tests/bench/rig_bench.mjs [URL] [SECONDS] [RUNS]   (serve the site first)
 //
-// In headless Chromium, the page's worker drives the virtual rig for SECONDS
-// (default 60): the loop period's jitter, the longest period, and the JS
-// heap before and after. Then, under Node, the wasm cost of one sample on the
-// host side (receive the reply, control, encode the command).
+// In headless Chromium, first the machine's floor: the loop's Pacer with
+// nothing to do, in a worker of the same page, for SECONDS (default 60).
+// Then the page's worker drives the virtual rig for SECONDS, RUNS times
+// (default 2). For each: the loop period's
+// jitter, the longest period, how often the grid moved after a late start,
+// the share of a core spent waiting out the timer's margin, and memory after
+// a full collection in the page and in the worker (JS heaps, and the
+// worker's wasm memory), beside the size of the recording itself. Then,
+// under Node, the wasm cost of one sample on the host side (receive the
+// reply, control, encode the command).
+//
+// BENCH_FLAGS="--js-flags=--trace-gc" adds browser flags, for diagnosis.
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -14,62 +22,120 @@ import { chromium } from 'playwright-core';
 
 const url = process.argv[2] ?? process.env.BOWDEN_URL ?? 'http://127.0.0.1:8000/';
 const seconds = Number(process.argv[3] ?? 60);
+const runs = Number(process.argv[4] ?? 2);
 
 const profile = mkdtempSync(join(tmpdir(), 'bowden-rig-bench-'));
 const context = await chromium.launchPersistentContext(profile, {
   executablePath: process.env.BOWDEN_CHROMIUM ?? '/usr/bin/chromium',
   headless: true,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  args: [...(process.env.BENCH_FLAGS ? process.env.BENCH_FLAGS.split(' ') : []), '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
 });
 try {
+  // The reference worker is served into the site's origin from here.
+  await context.route('**/bench/pacer-reference-worker.js', (route) =>
+    route.fulfill({ contentType: 'text/javascript', body: readFileSync(new URL('./pacer-reference-worker.js', import.meta.url)) }),
+  );
   const page = await context.newPage();
   const cdp = await context.newCDPSession(page);
-  await cdp.send('Performance.enable');
-  const heap = async () => {
-    const { metrics } = await cdp.send('Performance.getMetrics');
-    return metrics.find((m) => m.name === 'JSHeapUsedSize').value / 1e6;
-  };
   await page.goto(`${url}#v=1&dur_s=${seconds}`);
   await page.waitForSelector('body[data-ready="true"]');
   const state = (s) => page.waitForFunction((x) => document.getElementById('rig-panel').dataset.state === x, s, { timeout: 10000 });
   await page.click('#rig-connect');
   await state('connected');
-  await page.click('#rig-arm');
-  await state('armed');
-  await page.click('#rig-run');
-  await state('running');
-  await page.waitForTimeout(2000);
-  const heapStart = await heap();
-  await state('idle').catch(() => {});
-  await page.waitForFunction(() => document.getElementById('rig-panel').dataset.state === 'idle', null, { timeout: (seconds + 10) * 1000 });
-  const heapEnd = await heap();
-  const last = await page.evaluate(() => document.getElementById('rig-status').textContent);
-  // The worker reports its period statistics with every state message.
-  const jitter = await page.evaluate(
-    () =>
-      new Promise((resolve) => {
-        const w = window.__bowdenRigWorker;
-        if (!w) resolve(null);
-        w.addEventListener('message', function on(e) {
-          if (e.data.type === 'state' && e.data.jitter) {
-            w.removeEventListener('message', on);
-            resolve(e.data.jitter);
-          }
-        });
-        w.postMessage({ type: 'stop' });
+
+  // The worker's own DevTools session, for its heap.
+  const { targetInfos } = await cdp.send('Target.getTargets');
+  const target = targetInfos.find((t) => t.type === 'worker' && t.url.includes('rig-worker'));
+  const { sessionId } = await cdp.send('Target.attachToTarget', { targetId: target.targetId, flatten: false });
+  let nextId = 0;
+  const replies = new Map();
+  cdp.on('Target.receivedMessageFromTarget', (e) => {
+    const m = JSON.parse(e.message);
+    replies.get(m.id)?.(m.result);
+  });
+  const inWorker = (method, params = {}) =>
+    new Promise((resolve) => {
+      const id = ++nextId;
+      replies.set(id, resolve);
+      cdp.send('Target.sendMessageToTarget', { sessionId, message: JSON.stringify({ id, method, params }) });
+    });
+  // The worker reports its statistics with every state message.
+  const workerStats = () =>
+    page.evaluate(
+      () =>
+        new Promise((resolve) => {
+          const w = window.__bowdenRigWorker;
+          w.addEventListener('message', function on(e) {
+            if (e.data.type === 'state' && e.data.jitter) {
+              w.removeEventListener('message', on);
+              resolve({ ...e.data.jitter, samples: e.data.samples });
+            }
+          });
+        }),
+    );
+  const memory = async () => {
+    await cdp.send('HeapProfiler.collectGarbage');
+    await inWorker('HeapProfiler.collectGarbage');
+    const pageHeap = (await cdp.send('Runtime.getHeapUsage')).usedSize;
+    const workerHeap = (await inWorker('Runtime.getHeapUsage')).usedSize;
+    const stats = await workerStats();
+    return { pageHeap, workerHeap, wasm: stats.wasmBytes, samples: stats.samples };
+  };
+
+  // Memory is read after a full collection in the page and in the worker
+  // (which stalls the loop, so never during a run): once armed before the
+  // first run, then after each run. A run's own statistics are the run's
+  // alone. Equal readings after run 1 and run 2 mean nothing accumulates
+  // from one run to the next.
+  // The machine's floor, first: the same Pacer with nothing to do, in a
+  // worker of this page, for as long as a run.
+  const floor = await page.evaluate(
+    (secs) =>
+      new Promise((resolve, reject) => {
+        const w = new Worker('/bench/pacer-reference-worker.js', { type: 'module' });
+        w.onmessage = (e) => {
+          w.terminate();
+          resolve(e.data);
+        };
+        w.onerror = (e) => reject(new Error(`the reference worker failed: ${e.message}`));
+        w.postMessage({ seconds: secs });
       }),
+    seconds,
   );
-  console.log(`| run | ${seconds} s at 200 Hz, virtual rig in the page's worker |`);
-  console.log('|---|---|');
-  if (jitter) {
-    console.log(`| periods measured | ${jitter.n} |`);
-    console.log(`| p99 of |period − 5 ms| | ${jitter.p99Ms.toFixed(3)} ms (target ≤ 1 ms) |`);
-    console.log(`| longest period | ${jitter.maxPeriodMs.toFixed(3)} ms (target: none over 10 ms) |`);
-    console.log(`| longest work in one period (the worker's own) | ${jitter.maxStepMs.toFixed(3)} ms |`);
-    console.log(`| periods skipped after a stall | ${jitter.skipped} |`);
+  const mb = (x) => (x / 1e6).toFixed(2);
+  const ncols = await page.evaluate(async () => (await import('./pkg/bowden_wasm.js')).recordingColumns().length);
+  const rows = [];
+  let before = null;
+  for (let run = 1; run <= runs; run++) {
+    await page.click('#rig-arm');
+    await state('armed');
+    await page.waitForTimeout(1000);
+    if (!before) before = await memory();
+    await page.click('#rig-run');
+    await state('running');
+    await page.waitForFunction(() => document.getElementById('rig-panel').dataset.state === 'idle', null, { timeout: (seconds + 10) * 1000 });
+    const after = await memory();
+    const jitter = await workerStats();
+    const status = await page.evaluate(() => document.getElementById('rig-status').textContent);
+    rows.push({ after, jitter, status });
   }
-  console.log(`| JS heap, 2 s into the run → end | ${heapStart.toFixed(2)} MB → ${heapEnd.toFixed(2)} MB (page) |`);
-  console.log(`| final status | ${last} |`);
+  const cells = (f) => rows.map(f).join(' | ');
+  const both = (f) => `${f(floor)} | ${cells((r) => f(r.jitter))}`;
+  console.log(`| ${seconds} s at 200 Hz in the page's workers | floor: the pacer alone | ${cells((_, i) => `virtual rig, run ${i + 1}`)} |`);
+  console.log(`|---|---:|${cells(() => '---:').replace(/ /g, '')}|`);
+  console.log(`| periods measured | ${both((j) => j.n)} |`);
+  console.log(`| p99 of \\|period − 5 ms\\| (target ≤ 1 ms) | ${both((j) => `${j.p99Ms.toFixed(2)} ms`)} |`);
+  console.log(`| longest period (target: none over 10 ms) | ${both((j) => `${j.maxPeriodMs.toFixed(1)} ms`)} |`);
+  console.log(`| longest work in one period | ${both((j) => `${j.maxStepMs.toFixed(1)} ms`)} |`);
+  console.log(`| periods that started late (> 0.25 ms), after which the grid moved | ${both((j) => j.regridded)} |`);
+  console.log(`| periods skipped after a stall | ${both((j) => j.skipped)} |`);
+  console.log(`| share of one core spent waiting out the timer's margin | ${both((j) => `${(100 * j.spinShare).toFixed(1)} %`)} |`);
+  console.log(`| samples recorded (${ncols} columns of f64) | — | ${cells((r) => `${r.after.samples} (${mb(r.after.samples * ncols * 8)} MB)`)} |`);
+  const memoryRow = (label, k) => console.log(`| ${label}; ${mb(before[k])} MB armed before run 1 | — | ${cells((r) => `${mb(r.after[k])} MB`)} |`);
+  memoryRow('page JS heap after a full GC', 'pageHeap');
+  memoryRow('worker JS heap after a full GC', 'workerHeap');
+  memoryRow('worker wasm memory', 'wasm');
+  console.log(`| final status | — | ${cells((r) => r.status.replace(/\|/g, '/'))} |`);
 } finally {
   await context.close();
   rmSync(profile, { recursive: true, force: true });

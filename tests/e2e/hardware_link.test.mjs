@@ -66,7 +66,10 @@ test('connect, arm and step to 60 degrees through Web Serial', async () => {
   assert.match(await page.textContent('#rig-status'), /the experiment finished/i);
   const sse = Number(await page.getAttribute('#rig-metrics [data-metric="sse_deg"]', 'data-value'));
   assert.ok(Math.abs(sse) < 2, `steady-state error ${sse}°`);
-  assert.ok(Number(await page.getAttribute('#rig-panel', 'data-samples')) >= 600);
+  // 601 periods in 3 s on time; a period that starts late moves the grid
+  // (none is cut short), so a loaded machine records a few fewer.
+  const samples = Number(await page.getAttribute('#rig-panel', 'data-samples'));
+  assert.ok(samples >= 570 && samples <= 601, `${samples} samples`);
   const written = await page.evaluate(() => window.__written.map((w) => String.fromCharCode(...w.bytes)).join(''));
   assert.ok(written.startsWith('C\rS8\rO\r'), written.slice(0, 40));
   assert.match(written, /t1418A1/, 'torque commands went out');

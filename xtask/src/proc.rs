@@ -19,9 +19,24 @@ pub fn run(cmd: &mut Command) -> Result<()> {
     }
 }
 
+/// How long one captured command may run before it is killed: far more than
+/// any layer needs (the slowest, a cold build and test, takes a few
+/// minutes), so that a hung layer fails with a message instead of eating
+/// the CI machine's time.
+pub const CAPTURED_LIMIT: std::time::Duration = std::time::Duration::from_secs(20 * 60);
+
 /// Runs `cmd`, streaming its output to ours, and also returns it (stdout and
-/// stderr interleaved as they arrive) with whether it succeeded.
+/// stderr interleaved as they arrive) with whether it succeeded. A command
+/// still running after [`CAPTURED_LIMIT`] is killed and is an error.
 pub fn run_captured(cmd: &mut Command) -> Result<(bool, String)> {
+    run_captured_within(cmd, CAPTURED_LIMIT)
+}
+
+/// [`run_captured`] with a time limit of `limit`.
+pub fn run_captured_within(
+    cmd: &mut Command,
+    limit: std::time::Duration,
+) -> Result<(bool, String)> {
     use std::io::{BufRead, BufReader, Write};
     use std::sync::mpsc;
 
@@ -58,10 +73,27 @@ pub fn run_captured(cmd: &mut Command) -> Result<(bool, String)> {
     drop(tx);
     let mut out = String::new();
     let mut stdout = std::io::stdout();
-    for line in rx {
-        writeln!(stdout, "{line}").ok();
-        out.push_str(&line);
-        out.push('\n');
+    let deadline = std::time::Instant::now() + limit;
+    loop {
+        let left = deadline.saturating_duration_since(std::time::Instant::now());
+        match rx.recv_timeout(left) {
+            Ok(line) => {
+                writeln!(stdout, "{line}").ok();
+                out.push_str(&line);
+                out.push('\n');
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => break,
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                child.kill().ok();
+                child.wait().ok();
+                // The readers are left behind: a grandchild may still hold
+                // the pipes open.
+                return Err(format!(
+                    "{} was still running after {limit:?} and was killed",
+                    name(cmd)
+                ));
+            }
+        }
     }
     for r in readers {
         r.join().ok();
@@ -93,4 +125,35 @@ fn echo(cmd: &Command) {
 
 fn name(cmd: &Command) -> String {
     cmd.get_program().to_string_lossy().into_owned()
+}
+
+#[cfg(all(test, unix))]
+mod tests {
+    use std::process::Command;
+    use std::time::{Duration, Instant};
+
+    use super::run_captured_within;
+
+    #[test]
+    fn a_command_that_hangs_is_killed_at_the_limit_with_a_message() {
+        let started = Instant::now();
+        let err = run_captured_within(Command::new("sleep").arg("30"), Duration::from_millis(300))
+            .unwrap_err();
+        assert!(started.elapsed() < Duration::from_secs(10));
+        assert!(
+            err.contains("sleep was still running after 300ms and was killed"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_command_within_the_limit_returns_its_output() {
+        let (ok, out) = run_captured_within(
+            Command::new("sh").args(["-c", "echo one; echo two >&2"]),
+            Duration::from_secs(60),
+        )
+        .unwrap();
+        assert!(ok);
+        assert!(out.contains("one\n") && out.contains("two\n"), "{out}");
+    }
 }

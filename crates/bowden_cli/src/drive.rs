@@ -250,10 +250,11 @@ fn summary(session: &RigSession, schedule: &Schedule, ending: &Ending) -> String
     let stats = session.stats();
     format!(
         "drive: {} samples, final angle {angle}, {reason}, max period jitter {:.2} ms \
-         ({} periods skipped; {} replies, {} garbage bytes)",
+         ({} periods skipped, {} late starts moved the grid; {} replies, {} garbage bytes)",
         r.len(),
         schedule.max_jitter_secs() * 1e3,
         schedule.skipped(),
+        schedule.regridded(),
         stats.replies,
         stats.garbage_bytes,
     )

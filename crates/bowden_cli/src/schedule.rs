@@ -1,24 +1,32 @@
-//! A drift-free period schedule: the k-th deadline is `k · h` after the
-//! start, however late the previous wake-up was, so lateness never
-//! accumulates into the loop's rate.
+//! The loop's period schedule, the same policy as the page's `pacer.js`:
+//! periods start on a grid, `deadline_k = origin + k · h`, so lateness does
+//! not accumulate into the loop's rate, and no period is ever shorter than
+//! `h`.
+//!
+//! - A start that is late by less than a period moves the grid by the
+//!   lateness (when it is over [`REGRID_SECS`]) instead of cutting the next
+//!   period short: for a controller and an observer that assume `h`, one
+//!   long interval is better than a long one and a short one.
+//! - A start later than whole periods skips them: they are counted, never
+//!   run back to back, so the loop cannot outpace the motor's replies.
 //!
 //! It holds no clock: the caller sleeps until [`Schedule::deadline_secs`]
 //! and reports when it actually woke with [`Schedule::arrived`], which also
-//! keeps the jitter statistics.
-//!
-//! ```text
-//! deadline_k = k · h          (k = 1, 2, …; time 0 is the start)
-//! jitter_k   = |(t_k − t_{k−1}) − h|
-//! ```
+//! keeps the jitter statistics, `|(t_k − t_{k−1}) − h|`.
+
+/// Lateness under this keeps the grid: the sleep's own granularity.
+pub const REGRID_SECS: f64 = 0.000_25;
 
 /// The schedule of a loop of period `h`. See the [module docs](self).
 #[derive(Clone, Debug)]
 pub struct Schedule {
     period_secs: f64,
+    origin_secs: f64,
     k: u64,
     last_secs: f64,
     max_jitter_secs: f64,
     skipped: u64,
+    regridded: u64,
 }
 
 impl Schedule {
@@ -26,32 +34,40 @@ impl Schedule {
     pub fn new(period_secs: f64) -> Self {
         Self {
             period_secs,
+            origin_secs: 0.0,
             k: 1,
             last_secs: 0.0,
             max_jitter_secs: 0.0,
             skipped: 0,
+            regridded: 0,
         }
     }
 
     /// When the next period starts, s since the start.
     pub fn deadline_secs(&self) -> f64 {
-        self.k as f64 * self.period_secs
+        self.origin_secs + self.k as f64 * self.period_secs
     }
 
-    /// The loop woke at `now_secs` for the current deadline. A wake-up more
-    /// than a whole period late skips the deadlines it missed (they are
-    /// counted, not run back to back), so the next one is still on the grid.
+    /// The loop woke at `now_secs` for the current deadline.
     pub fn arrived(&mut self, now_secs: f64) {
         let jitter = ((now_secs - self.last_secs) - self.period_secs).abs();
         if jitter.is_finite() {
             self.max_jitter_secs = self.max_jitter_secs.max(jitter);
         }
         self.last_secs = now_secs;
-        self.k += 1;
-        while self.deadline_secs() <= now_secs {
-            self.k += 1;
-            self.skipped += 1;
+        let late = now_secs - self.deadline_secs();
+        if late.is_finite() && late > REGRID_SECS {
+            let missed = (late / self.period_secs).floor();
+            // Whole periods missed are skipped; the rest moves the grid.
+            self.k += missed as u64;
+            self.skipped += missed as u64;
+            let rest = late - missed * self.period_secs;
+            if rest > REGRID_SECS {
+                self.origin_secs += rest;
+                self.regridded += 1;
+            }
         }
+        self.k += 1;
     }
 
     /// The largest deviation of a period from `h` so far, s.
@@ -62,6 +78,11 @@ impl Schedule {
     /// How many deadlines were skipped because the loop woke too late.
     pub fn skipped(&self) -> u64 {
         self.skipped
+    }
+
+    /// How many late starts moved the grid.
+    pub fn regridded(&self) -> u64 {
+        self.regridded
     }
 }
 
@@ -74,24 +95,36 @@ mod tests {
     }
 
     #[test]
-    fn deadlines_stay_on_the_grid_however_late_a_wake_up_is() {
+    fn on_time_starts_keep_the_grid_and_a_small_lateness_does_not_move_it() {
         let mut s = Schedule::new(0.005);
         assert!(close(s.deadline_secs(), 0.005));
-        s.arrived(0.0054); // 0.4 ms late
+        s.arrived(0.0051); // 0.1 ms late: the sleep's granularity
         assert!(close(s.deadline_secs(), 0.010));
         s.arrived(0.0100);
         assert!(close(s.deadline_secs(), 0.015));
-        assert!(close(s.max_jitter_secs(), 0.0004));
-        assert_eq!(s.skipped(), 0);
+        assert!(close(s.max_jitter_secs(), 0.0001));
+        assert_eq!((s.skipped(), s.regridded()), (0, 0));
     }
 
     #[test]
-    fn a_wake_up_later_than_a_period_skips_the_missed_deadlines() {
+    fn a_late_start_moves_the_grid_so_the_next_period_is_a_full_h() {
         let mut s = Schedule::new(0.005);
         s.arrived(0.005);
-        s.arrived(0.0221); // deadline 0.010, woke after 0.015 and 0.020 had passed
+        s.arrived(0.0122); // deadline 0.010, 2.2 ms late
+        assert!(close(s.deadline_secs(), 0.0172), "{}", s.deadline_secs());
+        assert_eq!((s.skipped(), s.regridded()), (0, 1));
+        s.arrived(0.0172);
+        assert!(close(s.deadline_secs(), 0.0222));
+    }
+
+    #[test]
+    fn a_start_later_than_whole_periods_skips_them_and_moves_the_grid_by_the_rest() {
+        let mut s = Schedule::new(0.005);
+        s.arrived(0.005);
+        s.arrived(0.0221); // deadline 0.010: 0.015 and 0.020 were missed too
         assert_eq!(s.skipped(), 2);
-        assert!(close(s.deadline_secs(), 0.025));
+        assert_eq!(s.regridded(), 1);
+        assert!(close(s.deadline_secs(), 0.0271), "{}", s.deadline_secs());
         assert!(close(s.max_jitter_secs(), 0.0121));
     }
 }

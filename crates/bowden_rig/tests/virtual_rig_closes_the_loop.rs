@@ -160,3 +160,26 @@ fn survives_garbage_and_a_dropped_reply() {
     let last = r.len() - 1;
     assert!((r.theta_rad[last] - r.ref_rad[last]).to_degrees().abs() < 2.0);
 }
+
+#[test]
+fn a_run_of_known_length_records_without_reallocating() {
+    // The browser's loop must not grow its memory as it runs: the recording
+    // is sized for the whole run when it starts, so no column moves.
+    let scenario = Scenario::default();
+    let mut b = Bench::with_adapter(&scenario, AdapterKind::Slcan);
+    b.start();
+    let r = b.session.recording();
+    let (at, room) = (r.t_s.as_ptr(), r.t_s.capacity());
+    let (iq_at, iq_room) = (r.iq_control.as_ptr(), r.iq_control.capacity());
+    assert!(room >= 601, "room for {room} rows");
+    while b.session.state() == SessionState::Running {
+        b.step();
+    }
+    let r = b.session.recording();
+    assert_eq!(r.len(), 601);
+    assert_eq!((r.t_s.as_ptr(), r.t_s.capacity()), (at, room));
+    assert_eq!(
+        (r.iq_control.as_ptr(), r.iq_control.capacity()),
+        (iq_at, iq_room)
+    );
+}

@@ -4,7 +4,7 @@
 
 use bowden_core::{link, Metrics, Scenario};
 use bowden_rig::lk::ErrorFlags;
-use bowden_rig::{AdapterKind, MotorId, RigConfig, RigSession, VirtualRigConfig};
+use bowden_rig::{AdapterKind, MotorId, RigConfig, RigSession, SessionState, VirtualRigConfig};
 use js_sys::Float64Array;
 use wasm_bindgen::prelude::*;
 
@@ -178,6 +178,14 @@ impl Rig {
     /// `idle`, `connected`, `arming`, `armed`, `running` or `stopping`.
     pub fn state(&self) -> String {
         self.session.state().to_string()
+    }
+
+    /// True while the control loop sends torque commands: what the worker's
+    /// period statistics cover. A bool, so the loop can ask every period
+    /// without making a string.
+    #[wasm_bindgen(js_name = isRunning)]
+    pub fn is_running(&self) -> bool {
+        self.session.state() == SessionState::Running
     }
 
     /// Why the last run ended, if it did.

@@ -33,12 +33,18 @@ fn rig_and_virtual_rig_step_to_sixty_degrees_in_wasm() {
             pump(&mut rig, &mut device, t);
         }
         assert_eq!(rig.state(), "armed", "{adapter}");
+        assert!(!rig.is_running(), "{adapter}: armed is not running");
         rig.start(t).unwrap();
+        assert!(rig.is_running(), "{adapter}: running once started");
         for _ in 0..700 {
             t += 0.005;
             pump(&mut rig, &mut device, t);
         }
         assert_eq!(rig.state(), "idle", "{adapter}");
+        assert!(
+            !rig.is_running(),
+            "{adapter}: not running once the run is over"
+        );
         assert!(!device.is_motor_on(), "{adapter}: motor off at the end");
         let theta = rig.column("theta_rad", 0).unwrap();
         let last = theta.get_index(theta.length() - 1).to_degrees();

@@ -53,6 +53,13 @@ macro_rules! columns {
                 Some(RigSample { $($name: *self.$name.get(i)?,)* })
             }
 
+            /// Makes room for `n` more rows in every column, so that a run
+            /// of known length does not reallocate (and leave the memory
+            /// of each smaller copy behind) as it records.
+            pub fn reserve(&mut self, n: usize) {
+                $(self.$name.reserve(n);)*
+            }
+
             /// Empties every column.
             pub fn clear(&mut self) {
                 $(self.$name.clear();)*
