@@ -72,6 +72,9 @@ export class Pacer {
   }) {
     if (!(periodMs > 0)) throw new RangeError(`the period must be a positive number of ms, not ${periodMs}`);
     Object.assign(this, { periodMs, step, measuring, now, setTimer, clearTimer, defer });
+    // Made once: a closure a period is garbage a period.
+    this.onTimer = () => this.wake();
+    this.onTask = () => this.arm();
     this.histogram = new Uint32Array(BINS);
     this.running = false;
     this.timer = null;
@@ -123,7 +126,7 @@ export class Pacer {
       next += missed * h;
     }
     this.next = next;
-    this.timer = this.setTimer(() => this.wake(), Math.max(0, Math.floor(next - t - MARGIN_MS)));
+    this.timer = this.setTimer(this.onTimer, Math.max(0, Math.floor(next - t - MARGIN_MS)));
   }
 
   wake() {
@@ -151,7 +154,7 @@ export class Pacer {
       const took = this.now() - t;
       if (counted && took > this.maxStepMs) this.maxStepMs = took;
       this.tick += 1;
-      if (this.running) this.defer(() => this.arm());
+      if (this.running) this.defer(this.onTask);
     }
   }
 
