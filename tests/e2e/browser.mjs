@@ -50,3 +50,29 @@ export function collectErrors(page) {
   page.on('pageerror', (err) => errors.push(`pageerror: ${err.message}`));
   return errors;
 }
+
+/**
+ * `page.goto(url)`, and if it fails (a timeout), the error names the
+ * requests that had not finished, with how long each had waited: a stalled
+ * navigation is then a lead, not a mystery.
+ */
+export async function goto(page, url) {
+  const pending = new Map();
+  const started = (r) => pending.set(r, Date.now());
+  const ended = (r) => pending.delete(r);
+  page.on('request', started);
+  page.on('requestfinished', ended);
+  page.on('requestfailed', ended);
+  try {
+    return await page.goto(url);
+  } catch (err) {
+    const now = Date.now();
+    const list = [...pending].map(([r, t]) => `${r.method()} ${r.url()} (${now - t} ms)`).join('; ');
+    err.message += `\nrequests not finished: ${list || 'none'}`;
+    throw err;
+  } finally {
+    page.off('request', started);
+    page.off('requestfinished', ended);
+    page.off('requestfailed', ended);
+  }
+}

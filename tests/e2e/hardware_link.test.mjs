@@ -5,7 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, BASE_URL, collectErrors, launch } from './browser.mjs';
+import { ARTIFACTS, BASE_URL, collectErrors, goto, launch } from './browser.mjs';
 
 const HERE = new URL('.', import.meta.url).pathname;
 let browser;
@@ -34,7 +34,7 @@ async function open() {
   const page = await browser.context.newPage();
   await page.setViewportSize({ width: 1440, height: 900 });
   const errors = collectErrors(page);
-  await page.goto(BASE_URL);
+  await goto(page, BASE_URL);
   await page.waitForSelector('body[data-ready="true"]');
   // Collect what the worker wrote to the fake port.
   await page.evaluate(() => {

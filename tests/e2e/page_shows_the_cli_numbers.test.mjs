@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, BASE_URL, CLI, collectErrors, launch } from './browser.mjs';
+import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, launch } from './browser.mjs';
 
 let browser;
 let page;
@@ -16,7 +16,7 @@ before(async () => {
   browser = await launch();
   page = await browser.context.newPage();
   errors = collectErrors(page);
-  response = await page.goto(BASE_URL);
+  response = await goto(page, BASE_URL);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
 });
 

@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, BASE_URL, CLI, collectErrors, launch } from './browser.mjs';
+import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, launch } from './browser.mjs';
 
 let browser;
 
@@ -22,7 +22,7 @@ async function open(fragment = '', viewport = { width: 1440, height: 900 }) {
   const page = await browser.context.newPage();
   await page.setViewportSize(viewport);
   const errors = collectErrors(page);
-  await page.goto(`${BASE_URL}${fragment}`);
+  await goto(page, `${BASE_URL}${fragment}`);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
   return { page, errors };
 }
