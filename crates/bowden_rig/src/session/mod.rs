@@ -41,9 +41,6 @@ mod state;
 pub use config::{ConfigError, FeedbackSource, RigConfig};
 pub use feedback::{Feedback, LinkStats};
 pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
-
-/// The most rows `start()` reserves: an hour at 200 Hz.
-const RESERVE_MAX_ROWS: usize = 720_000;
 pub use state::{SessionError, SessionState, StopReason};
 
 use alloc::vec::Vec;
@@ -277,10 +274,11 @@ impl RigSession {
         self.recording.clear();
         // Room for the whole run up front (it ends at dur_s), so the loop's
         // memory does not grow as it records. dur_s is at most 60 s today;
-        // past the cap a run grows as it goes.
+        // past the most rows a recording can be read back with, a run grows
+        // as it goes.
         let periods = self.scenario.dur_s / self.scenario.h_secs();
         self.recording
-            .reserve((periods.min(RESERVE_MAX_ROWS as f64) as usize).saturating_add(2));
+            .reserve((periods.min(MAX_CSV_ROWS as f64) as usize).saturating_add(2));
         self.state = SessionState::Running;
         self.control_period(now_secs);
         Ok(())
