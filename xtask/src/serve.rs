@@ -1,12 +1,29 @@
 //! A small static file server for the site: correct MIME types (wasm as
 //! `application/wasm`) and the page's Content-Security-Policy as a header.
+//!
+//! One thread a connection, on `std::net`, with `httparse` reading the
+//! request head. A browser opens six connections at once and keeps them
+//! open between requests; a pool in which a connection waits for a free
+//! thread can leave a request unread for as long as another connection idles
+//! (tiny_http 0.12 did this to the page's first load now and then: two
+//! module scripts stalled until the navigation timed out). Here no
+//! connection waits for another; an idle one is closed after
+//! [`IDLE_TIMEOUT`].
 
+use std::io::{ErrorKind, Read, Write};
+use std::net::{TcpListener, TcpStream};
 use std::path::{Component, Path, PathBuf};
+use std::sync::Arc;
 use std::thread::JoinHandle;
-
-use tiny_http::{Header, Response, Server};
+use std::time::Duration;
 
 use crate::proc::Result;
+
+/// A keep-alive connection with no request for this long is closed.
+pub const IDLE_TIMEOUT: Duration = Duration::from_secs(30);
+/// The longest request head read; a longer one is refused (431).
+const MAX_HEAD: usize = 16 * 1024;
+const MAX_HEADERS: usize = 64;
 
 /// Serves `dir` on 127.0.0.1:`port` until interrupted.
 pub fn serve_forever(root: &Path, dir: &Path, port: u16) -> Result<()> {
@@ -20,59 +37,189 @@ pub fn serve_forever(root: &Path, dir: &Path, port: u16) -> Result<()> {
 /// Starts serving `dir` on 127.0.0.1:`port` (0 picks a free port) in a
 /// thread, and returns its URL.
 pub fn spawn(root: &Path, dir: &Path, port: u16) -> Result<(String, JoinHandle<()>)> {
-    let csp = content_security_policy(root)?;
-    let server = Server::http(("127.0.0.1", port))
+    let site = Arc::new(Site {
+        dir: dir.to_path_buf(),
+        csp: content_security_policy(root)?,
+    });
+    let listener = TcpListener::bind(("127.0.0.1", port))
         .map_err(|e| format!("cannot listen on 127.0.0.1:{port}: {e}"))?;
-    let addr = server
-        .server_addr()
-        .to_ip()
-        .ok_or("the server has no IP address")?;
+    let addr = listener
+        .local_addr()
+        .map_err(|e| format!("the server has no address: {e}"))?;
     let url = format!("http://{addr}/");
-    let server = std::sync::Arc::new(server);
-    // Several handlers, so that one slow client (a stalled socket, a
-    // browser's speculative connection) cannot hold up the page's other
-    // requests.
-    let handlers: Vec<JoinHandle<()>> = (0..4)
-        .map(|_| {
-            let server = std::sync::Arc::clone(&server);
-            let dir = dir.to_path_buf();
-            let csp = csp.clone();
-            std::thread::spawn(move || {
-                for request in server.incoming_requests() {
-                    let response = respond(&dir, request.url(), &csp);
-                    // A client that went away is not our problem.
-                    request.respond(response).ok();
-                }
-            })
-        })
-        .collect();
     let handle = std::thread::spawn(move || {
-        for h in handlers {
-            h.join().ok();
+        for stream in listener.incoming() {
+            // A connection that failed before it was accepted is the
+            // client's to retry.
+            let Ok(stream) = stream else { continue };
+            let site = Arc::clone(&site);
+            let spawned = std::thread::Builder::new()
+                .name("serve-connection".into())
+                .spawn(move || site.connection(stream));
+            if let Err(e) = spawned {
+                eprintln!("serve: cannot start a thread for a connection: {e}");
+            }
         }
     });
     Ok((url, handle))
 }
 
-fn respond(dir: &Path, url: &str, csp: &str) -> Response<std::io::Cursor<Vec<u8>>> {
-    let Some(path) = resolve(dir, url) else {
-        return Response::from_string("not found\n").with_status_code(404);
-    };
-    let Ok(body) = std::fs::read(&path) else {
-        return Response::from_string("not found\n").with_status_code(404);
-    };
-    let mut response = Response::from_data(body);
-    for (name, value) in [
-        ("Content-Type", mime_type(&path)),
-        ("Content-Security-Policy", csp),
-        ("X-Content-Type-Options", "nosniff"),
-        ("Cache-Control", "no-cache"),
-    ] {
-        if let Ok(h) = Header::from_bytes(name.as_bytes(), value.as_bytes()) {
-            response.add_header(h);
+struct Site {
+    dir: PathBuf,
+    csp: String,
+}
+
+/// What one request gets, and what follows it on the connection.
+struct Answer {
+    reply: Reply,
+    /// HEAD: the head of the reply only.
+    head_only: bool,
+    /// The connection stays open for the next request.
+    keep_alive: bool,
+    /// How many bytes of the read buffer the request took.
+    used: usize,
+}
+
+/// A response: status, content type and body.
+struct Reply {
+    status: u16,
+    reason: &'static str,
+    content_type: &'static str,
+    body: Vec<u8>,
+}
+
+impl Reply {
+    fn text(status: u16, reason: &'static str) -> Reply {
+        Reply {
+            status,
+            reason,
+            content_type: "text/plain; charset=utf-8",
+            body: format!("{}\n", reason.to_lowercase()).into_bytes(),
         }
     }
-    response
+}
+
+impl Answer {
+    /// An answer after which the connection is closed.
+    fn closing(reply: Reply) -> Answer {
+        Answer {
+            reply,
+            head_only: false,
+            keep_alive: false,
+            used: 0,
+        }
+    }
+}
+
+impl Site {
+    /// Answers the requests of one connection until the client closes it,
+    /// asks to, idles for [`IDLE_TIMEOUT`] or sends what is not HTTP.
+    fn connection(&self, mut stream: TcpStream) {
+        // Errors here are a client that went away: nothing to report.
+        stream.set_read_timeout(Some(IDLE_TIMEOUT)).ok();
+        stream.set_nodelay(true).ok();
+        let mut buf: Vec<u8> = Vec::with_capacity(4096);
+        while let Some(answer) = self.next_request(&mut stream, &mut buf) {
+            if write_reply(&mut stream, &answer, &self.csp).is_err() || !answer.keep_alive {
+                return;
+            }
+            buf.drain(..answer.used);
+        }
+    }
+
+    /// Reads one request head into `buf` (more bytes as needed) and answers
+    /// it. `None`: the connection is over (closed, idle, broken).
+    fn next_request(&self, stream: &mut TcpStream, buf: &mut Vec<u8>) -> Option<Answer> {
+        loop {
+            let mut headers = [httparse::EMPTY_HEADER; MAX_HEADERS];
+            let mut request = httparse::Request::new(&mut headers);
+            match request.parse(buf) {
+                Ok(httparse::Status::Complete(used)) => {
+                    let method = request.method.unwrap_or("");
+                    let path = request.path.unwrap_or("/");
+                    let http_1_1 = request.version == Some(1);
+                    let header = |name: &str| {
+                        request
+                            .headers
+                            .iter()
+                            .find(|h| h.name.eq_ignore_ascii_case(name))
+                            .map(|h| String::from_utf8_lossy(h.value).to_ascii_lowercase())
+                    };
+                    let connection = header("connection").unwrap_or_default();
+                    let has_body = header("content-length").is_some_and(|v| v.trim() != "0")
+                        || header("transfer-encoding").is_some();
+                    // A body is never read, so a request with one ends the
+                    // connection.
+                    let keep_alive = http_1_1 && !connection.contains("close") && !has_body;
+                    let reply = match method {
+                        "GET" | "HEAD" => self.file(path),
+                        _ => Reply::text(405, "Method Not Allowed"),
+                    };
+                    return Some(Answer {
+                        reply,
+                        head_only: method == "HEAD",
+                        keep_alive,
+                        used,
+                    });
+                }
+                Ok(httparse::Status::Partial) if buf.len() >= MAX_HEAD => {
+                    return Some(Answer::closing(Reply::text(
+                        431,
+                        "Request Header Fields Too Large",
+                    )));
+                }
+                Ok(httparse::Status::Partial) => {}
+                Err(_) => return Some(Answer::closing(Reply::text(400, "Bad Request"))),
+            }
+            let mut chunk = [0u8; 4096];
+            match stream.read(&mut chunk) {
+                Ok(0) => return None,
+                Ok(n) => buf.extend_from_slice(&chunk[..n]),
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(_) => return None,
+            }
+        }
+    }
+
+    fn file(&self, url: &str) -> Reply {
+        let Some(path) = resolve(&self.dir, url) else {
+            return Reply::text(404, "Not Found");
+        };
+        let Ok(body) = std::fs::read(&path) else {
+            return Reply::text(404, "Not Found");
+        };
+        Reply {
+            status: 200,
+            reason: "OK",
+            content_type: mime_type(&path),
+            body,
+        }
+    }
+}
+
+fn write_reply(stream: &mut TcpStream, answer: &Answer, csp: &str) -> std::io::Result<()> {
+    let reply = &answer.reply;
+    let head = format!(
+        "HTTP/1.1 {} {}\r\nContent-Type: {}\r\nContent-Length: {}\r\n\
+         Content-Security-Policy: {csp}\r\nX-Content-Type-Options: nosniff\r\n\
+         Cache-Control: no-cache\r\nConnection: {}\r\n\r\n",
+        reply.status,
+        reply.reason,
+        reply.content_type,
+        reply.body.len(),
+        if answer.keep_alive {
+            "keep-alive"
+        } else {
+            "close"
+        },
+    );
+    // One write: head and body leave in the same segments.
+    let mut out = head.into_bytes();
+    if !answer.head_only {
+        out.extend_from_slice(&reply.body);
+    }
+    stream.write_all(&out)?;
+    stream.flush()
 }
 
 /// The file under `dir` for a request path, or `None` for anything that
@@ -171,5 +318,181 @@ mod tests {
         assert!(!script_src.contains("'unsafe-eval'"), "{csp}");
         assert!(csp.contains("default-src 'self'"), "{csp}");
         assert!(csp.ends_with("frame-ancestors 'none'"), "{csp}");
+    }
+
+    /// A fresh site: `dir` under the system's temporary folder, with one
+    /// script, served with the repository's CSP.
+    fn serve_scratch(name: &str) -> (std::net::SocketAddr, PathBuf) {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .unwrap_or(Path::new("."))
+            .to_path_buf();
+        let dir = std::env::temp_dir().join(format!("bowden-serve-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap_or_default();
+        std::fs::write(dir.join("a.js"), "export const a = 1;\n").unwrap_or_default();
+        let (url, _thread) = spawn(&root, &dir, 0).unwrap_or_else(|e| panic!("{e}"));
+        let addr = url
+            .trim_start_matches("http://")
+            .trim_end_matches('/')
+            .parse()
+            .unwrap_or_else(|e| panic!("{url}: {e}"));
+        (addr, dir)
+    }
+
+    fn connect(addr: std::net::SocketAddr) -> TcpStream {
+        let s = TcpStream::connect(addr).unwrap_or_else(|e| panic!("connect: {e}"));
+        s.set_read_timeout(Some(Duration::from_secs(5)))
+            .unwrap_or_default();
+        s
+    }
+
+    /// Reads one response: status, headers (names lower-cased), body. A
+    /// response that does not come within the stream's timeout fails.
+    fn response(s: &mut TcpStream, head_only: bool) -> (u16, Vec<(String, String)>, Vec<u8>) {
+        let mut buf = Vec::new();
+        loop {
+            let mut headers = [httparse::EMPTY_HEADER; 32];
+            let mut r = httparse::Response::new(&mut headers);
+            if let Ok(httparse::Status::Complete(n)) = r.parse(&buf) {
+                let headers: Vec<(String, String)> = r
+                    .headers
+                    .iter()
+                    .map(|h| {
+                        (
+                            h.name.to_ascii_lowercase(),
+                            String::from_utf8_lossy(h.value).into_owned(),
+                        )
+                    })
+                    .collect();
+                let len: usize = headers
+                    .iter()
+                    .find(|(k, _)| k == "content-length")
+                    .and_then(|(_, v)| v.parse().ok())
+                    .unwrap_or(0);
+                let want = if head_only { 0 } else { len };
+                let status = r.code.unwrap_or(0);
+                while buf.len() < n + want {
+                    let mut chunk = [0u8; 4096];
+                    let k = s.read(&mut chunk).unwrap_or_else(|e| panic!("body: {e}"));
+                    assert!(k > 0, "the connection closed inside a body");
+                    buf.extend_from_slice(&chunk[..k]);
+                }
+                return (status, headers, buf[n..n + want].to_vec());
+            }
+            let mut chunk = [0u8; 4096];
+            let k = s
+                .read(&mut chunk)
+                .unwrap_or_else(|e| panic!("no response: {e}"));
+            assert!(k > 0, "the connection closed before a response");
+            buf.extend_from_slice(&chunk[..k]);
+        }
+    }
+
+    fn get(s: &mut TcpStream, path: &str) -> (u16, Vec<(String, String)>, Vec<u8>) {
+        write!(
+            s,
+            "GET {path} HTTP/1.1\r\nHost: x\r\nConnection: keep-alive\r\n\r\n"
+        )
+        .unwrap_or_default();
+        response(s, false)
+    }
+
+    fn header<'a>(headers: &'a [(String, String)], name: &str) -> &'a str {
+        headers
+            .iter()
+            .find(|(k, _)| k == name)
+            .map(|(_, v)| v.as_str())
+            .unwrap_or("")
+    }
+
+    #[test]
+    fn a_burst_of_connections_is_all_answered_while_earlier_ones_idle() {
+        let (addr, dir) = serve_scratch("burst");
+        // A browser keeps its connections open between requests...
+        let mut idle: Vec<TcpStream> = (0..6).map(|_| connect(addr)).collect();
+        for s in &mut idle {
+            assert_eq!(get(s, "/a.js").0, 200);
+        }
+        // ...and opens more at once for a page's modules.
+        let mut burst: Vec<TcpStream> = (0..12).map(|_| connect(addr)).collect();
+        for s in &mut burst {
+            write!(s, "GET /a.js HTTP/1.1\r\nHost: x\r\n\r\n").unwrap_or_default();
+        }
+        for s in &mut burst {
+            let (status, headers, body) = response(s, false);
+            assert_eq!(status, 200);
+            assert_eq!(
+                header(&headers, "content-type"),
+                "text/javascript; charset=utf-8"
+            );
+            assert_eq!(body, b"export const a = 1;\n");
+        }
+        // The idle ones still serve their next request.
+        for s in &mut idle {
+            assert_eq!(get(s, "/a.js").0, 200);
+        }
+        std::fs::remove_dir_all(dir).unwrap_or_default();
+    }
+
+    #[test]
+    fn head_gets_the_headers_of_get_and_no_body() {
+        let (addr, dir) = serve_scratch("head");
+        let mut s = connect(addr);
+        let (_, get_headers, body) = get(&mut s, "/a.js?v=2");
+        write!(s, "HEAD /a.js HTTP/1.1\r\nHost: x\r\n\r\n").unwrap_or_default();
+        let (status, headers, _) = response(&mut s, true);
+        assert_eq!(status, 200);
+        assert_eq!(header(&headers, "content-length"), body.len().to_string());
+        assert_eq!(
+            header(&headers, "content-security-policy"),
+            header(&get_headers, "content-security-policy")
+        );
+        assert!(header(&headers, "content-security-policy").contains("default-src 'self'"));
+        // Nothing of a body followed: the next request's answer is next.
+        assert_eq!(get(&mut s, "/a.js").2, body);
+        std::fs::remove_dir_all(dir).unwrap_or_default();
+    }
+
+    #[test]
+    fn missing_files_are_404_other_methods_405_and_garbage_400_then_closed() {
+        let (addr, dir) = serve_scratch("errors");
+        let mut s = connect(addr);
+        let (status, headers, _) = get(&mut s, "/nope.js");
+        assert_eq!(
+            (status, header(&headers, "connection")),
+            (404, "keep-alive")
+        );
+        assert_eq!(get(&mut s, "/../Cargo.toml").0, 404);
+        write!(s, "DELETE /a.js HTTP/1.1\r\nHost: x\r\n\r\n").unwrap_or_default();
+        assert_eq!(response(&mut s, false).0, 405);
+
+        let mut g = connect(addr);
+        g.write_all(b"\x00\xff\x13 nonsense\r\n\r\n")
+            .unwrap_or_default();
+        let (status, headers, _) = response(&mut g, false);
+        assert_eq!((status, header(&headers, "connection")), (400, "close"));
+        let mut rest = [0u8; 16];
+        assert_eq!(
+            g.read(&mut rest).unwrap_or(99),
+            0,
+            "a bad request ends the connection"
+        );
+        std::fs::remove_dir_all(dir).unwrap_or_default();
+    }
+
+    #[test]
+    fn a_client_that_asks_to_close_is_answered_then_closed() {
+        let (addr, dir) = serve_scratch("close");
+        let mut s = connect(addr);
+        write!(
+            s,
+            "GET /a.js HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"
+        )
+        .unwrap_or_default();
+        let (status, headers, _) = response(&mut s, false);
+        assert_eq!((status, header(&headers, "connection")), (200, "close"));
+        let mut rest = [0u8; 16];
+        assert_eq!(s.read(&mut rest).unwrap_or(99), 0);
+        std::fs::remove_dir_all(dir).unwrap_or_default();
     }
 }
