@@ -25,6 +25,8 @@ export const MARGIN_MS = 0.3;
 /** |period − h| is kept in bins of this width, up to BINS·BIN_MS. */
 export const BIN_MS = 0.05;
 const BINS = 2000;
+/** How many of the longest periods are kept, with when they ended. */
+export const WORST = 5;
 
 /**
  * The next task, without the 4 ms clamp of nested timeouts. The channel is
@@ -76,6 +78,9 @@ export class Pacer {
     this.onTimer = () => this.wake();
     this.onTask = () => this.arm();
     this.histogram = new Uint32Array(BINS);
+    // The WORST longest periods, longest first: [ms, ended at (ms since the
+    // statistics were reset)].
+    this.worst = new Float64Array(2 * WORST);
     this.running = false;
     this.timer = null;
     this.resetStats();
@@ -99,6 +104,8 @@ export class Pacer {
 
   resetStats() {
     this.histogram.fill(0);
+    this.worst.fill(0);
+    this.statsSince = this.now();
     this.count = 0;
     this.maxPeriodMs = 0;
     this.maxStepMs = 0;
@@ -113,16 +120,18 @@ export class Pacer {
     if (!this.running) return;
     const t = this.now();
     const h = this.periodMs;
+    // Moves of the grid are counted with the periods: the run's only.
+    const counting = this.measuring();
     let next = this.grid0 + this.tick * h;
     if (this.lastStart !== null && this.lastStart + h - next > REGRID_MS) {
       this.grid0 += this.lastStart + h - next;
       next = this.lastStart + h;
-      this.regridded += 1;
+      if (counting) this.regridded += 1;
     }
     if (t - next > h) {
       const missed = Math.floor((t - next) / h);
       this.tick += missed;
-      this.skipped += missed;
+      if (counting) this.skipped += missed;
       next += missed * h;
     }
     this.next = next;
@@ -141,6 +150,7 @@ export class Pacer {
       this.histogram[Math.min(BINS - 1, Math.floor(Math.abs(period - this.periodMs) / BIN_MS))] += 1;
       this.count += 1;
       if (period > this.maxPeriodMs) this.maxPeriodMs = period;
+      if (period > this.worst[2 * WORST - 2]) this.keepWorst(period, t - this.statsSince);
       this.waitedMs += t - woke;
     }
     this.lastStart = t;
@@ -156,6 +166,18 @@ export class Pacer {
       this.tick += 1;
       if (this.running) this.defer(this.onTask);
     }
+  }
+
+  /** Puts a period among the longest, in order (no allocation). */
+  keepWorst(period, at) {
+    const w = this.worst;
+    let i = WORST - 1;
+    for (; i > 0 && w[2 * i - 2] < period; i--) {
+      w[2 * i] = w[2 * i - 2];
+      w[2 * i + 1] = w[2 * i - 1];
+    }
+    w[2 * i] = period;
+    w[2 * i + 1] = at;
   }
 
   /** The statistics of the counted periods (p99 is null until there is one). */
@@ -174,6 +196,8 @@ export class Pacer {
       skipped: this.skipped,
       regridded: this.regridded,
       spinShare: this.count > 0 ? this.waitedMs / (this.count * this.periodMs) : 0,
+      // The longest periods, and when each ended, in ms since resetStats().
+      worst: Array.from({ length: WORST }, (_, i) => ({ ms: this.worst[2 * i], atMs: this.worst[2 * i + 1] })).filter((p) => p.ms > 0),
     };
   }
 }

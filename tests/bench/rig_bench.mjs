@@ -3,10 +3,14 @@
 //
 //   node tests/bench/rig_bench.mjs [URL] [SECONDS] [RUNS]   (serve the site first)
 //
-// In headless Chromium, first the machine's floor: the loop's Pacer with
-// nothing to do, in a worker of the same page, for SECONDS (default 60).
-// Then the page's worker drives the virtual rig for SECONDS, RUNS times
-// (default 2). For each: the loop period's
+// First, natively: `bowden drive` runs the same RigSession for SECONDS
+// (default 60) against `bowden rig --pty` on the same schedule policy, with
+// a thread that sleeps: what this machine does to any 5 ms loop. Then in
+// headless Chromium, the browser's floor: the loop's Pacer with nothing to
+// do, in a worker of the same page, for SECONDS. Then the page's worker
+// drives the virtual rig for SECONDS, RUNS times (default 2). For each
+// phase, the machine's CPU time from /proc/stat: how busy its cores were and
+// how much the hypervisor took (steal). For each: the loop period's
 // jitter, the longest period, how often the grid moved after a late start,
 // the share of a core spent waiting out the timer's margin, and memory after
 // a full collection in the page and in the worker (JS heaps, and the
@@ -15,7 +19,9 @@
 // reply, control, encode the command).
 //
 // BENCH_FLAGS="--js-flags=--trace-gc" adds browser flags, for diagnosis.
-import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { spawn } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { createInterface } from 'node:readline';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
@@ -25,6 +31,50 @@ const seconds = Number(process.argv[3] ?? 60);
 const runs = Number(process.argv[4] ?? 2);
 
 const profile = mkdtempSync(join(tmpdir(), 'bowden-rig-bench-'));
+
+/** The machine's CPU counters (Linux): call once before, once after. */
+function cpuTimes() {
+  try {
+    const f = readFileSync('/proc/stat', 'utf8').split('\n')[0].trim().split(/\s+/).slice(1).map(Number);
+    return { busy: f[0] + f[1] + f[2] + f[5] + f[6], idle: f[3] + f[4], steal: f[7] ?? 0 };
+  } catch {
+    return null;
+  }
+}
+const cpuShare = (a, b) => {
+  if (!a || !b) return 'not measured';
+  const total = b.busy + b.idle + b.steal - (a.busy + a.idle + a.steal);
+  const pc = (x) => `${((100 * x) / total).toFixed(1)} %`;
+  return `busy ${pc(b.busy - a.busy)}, stolen ${pc(b.steal - a.steal)}`;
+};
+
+/** `bowden drive` against `bowden rig --pty` for `secs`: its summary line. */
+async function nativeRun(secs) {
+  const cli = process.env.BOWDEN_CLI ?? ['target/release/bowden', 'target/debug/bowden'].find((p) => existsSync(p));
+  if (!cli) return null;
+  const rig = spawn(cli, ['rig', '--pty'], { stdio: ['ignore', 'pipe', 'ignore'] });
+  try {
+    const tty = await new Promise((resolve, reject) => {
+      createInterface({ input: rig.stdout }).once('line', resolve);
+      rig.once('exit', (code) => reject(new Error(`bowden rig --pty exited (${code}) before naming its tty`)));
+    });
+    const out = join(profile, 'native.csv');
+    const drive = spawn(cli, ['drive', '--port', tty.trim(), '--adapter', 'slcan', '--link', `v=1&dur_s=${secs}`, '--out', out], { stdio: ['ignore', 'pipe', 'pipe'] });
+    let text = '';
+    drive.stdout.on('data', (d) => (text += d));
+    drive.stderr.on('data', (d) => (text += d));
+    await new Promise((resolve) => drive.once('exit', resolve));
+    const line = text.split('\n').find((l) => l.startsWith('drive:')) ?? text;
+    const num = (re) => Number(line.match(re)?.[1] ?? NaN);
+    return { line, p99Ms: num(/p99 ([\d.]+) ms/), maxJitterMs: num(/max ([\d.]+) ms/), skipped: num(/(\d+) periods skipped/), regridded: num(/(\d+) late starts/) };
+  } finally {
+    rig.kill('SIGINT');
+  }
+}
+
+const cpuBeforeNative = cpuTimes();
+const native = await nativeRun(seconds);
+const cpuNative = cpuShare(cpuBeforeNative, cpuTimes());
 const context = await chromium.launchPersistentContext(profile, {
   executablePath: process.env.BOWDEN_CHROMIUM ?? '/usr/bin/chromium',
   headless: true,
@@ -89,6 +139,7 @@ try {
   // from one run to the next.
   // The machine's floor, first: the same Pacer with nothing to do, in a
   // worker of this page, for as long as a run.
+  const cpuBeforeFloor = cpuTimes();
   const floor = await page.evaluate(
     (secs) =>
       new Promise((resolve, reject) => {
@@ -102,6 +153,7 @@ try {
       }),
     seconds,
   );
+  floor.cpu = cpuShare(cpuBeforeFloor, cpuTimes());
   const mb = (x) => (x / 1e6).toFixed(2);
   const ncols = await page.evaluate(async () => (await import('./pkg/bowden_wasm.js')).recordingColumns().length);
   const rows = [];
@@ -111,11 +163,13 @@ try {
     await state('armed');
     await page.waitForTimeout(1000);
     if (!before) before = await memory();
+    const cpuBefore = cpuTimes();
     await page.click('#rig-run');
     await state('running');
     await page.waitForFunction(() => document.getElementById('rig-panel').dataset.state === 'idle', null, { timeout: (seconds + 10) * 1000 });
+    const cpu = cpuShare(cpuBefore, cpuTimes());
     const after = await memory();
-    const jitter = await workerStats();
+    const jitter = { ...(await workerStats()), cpu };
     const status = await page.evaluate(() => document.getElementById('rig-status').textContent);
     rows.push({ after, jitter, status });
   }
@@ -126,9 +180,11 @@ try {
   console.log(`| periods measured | ${both((j) => j.n)} |`);
   console.log(`| p99 of \\|period − 5 ms\\| (target ≤ 1 ms) | ${both((j) => `${j.p99Ms.toFixed(2)} ms`)} |`);
   console.log(`| longest period (target: none over 10 ms) | ${both((j) => `${j.maxPeriodMs.toFixed(1)} ms`)} |`);
+  console.log(`| the five longest periods, ms (s into the run) | ${both((j) => j.worst.map((w) => `${w.ms.toFixed(1)} (${(w.atMs / 1000).toFixed(1)})`).join(', '))} |`);
   console.log(`| longest work in one period | ${both((j) => `${j.maxStepMs.toFixed(1)} ms`)} |`);
   console.log(`| periods that started late (> 0.25 ms), after which the grid moved | ${both((j) => j.regridded)} |`);
   console.log(`| periods skipped after a stall | ${both((j) => j.skipped)} |`);
+  console.log(`| the machine's CPU time during it (all cores) | ${both((j) => j.cpu)} |`);
   console.log(`| share of one core spent waiting out the timer's margin | ${both((j) => `${(100 * j.spinShare).toFixed(1)} %`)} |`);
   console.log(`| samples recorded (${ncols} columns of f64) | — | ${cells((r) => `${r.after.samples} (${mb(r.after.samples * ncols * 8)} MB)`)} |`);
   const memoryRow = (label, k) => console.log(`| ${label}; ${mb(before[k])} MB armed before run 1 | — | ${cells((r) => `${mb(r.after[k])} MB`)} |`);
@@ -136,6 +192,13 @@ try {
   memoryRow('worker JS heap after a full GC', 'workerHeap');
   memoryRow('worker wasm memory', 'wasm');
   console.log(`| final status | — | ${cells((r) => r.status.replace(/\|/g, '/'))} |`);
+  if (native) {
+    console.log(`\nNatively, \`bowden drive\` on \`bowden rig --pty\` for ${seconds} s, the same RigSession on a sleeping thread (machine: ${cpuNative}):`);
+    console.log(`| p99 of \\|period − 5 ms\\| | longest period | periods skipped | late starts that moved the grid |`);
+    console.log('|---:|---:|---:|---:|');
+    console.log(`| ${native.p99Ms.toFixed(2)} ms | ${(5 + native.maxJitterMs).toFixed(1)} ms | ${native.skipped} | ${native.regridded} |`);
+    console.log('');
+  }
 } finally {
   await context.close();
   rmSync(profile, { recursive: true, force: true });

@@ -3,7 +3,7 @@
 // stalls skipping periods rather than bursting them.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Pacer, REGRID_MS } from '../../web/pacer.js';
+import { Pacer, REGRID_MS, WORST } from '../../web/pacer.js';
 
 const H = 5;
 
@@ -114,6 +114,31 @@ test('a stall longer than a period skips the missed periods instead of bursting 
   assert.ok(s.maxStepMs >= 12);
   // After the stall the loop is back on a 5 ms grid.
   for (const x of d.slice(55)) assert.ok(Math.abs(x - H) < 0.01, `${x}`);
+});
+
+test('the longest periods are kept, longest first, with when each ended', () => {
+  // Timers 40, 80, …, 280 fire 1, 2, …, 7 ms late.
+  const lateness = (k) => (k > 0 && k % 40 === 0 && k <= 280 ? k / 40 : 0.05);
+  const w = world({ lateness });
+  const p = pacerIn(w);
+  const t0 = w.now();
+  p.start();
+  w.run(p, 400);
+  const { worst, maxPeriodMs } = p.stats();
+  assert.equal(worst.length, WORST);
+  assert.equal(worst[0].ms, maxPeriodMs);
+  for (let i = 1; i < WORST; i++) assert.ok(worst[i - 1].ms > worst[i].ms, `${worst[i - 1].ms} then ${worst[i].ms}`);
+  // The seven late timers make the seven long periods; the five longest are
+  // the five latest (7 ms late, less the margin of about 0.9 ms the timer was
+  // set early by), each ending where the step after it started.
+  for (const [i, { ms, atMs }] of worst.entries()) {
+    const late = 7 - i;
+    assert.ok(Math.abs(ms - (H + late - 0.95)) < 0.1, `worst ${i}: ${ms} ms`);
+    assert.ok(w.starts.some((s) => Math.abs(s - t0 - atMs) < 0.01), `worst ${i} ended at ${atMs} ms, not at a step`);
+  }
+  assert.ok(worst[0].atMs > worst[1].atMs, 'the latest timer came last');
+  p.resetStats();
+  assert.deepEqual(p.stats().worst, []);
 });
 
 test('only the periods it is told to measure are counted', () => {

@@ -235,7 +235,7 @@ fn send(session: &mut RigSession, link: &mut SerialLink) -> std::io::Result<()> 
     }
 }
 
-/// `drive: N samples, final angle X°, <why it stopped>, max period jitter J ms (…)`.
+/// `drive: N samples, final angle X°, <why it stopped>, period jitter p99 P ms, max J ms (…)`.
 fn summary(session: &RigSession, schedule: &Schedule, ending: &Ending) -> String {
     let r = session.recording();
     let angle = r
@@ -249,9 +249,10 @@ fn summary(session: &RigSession, schedule: &Schedule, ending: &Ending) -> String
     };
     let stats = session.stats();
     format!(
-        "drive: {} samples, final angle {angle}, {reason}, max period jitter {:.2} ms \
+        "drive: {} samples, final angle {angle}, {reason}, period jitter p99 {:.2} ms, max {:.2} ms \
          ({} periods skipped, {} late starts moved the grid; {} replies, {} garbage bytes)",
         r.len(),
+        schedule.p99_jitter_secs().unwrap_or(0.0) * 1e3,
         schedule.max_jitter_secs() * 1e3,
         schedule.skipped(),
         schedule.regridded(),

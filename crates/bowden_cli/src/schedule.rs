@@ -16,6 +16,10 @@
 
 /// Lateness under this keeps the grid: the sleep's own granularity.
 pub const REGRID_SECS: f64 = 0.000_25;
+/// `|period − h|` is counted in bins of this width (as the page's pacer).
+pub const BIN_SECS: f64 = 0.000_05;
+/// Bins up to 100 ms; the last one holds everything longer.
+const BINS: usize = 2000;
 
 /// The schedule of a loop of period `h`. See the [module docs](self).
 #[derive(Clone, Debug)]
@@ -27,6 +31,9 @@ pub struct Schedule {
     max_jitter_secs: f64,
     skipped: u64,
     regridded: u64,
+    /// Counts of `|period − h|` in bins of [`BIN_SECS`].
+    histogram: Vec<u32>,
+    periods: u64,
 }
 
 impl Schedule {
@@ -40,6 +47,8 @@ impl Schedule {
             max_jitter_secs: 0.0,
             skipped: 0,
             regridded: 0,
+            histogram: vec![0; BINS],
+            periods: 0,
         }
     }
 
@@ -53,6 +62,11 @@ impl Schedule {
         let jitter = ((now_secs - self.last_secs) - self.period_secs).abs();
         if jitter.is_finite() {
             self.max_jitter_secs = self.max_jitter_secs.max(jitter);
+            // Truncation is the binning: a jitter in [i·w, (i+1)·w) is bin i.
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let bin = ((jitter / BIN_SECS) as usize).min(BINS - 1);
+            self.histogram[bin] += 1;
+            self.periods += 1;
         }
         self.last_secs = now_secs;
         let late = now_secs - self.deadline_secs();
@@ -73,6 +87,24 @@ impl Schedule {
     /// The largest deviation of a period from `h` so far, s.
     pub fn max_jitter_secs(&self) -> f64 {
         self.max_jitter_secs
+    }
+
+    /// The 99th percentile of `|period − h|`, s, to the bin's upper edge
+    /// ([`BIN_SECS`]); `None` before the first period.
+    pub fn p99_jitter_secs(&self) -> Option<f64> {
+        if self.periods == 0 {
+            return None;
+        }
+        let mut seen = 0u64;
+        let bin = self
+            .histogram
+            .iter()
+            .position(|&c| {
+                seen += u64::from(c);
+                seen as f64 >= 0.99 * self.periods as f64
+            })
+            .unwrap_or(BINS - 1);
+        Some((bin + 1) as f64 * BIN_SECS)
     }
 
     /// How many deadlines were skipped because the loop woke too late.
@@ -126,5 +158,23 @@ mod tests {
         assert_eq!(s.regridded(), 1);
         assert!(close(s.deadline_secs(), 0.0271), "{}", s.deadline_secs());
         assert!(close(s.max_jitter_secs(), 0.0121));
+    }
+
+    #[test]
+    fn p99_of_the_jitter_is_the_bin_that_holds_the_99th_percentile() {
+        let mut s = Schedule::new(0.005);
+        assert_eq!(s.p99_jitter_secs(), None);
+        // 990 periods 0.02 ms long of h (bin 0), 10 of 3.01 ms (bin 60).
+        let mut t = 0.0;
+        for k in 0..1000 {
+            t += if k % 100 == 99 { 0.008_01 } else { 0.005_02 };
+            s.arrived(t);
+        }
+        assert!(close(s.p99_jitter_secs().unwrap_or(0.0), 0.000_05));
+        // One more long one puts the 99th percentile among the long ones.
+        t += 0.008_01;
+        s.arrived(t);
+        assert!(close(s.p99_jitter_secs().unwrap_or(0.0), 0.003_05));
+        assert!((s.max_jitter_secs() - 0.003_01).abs() < 1e-9);
     }
 }
