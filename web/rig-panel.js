@@ -121,12 +121,18 @@ export function setupRigPanel({ getLink, download }) {
     }, 250);
   }
 
-  function save() {
+  /**
+   * Stores the rows received since the last save. `leaving`: the page is
+   * going away, so they are stashed synchronously too (recording-store.js).
+   */
+  function save({ leaving = false } = {}) {
+    clearTimeout(saveTimer);
     saveTimer = null;
-    if (!store || runId === null || pending.length === 0) return;
-    const rows = pending.flat();
+    if (!store || runId === null || pending.length === 0) return Promise.resolve();
+    const rows = Float64Array.from(pending.flat());
     pending = [];
-    store.append(runId, Float64Array.from(rows), ncols).catch(() => {});
+    if (leaving) store.stash(runId, rows, ncols);
+    return store.append(runId, rows, ncols).catch((err) => say(`The recording could not be stored in this browser: ${err?.message ?? err}`, true));
   }
 
   function onSamples({ from, cols }) {
@@ -158,11 +164,9 @@ export function setupRigPanel({ getLink, download }) {
       say(`State: ${state}${state === 'running' ? ` (${m.samples} samples)` : ''}${stats}${jitter}.`);
     }
     if (before === 'running' && state !== 'running') {
-      clearTimeout(saveTimer);
-      save();
       drawLive();
       worker.postMessage({ type: 'metrics' });
-      refreshList();
+      save().then(refreshList);
     }
   }
 
@@ -241,12 +245,15 @@ export function setupRigPanel({ getLink, download }) {
   document.addEventListener('keydown', (e) => {
     if (e.key === 'Escape') stop();
   });
+  // Hidden is the last event a closing mobile page is sure to get.
   document.addEventListener('visibilitychange', () => {
-    if (document.visibilityState === 'hidden') stop();
+    if (document.visibilityState !== 'hidden') return;
+    stop();
+    save({ leaving: true });
   });
   window.addEventListener('pagehide', () => {
     stop();
-    save();
+    save({ leaving: true });
   });
 
   async function refreshList() {

@@ -105,6 +105,51 @@ test('unplugging mid-run writes motor off, says so, and keeps the recording', as
   await page.close();
 });
 
+test('reloading mid-run turns the motor off and keeps every sample the page had received', async () => {
+  const { page } = await open();
+  // The page's own log of the writes goes with it: a second tab of the same
+  // origin listens across the reload.
+  const watcher = await browser.context.newPage();
+  await goto(watcher, `${BASE_URL}web/style.css`);
+  await watcher.evaluate(() => {
+    window.__written = [];
+    new BroadcastChannel('bowden-fake-serial').addEventListener('message', (e) => {
+      if (e.data.type === 'written') window.__written.push(String.fromCharCode(...e.data.bytes));
+    });
+  });
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'running');
+  await page.waitForTimeout(800);
+  const seen = Number(await page.getAttribute('#rig-panel', 'data-samples'));
+  const writtenBefore = await watcher.evaluate(() => window.__written.length);
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction(() => document.querySelectorAll('#rig-recordings li').length > 0);
+  const after = await watcher.evaluate((k) => window.__written.slice(k).join(''), writtenBefore);
+  assert.ok(after.includes('t14188000000000000000\r'), `while the page reloaded the worker wrote: ${JSON.stringify(after)}`);
+  // The newest run is listed first: this one, with at least every sample the
+  // page had shown before the reload (it may have received more since).
+  const first = await page.textContent('#rig-recordings li');
+  const kept = Number(/(\d+) samples/.exec(first)?.[1]);
+  assert.ok(seen > 100 && kept >= seen, `kept: ${first}; the page had ${seen} samples`);
+  const stashes = await page.evaluate(() => Object.keys(localStorage).filter((k) => k.startsWith('bowden-rig-unsaved-')));
+  assert.deepEqual(stashes, [], 'the stash was moved into IndexedDB and cleared');
+  // The stored rows are that many, each once, in time order.
+  const stored = await page.evaluate(async () => {
+    const [{ openStore }, { recordingColumns }] = await Promise.all([import('./web/recording-store.js'), import('./pkg/bowden_wasm.js')]);
+    const store = await openStore();
+    const [run] = await store.list();
+    const rows = await store.rows(run.id);
+    const ncols = recordingColumns().length;
+    const t = Array.from({ length: rows.length / ncols }, (_, i) => rows[i * ncols]);
+    return { samples: run.samples, rows: t.length, increasing: t.every((x, i) => i === 0 || x > t[i - 1]) };
+  });
+  assert.deepEqual(stored, { samples: kept, rows: kept, increasing: true });
+  await watcher.close();
+  await page.close();
+});
+
 test('garbage on the wire does not crash the loop, which resynchronises and finishes', async () => {
   const { page, errors } = await open();
   await connectAndArm(page);
