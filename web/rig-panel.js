@@ -172,8 +172,11 @@ export function setupRigPanel({ getLink, download }) {
 
   worker.addEventListener('message', (e) => {
     const m = e.data;
-    if (m.type === 'state') onState(m);
-    else if (m.type === 'samples') onSamples(m);
+    if (m.type === 'state') {
+      // New rows first: the state that comes with them may end the run.
+      if (m.rows) onSamples(m.rows);
+      onState(m);
+    }
     else if (m.type === 'metrics' && m.metrics) showMetrics($('rig-metrics'), m.metrics);
     else if (m.type === 'csv') download('bowden-rig-run.csv', m.text, 'text/csv');
     else if (m.type === 'refused') say(`Refused (${m.request}): ${m.message}`, true);

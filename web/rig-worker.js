@@ -27,15 +27,18 @@ let closing = false;
 const now = () => (performance.now() - t0) / 1000;
 const post = (msg) => self.postMessage(msg);
 
-function status(extra = {}) {
-  post({
-    type: 'state',
-    state: rig ? rig.state() : 'closed',
-    stopReason: rig?.stopReason() ?? null,
-    stats: rig ? rig.stats() : null,
-    samples: rig ? rig.len : 0,
-    ...extra,
-  });
+function status(extra = {}, transfer = []) {
+  post(
+    {
+      type: 'state',
+      state: rig ? rig.state() : 'closed',
+      stopReason: rig?.stopReason() ?? null,
+      stats: rig ? rig.stats() : null,
+      samples: rig ? rig.len : 0,
+      ...extra,
+    },
+    transfer,
+  );
 }
 
 function write(bytes) {
@@ -77,14 +80,21 @@ function step() {
   tick += 1;
 }
 
+/**
+ * The new rows and the state in one message: each message wakes the page's
+ * main thread, which then competes with this one for the cores.
+ */
 function sendSamples() {
   const n = rig.len;
+  const extra = { jitter: jitterStats() };
+  let transfer = [];
   if (n > posted) {
     const cols = Object.fromEntries(columns.map((c) => [c, rig.column(c, posted)]));
-    post({ type: 'samples', from: posted, cols }, Object.values(cols).map((a) => a.buffer));
+    Object.assign(extra, { rows: { from: posted, cols } });
+    transfer = Object.values(cols).map((a) => a.buffer);
     posted = n;
   }
-  status({ jitter: jitterStats() });
+  status(extra, transfer);
 }
 
 /** The run's period statistics, and the worker's wasm memory. */
