@@ -43,7 +43,8 @@ const committed = (tx) =>
 class RecordingStore {
   constructor(db) {
     this.db = db;
-    // Each run this page writes, as last written: appends need no read.
+    // Each run this page writes: its record as last written (appends need
+    // no read) and its batches not yet committed, in order.
     this.runs = new Map();
   }
 
@@ -53,51 +54,75 @@ class RecordingStore {
 
   /** A new run; returns its id. */
   async begin(meta) {
-    const run = { ...meta, samples: 0, started: new Date().toISOString() };
+    const record = { ...meta, samples: 0, started: new Date().toISOString() };
     const tx = this.tx(['runs'], 'readwrite');
-    const id = await request(tx.objectStore('runs').add(run));
-    this.runs.set(id, { ...run, id });
+    const id = await request(tx.objectStore('runs').add(record));
+    this.runs.set(id, { record: { ...record, id }, unstored: [] });
     return id;
   }
 
   /**
    * Appends rows (flat, `ncols` per row) to run `id`, which this page began.
    * Every request of the transaction is made before this returns, with no
-   * read first, so a page that is going away can still issue it. Resolves
-   * once it is committed.
+   * read first, so a page that is going away can still issue it. A batch
+   * whose transaction failed is written again with the next one. Resolves
+   * once this one is committed.
    */
   append(id, rows, ncols) {
     const run = this.runs.get(id);
     if (!run || rows.length === 0) return Promise.resolve();
-    const from = run.samples;
-    run.samples += rows.length / ncols;
+    const batch = { from: run.record.samples, rows, ncols, failed: false };
+    run.record.samples += rows.length / ncols;
+    run.unstored.push(batch);
+    const batches = run.unstored.filter((b) => b.failed || b === batch);
+    for (const b of batches) b.failed = false;
     const tx = this.tx(['runs', 'chunks'], 'readwrite');
-    tx.objectStore('chunks').add({ run: id, from, rows });
-    tx.objectStore('runs').put({ ...run });
-    return committed(tx);
+    for (const b of batches) tx.objectStore('chunks').add({ run: id, from: b.from, rows: b.rows });
+    tx.objectStore('runs').put({ ...run.record });
+    return committed(tx).then(
+      () => {
+        run.unstored = run.unstored.filter((b) => !batches.includes(b));
+        if (run.unstored.length === 0) this.unstash(id);
+      },
+      (err) => {
+        for (const b of batches) b.failed = true;
+        throw err;
+      },
+    );
   }
 
   /**
-   * Keeps rows that are about to be appended to run `id` in localStorage as
-   * well, synchronously: for a page that is going away. Call it before
-   * append(). Returns whether they were stashed (the storage may be full or
-   * switched off).
+   * Copies every batch of run `id` that is not committed yet to
+   * localStorage, synchronously: for a page that is going away, after its
+   * last append(). Returns whether they were stashed (the storage may be
+   * full or switched off).
    */
-  stash(id, rows, ncols) {
+  stash(id) {
     const run = this.runs.get(id);
-    if (!run || rows.length === 0) return false;
+    if (!run || run.unstored.length === 0) return false;
+    const batches = run.unstored.map((b) => ({ from: b.from, ncols: b.ncols, rows: Array.from(b.rows) }));
     try {
       // JSON has no NaN: a missing value is stored as null.
-      localStorage.setItem(`${STASH_PREFIX}${id}`, JSON.stringify({ run: id, from: run.samples, ncols, rows: Array.from(rows) }));
+      localStorage.setItem(`${STASH_PREFIX}${id}`, JSON.stringify({ run: id, batches }));
       return true;
     } catch {
       return false;
     }
   }
 
+  unstash(id) {
+    try {
+      localStorage.removeItem(`${STASH_PREFIX}${id}`);
+    } catch {
+      // Storage switched off: there is no stash either.
+    }
+  }
+
   /**
-   * Moves stashed rows into their runs, the part that IndexedDB does not
-   * have yet, and clears the stash. A stash that cannot be read is dropped.
+   * Moves stashed batches into their runs: those IndexedDB does not hold
+   * (each batch is stored whole, as a chunk with its `from`), then counts
+   * the run's samples from what it holds. A stash is cleared once that is
+   * committed, or at once if it cannot be read.
    */
   async rescue() {
     const keys = [];
@@ -110,25 +135,38 @@ class RecordingStore {
       return;
     }
     for (const key of keys) {
+      let stash;
       try {
-        const stash = JSON.parse(localStorage.getItem(key));
+        stash = JSON.parse(localStorage.getItem(key));
+        if (!Number.isInteger(stash?.run) || !Array.isArray(stash.batches)) throw new Error('not a stash');
+      } catch {
+        localStorage.removeItem(key);
+        continue;
+      }
+      try {
         const tx = this.tx(['runs', 'chunks'], 'readwrite');
         const runs = tx.objectStore('runs');
+        const chunks = tx.objectStore('chunks');
         const run = await request(runs.get(stash.run));
-        const n = stash.rows.length / stash.ncols;
-        if (run && Number.isInteger(n) && run.samples < stash.from + n) {
-          // Rows before run.samples are already stored.
-          const skip = Math.max(0, run.samples - stash.from);
-          const rows = Float64Array.from(stash.rows.slice(skip * stash.ncols), (v) => v ?? NaN);
-          tx.objectStore('chunks').add({ run: stash.run, from: stash.from + skip, rows });
-          run.samples = stash.from + n;
+        const ncols = stash.batches[0]?.ncols;
+        if (run && Number.isInteger(ncols) && ncols > 0) {
+          const held = await request(chunks.index('run').getAll(stash.run));
+          const have = new Set(held.map((c) => c.from));
+          let values = held.reduce((n, c) => n + c.rows.length, 0);
+          for (const b of stash.batches) {
+            if (have.has(b.from) || b.ncols !== ncols || !Array.isArray(b.rows) || b.rows.length % ncols !== 0) continue;
+            chunks.add({ run: stash.run, from: b.from, rows: Float64Array.from(b.rows, (v) => v ?? NaN) });
+            have.add(b.from);
+            values += b.rows.length;
+          }
+          run.samples = values / ncols;
           runs.put(run);
         }
         await committed(tx);
+        localStorage.removeItem(key);
       } catch {
-        // Not ours, or half written: nothing in it can be trusted.
+        // IndexedDB refused it: the stash stays for the next load.
       }
-      localStorage.removeItem(key);
     }
   }
 
@@ -139,8 +177,10 @@ class RecordingStore {
 
   /** Every row of run `id`, flat, in order. */
   async rows(id) {
-    const chunks = await request(this.tx(['chunks']).objectStore('chunks').index('run').getAll(id));
+    let chunks = await request(this.tx(['chunks']).objectStore('chunks').index('run').getAll(id));
     chunks.sort((a, b) => a.from - b.from);
+    // A batch written twice (a commit that was reported as failed) is kept once.
+    chunks = chunks.filter((c, i) => i === 0 || c.from !== chunks[i - 1].from);
     const total = chunks.reduce((n, c) => n + c.rows.length, 0);
     const out = new Float64Array(total);
     let at = 0;

@@ -128,11 +128,18 @@ export function setupRigPanel({ getLink, download }) {
   function save({ leaving = false } = {}) {
     clearTimeout(saveTimer);
     saveTimer = null;
-    if (!store || runId === null || pending.length === 0) return Promise.resolve();
-    const rows = Float64Array.from(pending.flat());
-    pending = [];
-    if (leaving) store.stash(runId, rows, ncols);
-    return store.append(runId, rows, ncols).catch((err) => say(`The recording could not be stored in this browser: ${err?.message ?? err}`, true));
+    if (!store || runId === null) return Promise.resolve();
+    let stored = Promise.resolve();
+    if (pending.length > 0) {
+      const rows = Float64Array.from(pending.flat());
+      pending = [];
+      stored = store
+        .append(runId, rows, ncols)
+        .catch((err) => say(`The recording could not be stored in this browser: ${err?.message ?? err}. This page keeps the rows and tries again with the next ones and when it closes.`, true));
+    }
+    // After append: the stash holds every batch not committed yet.
+    if (leaving) store.stash(runId);
+    return stored;
   }
 
   function onSamples({ from, cols }) {

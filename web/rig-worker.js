@@ -25,20 +25,32 @@ let columns = [];
 let closing = false;
 
 const now = () => (performance.now() - t0) / 1000;
-const post = (msg) => self.postMessage(msg);
+const post = (msg, transfer = []) => self.postMessage(msg, transfer);
 
-function status(extra = {}, transfer = []) {
-  post(
-    {
-      type: 'state',
-      state: rig ? rig.state() : 'closed',
-      stopReason: rig?.stopReason() ?? null,
-      stats: rig ? rig.stats() : null,
-      samples: rig ? rig.len : 0,
-      ...extra,
-    },
-    transfer,
-  );
+/**
+ * The state, with the rows recorded since the last message: one message,
+ * since each wakes the page's main thread, which then competes with this
+ * one for the cores.
+ */
+function status(extra = {}) {
+  const msg = {
+    type: 'state',
+    state: rig ? rig.state() : 'closed',
+    stopReason: rig?.stopReason() ?? null,
+    stats: rig ? rig.stats() : null,
+    samples: rig ? rig.len : 0,
+    ...extra,
+  };
+  let transfer = [];
+  const n = rig ? rig.len : 0;
+  if (n > posted) {
+    const cols = Object.fromEntries(columns.map((c) => [c, rig.column(c, posted)]));
+    msg.rows = { from: posted, cols };
+    // Columns are copies out of wasm memory: theirs to keep.
+    transfer = Object.values(cols).map((a) => a.buffer);
+    posted = n;
+  }
+  post(msg, transfer);
 }
 
 function write(bytes) {
@@ -80,21 +92,8 @@ function step() {
   tick += 1;
 }
 
-/**
- * The new rows and the state in one message: each message wakes the page's
- * main thread, which then competes with this one for the cores.
- */
 function sendSamples() {
-  const n = rig.len;
-  const extra = { jitter: jitterStats() };
-  let transfer = [];
-  if (n > posted) {
-    const cols = Object.fromEntries(columns.map((c) => [c, rig.column(c, posted)]));
-    Object.assign(extra, { rows: { from: posted, cols } });
-    transfer = Object.values(cols).map((a) => a.buffer);
-    posted = n;
-  }
-  status(extra, transfer);
+  status({ jitter: jitterStats() });
 }
 
 /** The run's period statistics, and the worker's wasm memory. */
@@ -162,6 +161,17 @@ async function close() {
   closing = true;
   pacer?.stop();
   pacer = null;
+  // Disconnecting mid-run is an exit like any other: motor off first,
+  // written before the port is let go, and the last rows to the page.
+  if (rig) {
+    // Stopped at the user's request, then off and closed at once.
+    rig.stop(now());
+    rig.disconnect(now());
+    const out = rig.takeOutput();
+    if (out && virtualRig) virtualRig.receive(out, now());
+    else if (out && writer) await writer.write(out).catch(() => {});
+    status();
+  }
   try {
     await reader?.cancel();
   } catch {

@@ -105,6 +105,53 @@ test('unplugging mid-run writes motor off, says so, and keeps the recording', as
   await page.close();
 });
 
+test('STOP and the Escape key each stop a run with motor off', async () => {
+  const { page, errors } = await open();
+  await connectAndArm(page);
+  for (const how of ['Escape', 'STOP']) {
+    if (how === 'STOP') {
+      await page.click('#rig-arm');
+      await stateIs(page, 'armed');
+    }
+    await page.click('#rig-run');
+    await stateIs(page, 'running');
+    await page.waitForTimeout(400);
+    const k = await page.evaluate(() => window.__written.length);
+    if (how === 'Escape') await page.keyboard.press('Escape');
+    else await page.click('#rig-stop');
+    await stateIs(page, 'idle');
+    const after = await page.evaluate((from) => window.__written.slice(from).map((w) => String.fromCharCode(...w.bytes)).join(''), k);
+    const off = after.indexOf('t14188000000000000000\r');
+    assert.ok(off >= 0, `${how}: after it the worker wrote ${JSON.stringify(after)}`);
+    assert.ok(!after.slice(off).includes('t1418A1'), `${how}: no torque command after motor off`);
+    assert.match(await page.textContent('#rig-status'), /Stopped: .*request.*Motor off was sent/i, how);
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('Disconnect mid-run writes motor off before the port closes and keeps the recording', async () => {
+  const { page, errors } = await open();
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'running');
+  await page.waitForTimeout(600);
+  const k = await page.evaluate(() => window.__written.length);
+  await page.click('#rig-disconnect');
+  await stateIs(page, 'closed');
+  const after = await page.evaluate((from) => window.__written.slice(from).map((w) => String.fromCharCode(...w.bytes)).join(''), k);
+  const off = after.indexOf('t14188000000000000000\r');
+  assert.ok(off >= 0, `after Disconnect the worker wrote: ${JSON.stringify(after)}`);
+  assert.ok(!after.slice(off).includes('t1418A1'), 'no torque command after motor off');
+  const samples = Number(await page.getAttribute('#rig-panel', 'data-samples'));
+  assert.ok(samples > 50, `${samples}`);
+  await page.waitForFunction(() => document.querySelectorAll('#rig-recordings li').length > 0);
+  const first = await page.textContent('#rig-recordings li');
+  assert.equal(Number(/(\d+) samples/.exec(first)?.[1]), samples, first);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('reloading mid-run turns the motor off and keeps every sample the page had received', async () => {
   const { page } = await open();
   // The page's own log of the writes goes with it: a second tab of the same
@@ -147,6 +194,31 @@ test('reloading mid-run turns the motor off and keeps every sample the page had 
   });
   assert.deepEqual(stored, { samples: kept, rows: kept, increasing: true });
   await watcher.close();
+  await page.close();
+});
+
+test('a stash left by a closed page is moved into its recording once, and an unreadable one is dropped', async () => {
+  const { page } = await open();
+  const result = await page.evaluate(async () => {
+    const { openStore, STASH_PREFIX } = await import('./web/recording-store.js');
+    const store = await openStore();
+    const id = await store.begin({ link: 'v=1', transport: 'test' });
+    // Rows 0–2 reached IndexedDB; the page went away with rows 3–4 in flight.
+    await store.append(id, Float64Array.from([0, 1, 2, 3, 4, 5]), 2);
+    const stash = { run: id, batches: [{ from: 0, ncols: 2, rows: [0, 1, 2, 3, 4, 5] }, { from: 3, ncols: 2, rows: [6, 7, 8, null] }] };
+    localStorage.setItem(`${STASH_PREFIX}${id}`, JSON.stringify(stash));
+    localStorage.setItem(`${STASH_PREFIX}999999`, '{not json');
+    const again = await openStore();
+    const rows = Array.from(await again.rows(id), (v) => (Number.isNaN(v) ? 'NaN' : v));
+    const run = (await again.list()).find((r) => r.id === id);
+    const left = Object.keys(localStorage).filter((k) => k.startsWith(STASH_PREFIX));
+    // A second load finds nothing more to move.
+    const third = await openStore();
+    const rowsAfter = (await third.rows(id)).length;
+    await third.remove(id);
+    return { rows, samples: run.samples, left, rowsAfter };
+  });
+  assert.deepEqual(result, { rows: [0, 1, 2, 3, 4, 5, 6, 7, 8, 'NaN'], samples: 5, left: [], rowsAfter: 10 });
   await page.close();
 });
 

@@ -11,7 +11,7 @@
 //! [`IDLE_TIMEOUT`].
 
 use std::io::{ErrorKind, Read, Write};
-use std::net::{TcpListener, TcpStream};
+use std::net::{Shutdown, TcpListener, TcpStream};
 use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
 use std::thread::JoinHandle;
@@ -50,8 +50,12 @@ pub fn spawn(root: &Path, dir: &Path, port: u16) -> Result<(String, JoinHandle<(
     let handle = std::thread::spawn(move || {
         for stream in listener.incoming() {
             // A connection that failed before it was accepted is the
-            // client's to retry.
-            let Ok(stream) = stream else { continue };
+            // client's to retry; the pause keeps an error that repeats (no
+            // file descriptors left) from spinning a core.
+            let Ok(stream) = stream else {
+                std::thread::sleep(Duration::from_millis(10));
+                continue;
+            };
             let site = Arc::clone(&site);
             let spawned = std::thread::Builder::new()
                 .name("serve-connection".into())
@@ -117,10 +121,16 @@ impl Site {
     fn connection(&self, mut stream: TcpStream) {
         // Errors here are a client that went away: nothing to report.
         stream.set_read_timeout(Some(IDLE_TIMEOUT)).ok();
+        // A client that stops reading cannot hold the thread either.
+        stream.set_write_timeout(Some(IDLE_TIMEOUT)).ok();
         stream.set_nodelay(true).ok();
         let mut buf: Vec<u8> = Vec::with_capacity(4096);
         while let Some(answer) = self.next_request(&mut stream, &mut buf) {
-            if write_reply(&mut stream, &answer, &self.csp).is_err() || !answer.keep_alive {
+            if write_reply(&mut stream, &answer, &self.csp).is_err() {
+                return;
+            }
+            if !answer.keep_alive {
+                close_after_reply(stream);
                 return;
             }
             buf.drain(..answer.used);
@@ -169,6 +179,12 @@ impl Site {
                     )));
                 }
                 Ok(httparse::Status::Partial) => {}
+                Err(httparse::Error::TooManyHeaders) => {
+                    return Some(Answer::closing(Reply::text(
+                        431,
+                        "Request Header Fields Too Large",
+                    )));
+                }
                 Err(_) => return Some(Answer::closing(Reply::text(400, "Bad Request"))),
             }
             let mut chunk = [0u8; 4096];
@@ -197,16 +213,43 @@ impl Site {
     }
 }
 
+/// Closes a connection after its last reply without losing the reply: a
+/// socket closed with input unread (a body, the rest of an oversized head)
+/// is reset, and a reset can discard the reply before the client reads it.
+/// So: no more writes, then what the client still sends is read and
+/// dropped for a moment.
+fn close_after_reply(mut stream: TcpStream) {
+    if stream.shutdown(Shutdown::Write).is_err() {
+        return;
+    }
+    stream
+        .set_read_timeout(Some(Duration::from_millis(500)))
+        .ok();
+    let mut sink = [0u8; 4096];
+    let mut left: usize = 64 * 1024;
+    while left > 0 {
+        match stream.read(&mut sink) {
+            Ok(0) | Err(_) => return,
+            Ok(n) => left = left.saturating_sub(n),
+        }
+    }
+}
+
 fn write_reply(stream: &mut TcpStream, answer: &Answer, csp: &str) -> std::io::Result<()> {
     let reply = &answer.reply;
     let head = format!(
         "HTTP/1.1 {} {}\r\nContent-Type: {}\r\nContent-Length: {}\r\n\
          Content-Security-Policy: {csp}\r\nX-Content-Type-Options: nosniff\r\n\
-         Cache-Control: no-cache\r\nConnection: {}\r\n\r\n",
+         Cache-Control: no-cache\r\n{}Connection: {}\r\n\r\n",
         reply.status,
         reply.reason,
         reply.content_type,
         reply.body.len(),
+        if reply.status == 405 {
+            "Allow: GET, HEAD\r\n"
+        } else {
+            ""
+        },
         if answer.keep_alive {
             "keep-alive"
         } else {
@@ -454,7 +497,7 @@ mod tests {
     }
 
     #[test]
-    fn missing_files_are_404_other_methods_405_and_garbage_400_then_closed() {
+    fn missing_files_get_404_other_methods_405_oversized_heads_431_and_garbage_400() {
         let (addr, dir) = serve_scratch("errors");
         let mut s = connect(addr);
         let (status, headers, _) = get(&mut s, "/nope.js");
@@ -464,7 +507,26 @@ mod tests {
         );
         assert_eq!(get(&mut s, "/../Cargo.toml").0, 404);
         write!(s, "DELETE /a.js HTTP/1.1\r\nHost: x\r\n\r\n").unwrap_or_default();
-        assert_eq!(response(&mut s, false).0, 405);
+        let (status, headers, _) = response(&mut s, false);
+        assert_eq!((status, header(&headers, "allow")), (405, "GET, HEAD"));
+
+        let mut many = connect(addr);
+        let lines: String = (0..100).map(|i| format!("X-{i}: y\r\n")).collect();
+        write!(many, "GET /a.js HTTP/1.1\r\nHost: x\r\n{lines}\r\n").unwrap_or_default();
+        assert_eq!(response(&mut many, false).0, 431);
+
+        // A body is not read: the reply still arrives whole, then the close.
+        let mut post = connect(addr);
+        let body = "z".repeat(200_000);
+        write!(
+            post,
+            "POST /a.js HTTP/1.1\r\nHost: x\r\nContent-Length: {}\r\n\r\n",
+            body.len()
+        )
+        .unwrap_or_default();
+        post.write_all(body.as_bytes()).unwrap_or_default();
+        let (status, headers, _) = response(&mut post, false);
+        assert_eq!((status, header(&headers, "connection")), (405, "close"));
 
         let mut g = connect(addr);
         g.write_all(b"\x00\xff\x13 nonsense\r\n\r\n")
