@@ -169,7 +169,8 @@ async function close() {
     rig.disconnect(now());
     const out = rig.takeOutput();
     if (out && virtualRig) virtualRig.receive(out, now());
-    else if (out && writer) await writer.write(out).catch(() => {});
+    // A device that takes no more bytes cannot hold the close up for long.
+    else if (out && writer) await Promise.race([writer.write(out).catch(() => {}), new Promise((r) => setTimeout(r, 250))]);
     status();
   }
   try {
