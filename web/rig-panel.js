@@ -47,6 +47,8 @@ export function setupRigPanel({ getLink, download }) {
   let lastStatus = null;
   let lostDetail = null;
   let lastSaid = 0;
+  // What the page said when the last run ended, kept for when it closes.
+  let lastStop = null;
 
   openStore()
     .then((s) => {
@@ -160,10 +162,16 @@ export function setupRigPanel({ getLink, download }) {
     const jitter = m.jitter?.n > 0 ? `, period jitter p99 ${m.jitter.p99Ms.toFixed(2)} ms (max period ${m.jitter.maxPeriodMs.toFixed(1)} ms)` : '';
     const stats = m.stats ? `; ${m.stats.replies} replies, ${m.stats.garbage_bytes} garbage bytes` : '';
     if (m.event === 'disconnected') lostDetail = m.detail;
+    if (state === 'running') lastStop = null;
     if (m.event === 'disconnected' || (state === 'idle' && /disconnect/i.test(m.stopReason ?? ''))) {
-      say(`The device disconnected (${lostDetail ?? 'unknown cause'}). Motor off was sent; the session is idle. The recording (${m.samples} samples) is kept.`, true);
+      lastStop = { text: `The device disconnected (${lostDetail ?? 'unknown cause'}). Motor off was sent; the session is idle. The recording (${m.samples} samples) is kept.`, alarm: true };
+      say(lastStop.text, true);
     } else if (m.stopReason && state === 'idle') {
-      say(`Stopped: ${m.stopReason}. Motor off was sent. ${m.samples} samples recorded${stats}.`, !/finished|requested/i.test(m.stopReason));
+      lastStop = { text: `Stopped: ${m.stopReason}. Motor off was sent. ${m.samples} samples recorded${stats}.`, alarm: !/finished|on request/i.test(m.stopReason) };
+      say(lastStop.text, lastStop.alarm);
+    } else if (state === 'closed' && before !== 'closed' && lastStop) {
+      // How the last run ended stays on screen.
+      say(`${lastStop.text} The adapter is closed.`, lastStop.alarm);
     } else if (before !== state || performance.now() - lastSaid > 500) {
       // Routine updates at 2 Hz: every repaint of the page costs the loop's
       // two cores something.

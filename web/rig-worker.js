@@ -172,6 +172,12 @@ async function close() {
     // A device that takes no more bytes cannot hold the close up for long.
     else if (out && writer) await Promise.race([writer.write(out).catch(() => {}), new Promise((r) => setTimeout(r, 250))]);
     status();
+    // The page asks for them when the run ends, too late once it is gone.
+    try {
+      if (!rig.isEmpty()) post({ type: 'metrics', metrics: rig.metrics() });
+    } catch {
+      // Too few samples for metrics: the page shows none.
+    }
   }
   try {
     await reader?.cancel();

@@ -125,6 +125,8 @@ test('STOP and the Escape key each stop a run with motor off', async () => {
     assert.ok(off >= 0, `${how}: after it the worker wrote ${JSON.stringify(after)}`);
     assert.ok(!after.slice(off).includes('t1418A1'), `${how}: no torque command after motor off`);
     assert.match(await page.textContent('#rig-status'), /Stopped: .*request.*Motor off was sent/i, how);
+    // A stop the user asked for is not an alarm.
+    assert.equal(await page.evaluate(() => document.getElementById('rig-status').classList.contains('alarm')), false, how);
   }
   assert.deepEqual(errors, []);
   await page.close();
@@ -145,6 +147,9 @@ test('Disconnect mid-run writes motor off before the port closes and keeps the r
   assert.ok(!after.slice(off).includes('t1418A1'), 'no torque command after motor off');
   const samples = Number(await page.getAttribute('#rig-panel', 'data-samples'));
   assert.ok(samples > 50, `${samples}`);
+  assert.match(await page.textContent('#rig-status'), new RegExp(`Stopped: .*request.*Motor off was sent. ${samples} samples.*The adapter is closed`));
+  // The run's metrics, though the session that held them is gone.
+  await page.waitForFunction(() => document.querySelector('#rig-metrics dd[data-metric="itae_deg_s"]') !== null);
   await page.waitForFunction(() => document.querySelectorAll('#rig-recordings li').length > 0);
   const first = await page.textContent('#rig-recordings li');
   assert.equal(Number(/(\d+) samples/.exec(first)?.[1]), samples, first);
