@@ -197,8 +197,6 @@ class RecordingStore {
     tx.objectStore('runs').delete(id);
     const keys = await request(tx.objectStore('chunks').index('run').getAllKeys(id));
     for (const k of keys) tx.objectStore('chunks').delete(k);
-    await new Promise((resolve) => {
-      tx.oncomplete = resolve;
-    });
+    await committed(tx);
   }
 }

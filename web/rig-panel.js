@@ -167,7 +167,7 @@ export function setupRigPanel({ getLink, download }) {
       lastStop = { text: `The device disconnected (${lostDetail ?? 'unknown cause'}). Motor off was sent; the session is idle. The recording (${m.samples} samples) is kept.`, alarm: true };
       say(lastStop.text, true);
     } else if (m.stopReason && state === 'idle') {
-      lastStop = { text: `Stopped: ${m.stopReason}. Motor off was sent. ${m.samples} samples recorded${stats}.`, alarm: !/finished|on request/i.test(m.stopReason) };
+      lastStop = { text: `Stopped: ${m.stopReason}. Motor off was sent. ${m.samples} samples recorded${stats}.`, alarm: m.stopIsFault };
       say(lastStop.text, lastStop.alarm);
     } else if (state === 'closed' && before !== 'closed' && lastStop) {
       // How the last run ended stays on screen.

@@ -33,16 +33,17 @@ const post = (msg, transfer = []) => self.postMessage(msg, transfer);
  * one for the cores.
  */
 function status(extra = {}) {
+  const n = rig ? rig.len : 0;
   const msg = {
     type: 'state',
     state: rig ? rig.state() : 'closed',
     stopReason: rig?.stopReason() ?? null,
+    stopIsFault: rig?.stopIsFault() ?? false,
     stats: rig ? rig.stats() : null,
-    samples: rig ? rig.len : 0,
+    samples: n,
     ...extra,
   };
   let transfer = [];
-  const n = rig ? rig.len : 0;
   if (n > posted) {
     const cols = Object.fromEntries(columns.map((c) => [c, rig.column(c, posted)]));
     msg.rows = { from: posted, cols };
@@ -53,18 +54,26 @@ function status(extra = {}) {
   post(msg, transfer);
 }
 
+/**
+ * Writes to the port (or the virtual rig). Returns the port's promise, or
+ * undefined when there is nothing to wait for (no garbage a period).
+ */
 function write(bytes) {
-  if (!bytes) return;
+  if (!bytes) return undefined;
   if (virtualRig) {
     virtualRig.receive(bytes, now());
-    return;
+    return undefined;
   }
-  writer?.write(bytes).catch((err) => lost(`write failed: ${err?.message ?? err}`));
+  return writer?.write(bytes).catch((err) => lost(`write failed: ${err?.message ?? err}`));
 }
 
+/** Writes what the session has to say. */
 function flush() {
-  const out = rig?.takeOutput();
-  if (out) write(out);
+  return write(rig?.takeOutput());
+}
+
+function postMetrics() {
+  post({ type: 'metrics', metrics: rig && !rig.isEmpty() ? rig.metrics() : null });
 }
 
 /** The device is gone: motor off is queued (and tried), the session idles. */
@@ -88,12 +97,8 @@ function step() {
   }
   rig.tick(s);
   flush();
-  if (tick % 10 === 0) sendSamples();
+  if (tick % 10 === 0) status({ jitter: jitterStats() });
   tick += 1;
-}
-
-function sendSamples() {
-  status({ jitter: jitterStats() });
 }
 
 /** The run's period statistics, and the worker's wasm memory. */
@@ -167,14 +172,12 @@ async function close() {
     // Stopped at the user's request, then off and closed at once.
     rig.stop(now());
     rig.disconnect(now());
-    const out = rig.takeOutput();
-    if (out && virtualRig) virtualRig.receive(out, now());
     // A device that takes no more bytes cannot hold the close up for long.
-    else if (out && writer) await Promise.race([writer.write(out).catch(() => {}), new Promise((r) => setTimeout(r, 250))]);
+    await Promise.race([flush(), new Promise((r) => setTimeout(r, 250))]);
     status();
     // The page asks for them when the run ends, too late once it is gone.
     try {
-      if (!rig.isEmpty()) post({ type: 'metrics', metrics: rig.metrics() });
+      postMetrics();
     } catch {
       // Too few samples for metrics: the page shows none.
     }
@@ -239,9 +242,7 @@ const handlers = {
   csv() {
     post({ type: 'csv', text: rig ? rig.csv() : '' });
   },
-  metrics() {
-    post({ type: 'metrics', metrics: rig && !rig.isEmpty() ? rig.metrics() : null });
-  },
+  metrics: postMetrics,
   fault(m) {
     if (!virtualRig) throw new Error('faults can only be injected into the virtual rig');
     if (m.kind === 'drop') virtualRig.dropReplies(m.count ?? 5);

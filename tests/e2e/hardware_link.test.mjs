@@ -105,6 +105,14 @@ test('unplugging mid-run writes motor off, says so, and keeps the recording', as
   await page.close();
 });
 
+/** Of the writes from the k-th on, one is motor off (0x80) and no torque command follows it. */
+async function assertMotorOffSince(page, k, what) {
+  const after = await page.evaluate((from) => window.__written.slice(from).map((w) => String.fromCharCode(...w.bytes)).join(''), k);
+  const off = after.indexOf('t14188000000000000000\r');
+  assert.ok(off >= 0, `${what}: after it the worker wrote ${JSON.stringify(after)}`);
+  assert.ok(!after.slice(off).includes('t1418A1'), `${what}: no torque command after motor off`);
+}
+
 test('STOP and the Escape key each stop a run with motor off', async () => {
   const { page, errors } = await open();
   await connectAndArm(page);
@@ -120,10 +128,7 @@ test('STOP and the Escape key each stop a run with motor off', async () => {
     if (how === 'Escape') await page.keyboard.press('Escape');
     else await page.click('#rig-stop');
     await stateIs(page, 'idle');
-    const after = await page.evaluate((from) => window.__written.slice(from).map((w) => String.fromCharCode(...w.bytes)).join(''), k);
-    const off = after.indexOf('t14188000000000000000\r');
-    assert.ok(off >= 0, `${how}: after it the worker wrote ${JSON.stringify(after)}`);
-    assert.ok(!after.slice(off).includes('t1418A1'), `${how}: no torque command after motor off`);
+    await assertMotorOffSince(page, k, how);
     assert.match(await page.textContent('#rig-status'), /Stopped: .*request.*Motor off was sent/i, how);
     // A stop the user asked for is not an alarm.
     assert.equal(await page.evaluate(() => document.getElementById('rig-status').classList.contains('alarm')), false, how);
@@ -141,10 +146,7 @@ test('Disconnect mid-run writes motor off before the port closes and keeps the r
   const k = await page.evaluate(() => window.__written.length);
   await page.click('#rig-disconnect');
   await stateIs(page, 'closed');
-  const after = await page.evaluate((from) => window.__written.slice(from).map((w) => String.fromCharCode(...w.bytes)).join(''), k);
-  const off = after.indexOf('t14188000000000000000\r');
-  assert.ok(off >= 0, `after Disconnect the worker wrote: ${JSON.stringify(after)}`);
-  assert.ok(!after.slice(off).includes('t1418A1'), 'no torque command after motor off');
+  await assertMotorOffSince(page, k, 'Disconnect');
   const samples = Number(await page.getAttribute('#rig-panel', 'data-samples'));
   assert.ok(samples > 50, `${samples}`);
   assert.match(await page.textContent('#rig-status'), new RegExp(`Stopped: .*request.*Motor off was sent. ${samples} samples.*The adapter is closed`));

@@ -194,6 +194,13 @@ impl Rig {
         self.session.stop_reason().map(|r| r.to_string())
     }
 
+    /// Whether the last run ended on a fault (a limit, the watchdog, an
+    /// error flag) rather than a request, its end or a disconnect.
+    #[wasm_bindgen(js_name = stopIsFault)]
+    pub fn stop_is_fault(&self) -> bool {
+        self.session.stop_reason().is_some_and(|r| r.is_fault())
+    }
+
     /// The number of recorded samples.
     #[wasm_bindgen(getter)]
     pub fn len(&self) -> usize {

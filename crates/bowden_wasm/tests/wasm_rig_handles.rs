@@ -46,6 +46,7 @@ fn rig_and_virtual_rig_step_to_sixty_degrees_in_wasm() {
             "{adapter}: not running once the run is over"
         );
         assert!(!device.is_motor_on(), "{adapter}: motor off at the end");
+        assert!(!rig.stop_is_fault(), "{adapter}: finishing is not a fault");
         let theta = rig.column("theta_rad", 0).unwrap();
         let last = theta.get_index(theta.length() - 1).to_degrees();
         assert!((last - 60.0).abs() < 2.0, "{adapter}: {last}°");
@@ -53,6 +54,28 @@ fn rig_and_virtual_rig_step_to_sixty_degrees_in_wasm() {
         let back = Recording::from_csv(&rig.csv()).unwrap();
         assert_eq!(back.len(), rig.len());
     }
+}
+
+#[wasm_bindgen_test]
+fn a_motor_that_stops_replying_ends_the_run_on_a_fault() {
+    let mut rig = Rig::new("v=1", "slcan", 1).unwrap();
+    let mut device = VirtualRig::new("v=1", "slcan", 1).unwrap();
+    let mut t = 0.0;
+    rig.connect(t).unwrap();
+    rig.arm(t).unwrap();
+    for _ in 0..20 {
+        t += 0.005;
+        pump(&mut rig, &mut device, t);
+    }
+    rig.start(t).unwrap();
+    device.drop_replies(50);
+    for _ in 0..60 {
+        t += 0.005;
+        pump(&mut rig, &mut device, t);
+    }
+    assert_eq!(rig.state(), "idle");
+    assert!(rig.stop_reason().unwrap_or_default().contains("watchdog"));
+    assert!(rig.stop_is_fault());
 }
 
 #[wasm_bindgen_test]
