@@ -377,7 +377,7 @@ function wire() {
   $('reproduce').addEventListener('click', reproduceTable1);
   $('compute-fig6').addEventListener('click', computeFig6);
   $('reset').addEventListener('click', () => {
-    sim.loadLink('v=1');
+    sim.loadLink('');
     showLinkErrors([]);
     refreshControls();
     simulate();

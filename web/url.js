@@ -7,7 +7,7 @@ export function fragmentOf(loc) {
   return hash.startsWith('#') ? hash.slice(1) : hash;
 }
 
-/** The page URL for `link` (a canonical `v=1&…` fragment), on `base`. */
+/** The page URL for `link` (a canonical `v=2&…` fragment), on `base`. */
 export function urlFor(base, link) {
   const u = new URL(base);
   u.hash = link;

@@ -67,7 +67,7 @@ async function main() {
     [
       { f: () => new Sim().free(), every: 1 },
       { f: () => probe.run(), every: 1 },
-      { f: () => table1('v=1'), every: 8 },
+      { f: () => table1('v=2'), every: 8 },
     ],
     { warmup: 16, rounds: 320 },
   );
@@ -81,7 +81,7 @@ async function main() {
       ['≥ 3000× real time', (m) => realTime(m) >= 3000],
       ['≤ 4 ms', (m) => m <= 4],
     ]],
-    ["`table1('v=1')` (12 step runs + 2 sine runs)", table, false, [['≤ 100 ms', (m) => m <= 100]]],
+    ["`table1('v=2')` (12 step runs + 2 sine runs)", table, false, [['≤ 100 ms', (m) => m <= 100]]],
   ];
   console.log(`Node ${process.version}, ${new Date().toISOString().slice(0, 10)}; ` +
     `default run: ${periods} control periods, ${substeps} plant sub-steps, digest ${digest}`);

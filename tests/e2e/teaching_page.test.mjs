@@ -45,7 +45,7 @@ test('changing phi re-simulates: the metrics and the URL change', async () => {
   await page.waitForFunction(() => location.hash.includes('phi_deg=180'));
   const after = await metrics(page);
   assert.notEqual(after.overshoot_deg, before.overshoot_deg);
-  assert.equal(new URL(page.url()).hash, '#v=1&phi_deg=180');
+  assert.equal(new URL(page.url()).hash, '#v=2&phi_deg=180');
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -63,10 +63,10 @@ test('a slider works from the keyboard', async () => {
 });
 
 test('a copied link opens with the identical digest and metrics, as the CLI computes', async () => {
-  const { page } = await open('#v=1&phi_deg=90&ctrl=pid&load_kg=0.25');
+  const { page } = await open('#v=2&phi_deg=90&ctrl=pid&load_kg=0.25');
   await page.click('#copy-link');
   const url = await page.inputValue('#share-url');
-  assert.match(url, /#v=1&phi_deg=90&load_kg=0\.25&ctrl=pid$/);
+  assert.match(url, /#v=2&phi_deg=90&load_kg=0\.25&ctrl=pid$/);
   const digest = await page.textContent('#digest');
   const m = await metrics(page);
   const second = await open(new URL(url).hash);
@@ -80,27 +80,27 @@ test('a copied link opens with the identical digest and metrics, as the CLI comp
 });
 
 test('the JSON export is byte for byte what the CLI prints', async () => {
-  const { page } = await open('#v=1&phi_deg=360&obs=sto_implicit');
+  const { page } = await open('#v=2&phi_deg=360&obs=sto_implicit');
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
   const text = readFileSync(await download.path(), 'utf8');
-  assert.equal(text, cli(['run', '--link', '#v=1&phi_deg=360&obs=sto_implicit']));
+  assert.equal(text, cli(['run', '--link', '#v=2&phi_deg=360&obs=sto_implicit']));
   await page.close();
 });
 
 test('the CSV export downloads with the documented columns', async () => {
-  const { page } = await open('#v=1&dur_s=1');
+  const { page } = await open('#v=2&dur_s=1');
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
   assert.equal(download.suggestedFilename(), 'bowden-run.csv');
   const text = readFileSync(await download.path(), 'utf8');
   const lines = text.trimEnd().split('\n');
   assert.equal(lines[0], 't_s,ref_deg,theta_s_deg,theta_m_deg,vel_hat_deg_s,vel_bd_deg_s,tau_nm,current_a');
   assert.equal(lines.length, 1 + 201);
-  assert.equal(text, cli(['run', '--format', 'csv', '--link', 'v=1&dur_s=1']));
+  assert.equal(text, cli(['run', '--format', 'csv', '--link', 'v=2&dur_s=1']));
   await page.close();
 });
 
 test('a bad link names the bad keys, loads the rest, and the page still works', async () => {
-  const { page, errors } = await open('#v=1&phi_deg=9999&mu=0.2&ctrl=lqr&%3Cimg%20src%3Dx%3E=1');
+  const { page, errors } = await open('#v=2&phi_deg=9999&mu=0.2&ctrl=lqr&%3Cimg%20src%3Dx%3E=1');
   const banner = page.locator('#link-error');
   await banner.waitFor({ state: 'visible' });
   const text = await banner.textContent();
@@ -112,7 +112,7 @@ test('a bad link names the bad keys, loads the rest, and the page still works', 
   assert.equal(await page.inputValue('#param-phi_deg'), '0');
   await page.fill('#param-phi_deg', '90');
   await page.dispatchEvent('#param-phi_deg', 'change');
-  await page.waitForFunction(() => location.hash === '#v=1&phi_deg=90&mu=0.2');
+  await page.waitForFunction(() => location.hash === '#v=2&phi_deg=90&mu=0.2');
   assert.deepEqual(errors, []);
   await page.screenshot({ path: join(ARTIFACTS, 'bad-link.png') });
   await page.close();
@@ -132,7 +132,7 @@ test('an out-of-range number in a field shows the allowed range and changes noth
 });
 
 test('the canvas animates while playing', async () => {
-  const { page } = await open('#v=1&phi_deg=180');
+  const { page } = await open('#v=2&phi_deg=180');
   const snap = () => page.evaluate(() => document.getElementById('mechanism').toDataURL());
   const still = await snap();
   await page.click('#play');
@@ -162,7 +162,7 @@ test('Reproduce Table I shows 12 rows beside the paper and the trends', async ()
 });
 
 test('Compare runs the three controllers and tabulates them', async () => {
-  const { page } = await open('#v=1&phi_deg=90');
+  const { page } = await open('#v=2&phi_deg=90');
   await page.click('#compare');
   const panel = page.locator('#compare-panel');
   await panel.waitFor({ state: 'visible' });
@@ -171,7 +171,7 @@ test('Compare runs the three controllers and tabulates them', async () => {
   assert.deepEqual(head.slice(1), ['twisting', 'PID', 'adaptive (stand-in)']);
   const digests = await page.locator('#compare-table tbody tr:last-child td').allTextContents();
   assert.equal(new Set(digests).size, 3);
-  const pid = JSON.parse(cli(['run', '--link', 'v=1&phi_deg=90&ctrl=pid']));
+  const pid = JSON.parse(cli(['run', '--link', 'v=2&phi_deg=90&ctrl=pid']));
   assert.equal(digests[1], pid.digest);
   await panel.screenshot({ path: join(ARTIFACTS, 'compare.png') });
   await page.close();
@@ -182,7 +182,7 @@ for (const viewport of [
   { width: 1920, height: 1080 },
 ]) {
   test(`the page works at ${viewport.width}×${viewport.height}`, async () => {
-    const { page, errors } = await open('#v=1&phi_deg=450&load_kg=0.5', viewport);
+    const { page, errors } = await open('#v=2&phi_deg=450&load_kg=0.5', viewport);
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert.ok(overflow <= 0, `horizontal overflow of ${overflow} px`);
     const box = await page.locator('#mechanism').boundingBox();

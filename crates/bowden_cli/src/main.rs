@@ -42,7 +42,7 @@ struct Cli {
 /// The scenario options shared by the commands.
 #[derive(clap::Args)]
 struct ScenarioArgs {
-    /// An experiment link: a whole URL or just its fragment (`v=1&phi_deg=90`).
+    /// An experiment link: a whole URL or just its fragment (`v=2&phi_deg=90`).
     #[arg(long, value_name = "LINK")]
     link: Option<String>,
     /// Set a parameter, `key=value`, with the link's keys (repeatable; applied after --link).

@@ -40,7 +40,10 @@ fn bad_input_exits_2_with_one_line_that_names_the_problem() {
             "`mu`: `NaN` is not a finite number",
         ),
         (&["run", "--set", "ctrl"][..], "expected KEY=VALUE"),
-        (&["run", "--link", "#v=2&phi_deg=90"][..], "v=1"),
+        (
+            &["run", "--link", "#v=3&phi_deg=90"][..],
+            "this build reads v=1 and v=2",
+        ),
         (
             &["table1", "--link", "v=1&ctrl=lqr"][..],
             "allowed: twisting, pid, adaptive",
@@ -98,7 +101,7 @@ fn bad_input_exits_2_with_one_line_that_names_the_problem() {
 #[test]
 fn run_json_carries_link_digest_metrics_and_gain_check() {
     let v = json(&["run", "--set", "phi_deg=90", "--set", "ctrl=pid"]);
-    assert_eq!(v["link"], "v=1&phi_deg=90&ctrl=pid");
+    assert_eq!(v["link"], "v=2&phi_deg=90&ctrl=pid");
     assert_eq!(v["digest"].as_str().map(str::len), Some(16));
     for key in [
         "sse_deg",

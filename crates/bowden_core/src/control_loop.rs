@@ -4,7 +4,7 @@
 
 use crate::controller::{AnyController, ControlInput, Controller, NominalModel, Reference};
 use crate::observer::{AnyObserver, BackwardDifference, VelocityObserver};
-use crate::scenario::Scenario;
+use crate::scenario::{ObserverInput, Scenario};
 
 /// What one period produced.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -37,6 +37,8 @@ pub struct ControlLoop {
     difference: BackwardDifference,
     nominal: NominalModel,
     per_rad: f64,
+    /// Observer input units per rad/s² of predicted acceleration.
+    input_scale: f64,
     h_secs: f64,
     tau_max_nm: f64,
 }
@@ -52,6 +54,10 @@ impl ControlLoop {
             difference: BackwardDifference::new(scenario.h_secs()),
             nominal: NominalModel::from_scenario(scenario),
             per_rad,
+            input_scale: match scenario.obs_input {
+                ObserverInput::Model => per_rad,
+                ObserverInput::Law => 1.0,
+            },
             h_secs: scenario.h_secs(),
             tau_max_nm: scenario.tau_max_nm,
         }
@@ -116,7 +122,7 @@ impl ControlLoop {
     /// this sample in rad.
     fn advance(&mut self, tau_nm: f64, y_rad: f64) -> f64 {
         let pos_hat = self.observer.position() / self.per_rad;
-        let accel = self.nominal.acceleration(tau_nm, y_rad) * self.per_rad;
+        let accel = self.nominal.acceleration(tau_nm, y_rad) * self.input_scale;
         self.observer.advance(accel, self.h_secs);
         pos_hat
     }

@@ -56,8 +56,8 @@ pub mod trajectory;
 pub use metrics::Metrics;
 pub use params::{ParamKind, ParamSpec, PARAMS};
 pub use scenario::{
-    ControllerKind, ExperimentKind, GainUnits, Lambda0Source, ModelKind, ObserverKind, ParamError,
-    PidVelocity, Scenario,
+    ControllerKind, ExperimentKind, GainUnits, Lambda0Source, ModelKind, ObserverInput,
+    ObserverKind, ParamError, PidUnits, PidVelocity, Scenario,
 };
 pub use sim::run;
 pub use trajectory::Trajectory;

@@ -1,8 +1,11 @@
-//! Scenario links: a [`Scenario`] as the URL fragment `v=1&key=value&…`.
+//! Scenario links: a [`Scenario`] as the URL fragment `v=2&key=value&…`.
 //!
 //! A link lists only the parameters whose value differs from the default, in
 //! the canonical order of [`PARAMS`], so equal scenarios have equal links and
-//! a link stays short. Keys and values are percent-decoded (`%2E` is `.`; `+`
+//! a link stays short. Because a link omits defaults, each version has its
+//! own: a `v=1` link is read on top of the version-1 defaults
+//! ([`crate::params::V1_DEFAULTS`]), so it keeps the meaning it had when it
+//! was written, and links are written as [`VERSION`]. Keys and values are percent-decoded (`%2E` is `.`; `+`
 //! stays a plus, it is not a space). Every key and range comes from
 //! [`PARAMS`]: a new row is a new link key, with nothing to add here.
 //!
@@ -25,8 +28,12 @@ use crate::params::PARAMS;
 use crate::scenario::{ParamError, Scenario};
 use crate::text::Shown;
 
-/// The link format version this build writes and reads: the value of `v`.
-pub const VERSION: &str = "1";
+/// The link format version this build writes: the value of `v`.
+pub const VERSION: &str = "2";
+
+/// Every version this build reads, oldest first. Each is read on top of its
+/// own defaults ([`Scenario::defaults_of`]).
+pub const READ_VERSIONS: [&str; 2] = ["1", "2"];
 
 /// The longest link, in bytes, that [`decode`] reads; longer input is
 /// rejected before any parsing.
@@ -88,7 +95,7 @@ pub enum LinkError {
         /// The first pair as given.
         first: String,
     },
-    /// `v` is not [`VERSION`].
+    /// `v` is not one of [`READ_VERSIONS`].
     UnsupportedVersion {
         /// The version as given.
         found: String,
@@ -137,12 +144,12 @@ impl fmt::Display for LinkError {
             ),
             Self::MissingVersion { first } => write!(
                 f,
-                "the link starts with `{}`, not a version; allowed: `v={VERSION}` first (this build reads v={VERSION})",
+                "the link starts with `{}`, not a version; allowed: `v={VERSION}` first (this build reads v=1 and v=2)",
                 Shown(first)
             ),
             Self::UnsupportedVersion { found } => write!(
                 f,
-                "`v`: link version `{}` is not supported; this build reads v={VERSION}",
+                "`v`: link version `{}` is not supported; this build reads v=1 and v=2",
                 Shown(found)
             ),
             Self::MissingEquals { pair } => write!(f, "`{}` has no `=`; {PAIRS}", Shown(pair)),
@@ -173,7 +180,7 @@ impl From<ParamError> for LinkError {
     }
 }
 
-/// The link of `scenario`: `v=1`, then `key=value` for each parameter whose
+/// The link of `scenario`: `v=2`, then `key=value` for each parameter whose
 /// value differs from the default (bit for bit), in [`PARAMS`] order, with
 /// values in their shortest round-trip form ([`Scenario::value_text`]).
 ///
@@ -184,13 +191,13 @@ impl From<ParamError> for LinkError {
 /// ```
 /// use bowden_core::{link, Scenario};
 ///
-/// assert_eq!(link::encode(&Scenario::default()), "v=1");
+/// assert_eq!(link::encode(&Scenario::default()), "v=2");
 ///
 /// let mut s = Scenario::default();
 /// s.set("ctrl", "pid").unwrap();
 /// s.set("phi_deg", "360").unwrap();
 /// // Canonical order is the table's, whatever order the keys were set in.
-/// assert_eq!(link::encode(&s), "v=1&phi_deg=360&ctrl=pid");
+/// assert_eq!(link::encode(&s), "v=2&phi_deg=360&ctrl=pid");
 /// ```
 pub fn encode(scenario: &Scenario) -> String {
     let defaults = Scenario::default();
@@ -214,18 +221,19 @@ pub fn encode(scenario: &Scenario) -> String {
 /// The scenario of `link`, or the first reason it is not a valid link.
 ///
 /// `link` is a whole URL (what follows its first `#` is read), or just the
-/// fragment, with or without the `#`. Empty input, `#` and `v=1` give the
-/// defaults. Keys may come in any order; each at most once. Empty pairs (as
-/// in a trailing `&`) are skipped.
+/// fragment, with or without the `#`. Empty input, `#` and `v=2` give the
+/// defaults; `v=1` gives the version-1 defaults, so that an old link keeps
+/// its meaning. Keys may come in any order; each at most once. Empty pairs
+/// (as in a trailing `&`) are skipped.
 ///
 /// ```
 /// use bowden_core::link;
 ///
-/// let s = link::decode("http://127.0.0.1:8000/#v=1&phi_deg=360&ctrl=pid").unwrap();
+/// let s = link::decode("http://127.0.0.1:8000/#v=2&phi_deg=360&ctrl=pid").unwrap();
 /// assert_eq!(s.phi_deg, 360.0);
 /// assert_eq!(s.choice("ctrl"), Some("pid"));
 ///
-/// let err = link::decode("#v=1&phi_dg=90").unwrap_err();
+/// let err = link::decode("#v=2&phi_dg=90").unwrap_err();
 /// assert_eq!(
 ///     err.to_string(),
 ///     "unknown key `phi_dg` (did you mean `phi_deg`?)"
@@ -239,14 +247,14 @@ pub fn decode(link: &str) -> Result<Scenario, LinkError> {
 /// at its default, and all the errors, in link order: for the page, which
 /// shows what it could read and lists the rest.
 ///
-/// A link that breaks a limit, or whose version is missing or not
-/// [`VERSION`], gives the defaults and that one error: its pairs may mean
-/// something else. Every value in the result is within its [`PARAMS`] range.
+/// A link that breaks a limit, or whose version is missing or not one of
+/// [`READ_VERSIONS`], gives the defaults and that one error: its pairs may
+/// mean something else. Every value in the result is within its [`PARAMS`] range.
 ///
 /// ```
 /// use bowden_core::link;
 ///
-/// let (s, errors) = link::decode_lenient("#v=1&phi_deg=90&mu=NaN&ctrl=lqr&l1=6");
+/// let (s, errors) = link::decode_lenient("#v=2&phi_deg=90&mu=NaN&ctrl=lqr&l1=6");
 /// assert_eq!((s.phi_deg, s.l1), (90.0, 6.0));
 /// assert_eq!((s.mu, s.choice("ctrl")), (0.1, Some("twisting")));
 /// assert_eq!(errors.len(), 2);
@@ -288,11 +296,10 @@ fn decode_with(
         return Err(LinkError::TooManyPairs { pairs: count });
     }
 
-    let mut scenario = Scenario::default();
     let Some(first) = pairs.next() else {
-        return Ok(scenario);
+        return Ok(Scenario::default());
     };
-    check_version(first)?;
+    let mut scenario = Scenario::defaults_of(check_version(first)?);
     let mut seen = vec![false; PARAMS.len()];
     for pair in pairs {
         if let Err(e) = apply_pair(&mut scenario, &mut seen, pair) {
@@ -302,17 +309,15 @@ fn decode_with(
     Ok(scenario)
 }
 
-fn check_version(first: &str) -> Result<(), LinkError> {
+/// The version the first pair names, if this build reads it.
+fn check_version(first: &str) -> Result<&'static str, LinkError> {
     match split_pair(first) {
-        Ok((key, value)) if key == "v" => {
-            if value == VERSION {
-                Ok(())
-            } else {
-                Err(LinkError::UnsupportedVersion {
-                    found: value.into_owned(),
-                })
-            }
-        }
+        Ok((key, value)) if key == "v" => READ_VERSIONS
+            .into_iter()
+            .find(|v| *v == value)
+            .ok_or_else(|| LinkError::UnsupportedVersion {
+                found: value.into_owned(),
+            }),
         _ => Err(LinkError::MissingVersion {
             first: first.into(),
         }),

@@ -277,6 +277,15 @@ pub const PARAMS: &[ParamSpec] = &[
         doc: "Pretension of each cable by the compression springs (two_mass). It generates F0 and keeps both cables taut: beyond a cable torque of 2 T_pre r_s one cable goes slack and the stiffness halves. An assumption at the top of the usual 10–30 N, so that the ±2° sweep keeps both cables taut to 10 Hz.",
     },
     ParamSpec {
+        key: "pre_friction",
+        label: "Pretension friction share",
+        unit: "",
+        group: "plant model",
+        kind: number(0.0, 0.0, 1.0, 0.01),
+        equation: "(1)",
+        doc: "Share of the two cables' pretension 2 T_pre that rubs in the sheath (two_mass, rigid). A pair of antagonistic cables rubs with the sum of their tensions, so the sheath takes (1 − e^{−μφ}) max(share · 2 T_pre r_s, |τc|). 0: only the transmitted tension rubs.",
+    },
+    ParamSpec {
         key: "backlash_deg",
         label: "Gear backlash",
         unit: "deg",
@@ -284,6 +293,15 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.0, 0.0, 5.0, 0.01),
         equation: "",
         doc: "Total dead zone between the motor and the cables (two_mass). 0 turns it off; the MG4005 datasheet gives about 0.17°.",
+    },
+    ParamSpec {
+        key: "coulomb0_nm",
+        label: "Coulomb friction at φ = 0",
+        unit: "N·m",
+        group: "plant model",
+        kind: number(0.0, 0.0, 0.5, 0.001),
+        equation: "(2)",
+        doc: "Coulomb friction that does not depend on the bending (two_mass, rigid): the secondary's bearing and the cables where the sheath is straight.",
     },
     ParamSpec {
         key: "visc0_nms_per_rad",
@@ -418,6 +436,18 @@ pub const PARAMS: &[ParamSpec] = &[
         doc: "diff: the PID differentiates by backward difference, as a plain PID does. obs: it uses the selected observer's estimate.",
     },
     ParamSpec {
+        key: "pid_units",
+        label: "PID gain units",
+        unit: "",
+        group: "controller",
+        kind: ParamKind::Choice {
+            options: &["si", "lk"],
+            default: "si",
+        },
+        equation: "Sec. V-C",
+        doc: "What the PID gains are in. si: N·m per rad (Kp), per rad·s (Ki), per rad/s (Kd). lk: the LK motor's iqControl counts per degree (±2048 counts ↔ ±33 A, so one count is 33/2048 A × Kt × N of torque), as a program that sends the PID's output straight as the 0xA1 torque command would.",
+    },
+    ParamSpec {
         key: "ad_lambda",
         label: "Adaptive λ",
         unit: "1/s",
@@ -509,6 +539,18 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "(15)",
         doc: "sto_explicit: the super-twisting observer (15) by explicit Euler, as the paper apparently ran it. sto_implicit: the same observer by implicit Euler, chattering-free at h = 5 ms. diff: backward difference of the measurement.",
+    },
+    ParamSpec {
+        key: "obs_input",
+        label: "Observer input",
+        unit: "",
+        group: "observer",
+        kind: ParamKind::Choice {
+            options: &["model", "law"],
+            default: "model",
+        },
+        equation: "(15)",
+        doc: "The known input of the observer's velocity update (15). model: the acceleration the nominal model (10) predicts for the applied torque, converted to the law's units. law: the law's own number, (τ − τd feed-forward)/I, as it is, as a program that keeps angles in degrees end to end feeds it; the same as model when gain_units = rad.",
     },
     ParamSpec {
         key: "k1",
@@ -661,3 +703,10 @@ pub const PARAMS: &[ParamSpec] = &[
         doc: "Motor gearbox ratio. MG4005v2: 10:1.",
     },
 ];
+
+/// The defaults of link version 1 where they differ from [`PARAMS`], as
+/// (key, value text). A `v=1` link omits its defaults, so it is read on top
+/// of these and keeps the meaning, and the numbers, it had when it was
+/// written (`docs/LINKS.md`). Keys added since version 1 take here the value
+/// that reproduces what runs did before they existed.
+pub const V1_DEFAULTS: &[(&str, &str)] = &[];

@@ -3,7 +3,7 @@
 use alloc::string::String;
 use core::fmt;
 
-use crate::params::{ParamKind, ParamSpec, PARAMS};
+use crate::params::{ParamKind, ParamSpec, PARAMS, V1_DEFAULTS};
 use crate::text::Shown;
 
 /// The units the control and observer laws see their angles in.
@@ -72,6 +72,30 @@ pub enum PidVelocity {
     Observer,
 }
 
+/// What the PID's gains are in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PidUnits {
+    /// N·m per rad, per rad·s and per rad/s.
+    Si,
+    /// The LK motor's iqControl counts per degree (per degree·s, per °/s).
+    Lk,
+}
+
+impl PidUnits {
+    /// N·m of output per unit of the PID's output, times the law's units per
+    /// rad: the factor that makes the PID's sum a torque from errors in rad.
+    pub fn torque_per_si_unit(self, kt_nm_per_a: f64, gear: f64) -> f64 {
+        match self {
+            Self::Si => 1.0,
+            Self::Lk => {
+                // LK protocol V2.36, command 0xA1: iqControl ±2048 ↔ ±33 A (MG).
+                let amps_per_count = 33.0 / 2048.0;
+                180.0 / core::f64::consts::PI * amps_per_count * kt_nm_per_a * gear
+            }
+        }
+    }
+}
+
 /// How the velocity is estimated from the measured angle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ObserverKind {
@@ -81,6 +105,16 @@ pub enum ObserverKind {
     StoExplicit,
     /// Backward difference of the measurement.
     Diff,
+}
+
+/// What the super-twisting observer (15) is given as its known input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ObserverInput {
+    /// The acceleration the nominal model (10) predicts for the applied
+    /// torque, in the law's units.
+    Model,
+    /// The law's own number (τ − feed-forward)/I, unconverted.
+    Law,
 }
 
 /// Where the gain check takes λ0 from.
@@ -171,13 +205,15 @@ macro_rules! scenario_fields {
 }
 
 scenario_fields! {
-    numbers { dur_s, ref_deg, amp_deg, freq_hz, sweep_f0_hz, sweep_f1_hz, sweep_amp_deg, phi_deg, mu, f0_n, load_kg, arm_m, rm_m, rs_m, im_kgm2, is_kgm2, k_cable_nm_per_rad, c_cable_nms_per_rad, pretension_n, backlash_deg, visc0_nms_per_rad, visc1_nms_per_rad, stiction_ratio, stribeck_rad_s, phi_ref_deg, mu_ref, l1, l2, alpha, kp, ki, kd, ad_lambda, ad_kd, ad_gamma_i, ad_gamma_c, ad_gamma_v, ad_i0_kgm2, ad_fc0_nm, ad_fv0_nms_per_rad, ad_veps_rad_s, k1, k2, k3, k4, eps, lambda0, h_ms, plant_dt_ms, cpr, noise_counts, seed, tau_max_nm, kt_nm_per_a, gear }
+    numbers { dur_s, ref_deg, amp_deg, freq_hz, sweep_f0_hz, sweep_f1_hz, sweep_amp_deg, phi_deg, mu, f0_n, load_kg, arm_m, rm_m, rs_m, im_kgm2, is_kgm2, k_cable_nm_per_rad, c_cable_nms_per_rad, pretension_n, pre_friction, backlash_deg, coulomb0_nm, visc0_nms_per_rad, visc1_nms_per_rad, stiction_ratio, stribeck_rad_s, phi_ref_deg, mu_ref, l1, l2, alpha, kp, ki, kd, ad_lambda, ad_kd, ad_gamma_i, ad_gamma_c, ad_gamma_v, ad_i0_kgm2, ad_fc0_nm, ad_fv0_nms_per_rad, ad_veps_rad_s, k1, k2, k3, k4, eps, lambda0, h_ms, plant_dt_ms, cpr, noise_counts, seed, tau_max_nm, kt_nm_per_a, gear }
     choices {
         exp: ExperimentKind { "step" => Step, "sine" => Sine, "sweep" => Sweep },
         model: ModelKind { "two_mass" => TwoMass, "rigid" => Rigid, "double_integrator" => DoubleIntegrator },
         ctrl: ControllerKind { "twisting" => Twisting, "pid" => Pid, "adaptive" => Adaptive },
         pid_vel: PidVelocity { "diff" => Diff, "obs" => Observer },
+        pid_units: PidUnits { "si" => Si, "lk" => Lk },
         obs: ObserverKind { "sto_implicit" => StoImplicit, "sto_explicit" => StoExplicit, "diff" => Diff },
+        obs_input: ObserverInput { "model" => Model, "law" => Law },
         gain_units: GainUnits { "deg" => Degrees, "rad" => Radians },
         lambda0_src: Lambda0Source { "derived" => Derived, "given" => Given },
     }
@@ -289,6 +325,25 @@ impl Default for Scenario {
 }
 
 impl Scenario {
+    /// The defaults of link version `version`: [`Scenario::default`] for the
+    /// current one, and for `"1"` the version-1 defaults of [`V1_DEFAULTS`],
+    /// so that a `v=1` link keeps its meaning.
+    ///
+    /// ```
+    /// use bowden_core::Scenario;
+    /// assert_eq!(Scenario::defaults_of("2"), Scenario::default());
+    /// ```
+    pub fn defaults_of(version: &str) -> Self {
+        let mut s = Self::default();
+        if version == "1" {
+            for (key, text) in V1_DEFAULTS {
+                let applied = s.set(key, text);
+                debug_assert!(applied.is_ok(), "V1_DEFAULTS `{key}={text}`: {applied:?}");
+            }
+        }
+        s
+    }
+
     /// Sets `key` from its text form, validating against the table. On error
     /// nothing changes.
     pub fn set(&mut self, key: &str, text: &str) -> Result<(), ParamError> {
@@ -396,6 +451,17 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn every_version_1_default_is_a_valid_value_of_a_known_key() {
+        for (key, text) in V1_DEFAULTS {
+            assert!(Scenario::default().set(key, text).is_ok(), "{key}={text}");
+        }
+        let keys: alloc::vec::Vec<&str> = V1_DEFAULTS.iter().map(|(k, _)| *k).collect();
+        for (i, k) in keys.iter().enumerate() {
+            assert!(!keys[..i].contains(k), "{k} is listed twice");
         }
     }
 

@@ -94,27 +94,27 @@ fn duplicate_key_is_named() {
 fn missing_version_says_which_version_this_build_reads() {
     assert_eq!(
         message("phi_deg=90"),
-        "the link starts with `phi_deg=90`, not a version; allowed: `v=1` first (this build reads v=1)"
+        "the link starts with `phi_deg=90`, not a version; allowed: `v=2` first (this build reads v=1 and v=2)"
     );
     assert_eq!(
         message("phi_deg=90&v=1"),
-        "the link starts with `phi_deg=90`, not a version; allowed: `v=1` first (this build reads v=1)"
+        "the link starts with `phi_deg=90`, not a version; allowed: `v=2` first (this build reads v=1 and v=2)"
     );
     assert_eq!(
         message("v"),
-        "the link starts with `v`, not a version; allowed: `v=1` first (this build reads v=1)"
+        "the link starts with `v`, not a version; allowed: `v=2` first (this build reads v=1 and v=2)"
     );
 }
 
 #[test]
 fn other_versions_are_refused() {
     assert_eq!(
-        message("v=2&phi_deg=90"),
-        "`v`: link version `2` is not supported; this build reads v=1"
+        message("v=3&phi_deg=90"),
+        "`v`: link version `3` is not supported; this build reads v=1 and v=2"
     );
     assert_eq!(
         message("#v=01"),
-        "`v`: link version `01` is not supported; this build reads v=1"
+        "`v`: link version `01` is not supported; this build reads v=1 and v=2"
     );
 }
 
@@ -291,8 +291,8 @@ fn lenient_decoding_keeps_the_good_pairs() {
 fn lenient_decoding_of_a_bad_version_gives_the_defaults() {
     for (bad, error) in [
         (
-            "v=2&phi_deg=90",
-            LinkError::UnsupportedVersion { found: "2".into() },
+            "v=3&phi_deg=90",
+            LinkError::UnsupportedVersion { found: "3".into() },
         ),
         (
             "phi_deg=90&v=1",

@@ -8,7 +8,8 @@
 //! ```
 #![cfg(not(target_arch = "wasm32"))]
 
-use bowden_core::{link, ParamKind, PARAMS};
+use bowden_core::params::V1_DEFAULTS;
+use bowden_core::{link, ParamKind, ParamSpec, PARAMS};
 
 const BEGIN: &str = "<!-- keys: generated from PARAMS, do not edit by hand -->";
 const END: &str = "<!-- end of keys -->";
@@ -87,10 +88,10 @@ fn links_doc_examples_are_canonical() {
     let doc = doc();
     let examples = between(
         &doc,
-        "<!-- examples: each line starting with v=1 is checked -->",
+        "<!-- examples: each line starting with v=2 is checked -->",
         "<!-- end of examples -->",
     );
-    let links: Vec<&str> = examples.lines().filter(|l| l.starts_with("v=1")).collect();
+    let links: Vec<&str> = examples.lines().filter(|l| l.starts_with("v=2")).collect();
     assert!(links.len() >= 3, "{links:?}");
     for example in links {
         let s = link::decode(example).unwrap_or_else(|e| panic!("{example}: {e}"));
@@ -111,4 +112,39 @@ fn links_doc_error_table_matches_the_messages() {
         let message = link::decode(bad).err().map(|e| e.to_string());
         assert_eq!(shown.strip_suffix(" |"), message.as_deref(), "{bad}");
     }
+}
+
+/// The Markdown table of the version-1 defaults that differ from today's.
+fn v1_table() -> String {
+    let mut out = String::from("| key | v=1 default | v=2 default |\n|---|---|---|\n");
+    for (key, text) in V1_DEFAULTS {
+        let now = match ParamSpec::find(key).map(|p| p.kind) {
+            Some(ParamKind::Number { default, .. }) => format!("{default}"),
+            Some(ParamKind::Choice { default, .. }) => format!("`{default}`"),
+            None => "(unknown key)".into(),
+        };
+        let then = if text.parse::<f64>().is_ok() {
+            (*text).to_string()
+        } else {
+            format!("`{text}`")
+        };
+        out.push_str(&format!("| `{key}` | {then} | {now} |\n"));
+    }
+    out
+}
+
+#[test]
+fn links_doc_lists_the_version_1_defaults() {
+    let doc = doc();
+    let table = between(
+        &doc,
+        "<!-- v1 defaults: generated from V1_DEFAULTS, do not edit by hand -->",
+        "<!-- end of v1 defaults -->",
+    );
+    assert_eq!(
+        table.trim(),
+        v1_table().trim(),
+        "docs/LINKS.md's version-1 table is not the one V1_DEFAULTS generates; paste this over it:\n{}",
+        v1_table()
+    );
 }

@@ -107,7 +107,7 @@ impl Sim {
             .collect()
     }
 
-    /// The canonical link fragment of the current scenario (`v=1&…`).
+    /// The canonical link fragment of the current scenario (`v=2&…`).
     pub fn link(&self) -> String {
         link::encode(&self.scenario)
     }

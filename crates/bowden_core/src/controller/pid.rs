@@ -3,7 +3,8 @@
 use super::{ControlInput, Controller};
 use crate::scenario::{PidVelocity, Scenario};
 
-/// PID gains, on angles in radians and a torque in N·m.
+/// PID gains, on angles in radians and a torque in N·m (each multiplied by
+/// [`PidGains::scale`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PidGains {
     /// Kp, N·m/rad. Usually 140.
@@ -12,15 +13,20 @@ pub struct PidGains {
     pub ki: f64,
     /// Kd, N·m·s/rad. Usually 4.
     pub kd: f64,
+    /// N·m per unit of the PID's sum on errors in rad: 1 for SI gains, more
+    /// for gains in the LK motor's counts per degree
+    /// ([`crate::PidUnits`]).
+    pub scale: f64,
 }
 
 impl PidGains {
-    /// `kp`, `ki` and `kd` of the scenario.
+    /// `kp`, `ki` and `kd` of the scenario, in its `pid_units`.
     pub fn from_scenario(s: &Scenario) -> Self {
         Self {
             kp: s.kp,
             ki: s.ki,
             kd: s.kd,
+            scale: s.pid_units.torque_per_si_unit(s.kt_nm_per_a, s.gear),
         }
     }
 }
@@ -32,7 +38,7 @@ impl PidGains {
 /// ```
 /// use bowden_core::controller::{ControlInput, Controller, Pid, PidGains, Reference};
 /// use bowden_core::PidVelocity;
-/// let mut pid = Pid::new(PidGains { kp: 2.0, ki: 10.0, kd: 0.5 }, PidVelocity::Diff);
+/// let mut pid = Pid::new(PidGains { kp: 2.0, ki: 10.0, kd: 0.5, scale: 1.0 }, PidVelocity::Diff);
 /// let input = ControlInput {
 ///     y_rad: 0.0, vel_obs_rad_s: 0.0, vel_bd_rad_s: -1.0, h_secs: 0.1,
 ///     reference: Reference { pos_rad: 1.0, ..Default::default() },
@@ -67,6 +73,8 @@ impl Controller for Pid {
             PidVelocity::Observer => input.vel_obs_rad_s,
         };
         self.integral += e * input.h_secs;
-        self.gains.kp * e + self.gains.ki * self.integral + self.gains.kd * (r.vel_rad_s - v)
+        let g = self.gains;
+        // x · 1 is x to the bit, so SI gains give exactly the unscaled sum.
+        g.scale * (g.kp * e + g.ki * self.integral + g.kd * (r.vel_rad_s - v))
     }
 }

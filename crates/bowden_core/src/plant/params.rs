@@ -33,8 +33,12 @@ pub struct PlantParams {
     pub c_cable_nms_per_rad: f64,
     /// Pretension of each cable, N.
     pub pretension_n: f64,
+    /// Share of the pretension that rubs in the sheath.
+    pub pre_friction: f64,
     /// Total backlash, rad.
     pub backlash_rad: f64,
+    /// Coulomb friction independent of φ, N·m.
+    pub coulomb0_nm: f64,
     /// Viscous coefficient at φ = 0, N·m·s/rad.
     pub visc0_nms_per_rad: f64,
     /// Viscous growth per turn of bending, N·m·s/rad.
@@ -61,7 +65,9 @@ impl PlantParams {
             k_cable_nm_per_rad: s.k_cable_nm_per_rad,
             c_cable_nms_per_rad: s.c_cable_nms_per_rad,
             pretension_n: s.pretension_n,
+            pre_friction: s.pre_friction,
             backlash_rad: deg_to_rad(s.backlash_deg),
+            coulomb0_nm: s.coulomb0_nm,
             visc0_nms_per_rad: s.visc0_nms_per_rad,
             visc1_nms_per_rad: s.visc1_nms_per_rad,
             stiction_ratio: s.stiction_ratio,

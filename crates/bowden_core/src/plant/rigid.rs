@@ -26,7 +26,13 @@ impl Rigid {
         Self {
             inertia: params.effective_inertia(),
             load_gain: params.rm_m / params.rs_m * gain,
-            coulomb_nm: params.f0_n * (gain - 1.0) * params.rm_m,
+            coulomb_nm: params.f0_n * (gain - 1.0) * params.rm_m
+                + (1.0 - 1.0 / gain)
+                    * params.pre_friction
+                    * 2.0
+                    * params.pretension_n
+                    * params.rs_m
+                + params.coulomb0_nm,
             viscous: params.viscous(),
             params,
             theta: 0.0,

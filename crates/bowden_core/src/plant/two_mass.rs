@@ -38,6 +38,8 @@ pub struct TwoMass {
     slack_nm: f64,
     /// The share of |τc| that the sheath loses, 1 − e^{−μφ}.
     coulomb_share: f64,
+    /// The cable torque the pretension makes rub at rest, N·m.
+    pre_floor_nm: f64,
     theta_m: f64,
     omega_m: f64,
     theta_s: f64,
@@ -54,9 +56,10 @@ impl TwoMass {
         Self {
             rho: params.rm_m / params.rs_m,
             viscous: params.viscous(),
-            coulomb_base_nm: params.rs_m * params.f0_n * (gain - 1.0),
+            coulomb_base_nm: params.rs_m * params.f0_n * (gain - 1.0) + params.coulomb0_nm,
             slack_nm: 2.0 * params.pretension_n * params.rs_m,
             coulomb_share: loss,
+            pre_floor_nm: params.pre_friction * 2.0 * params.pretension_n * params.rs_m,
             params,
             theta_m: 0.0,
             omega_m: 0.0,
@@ -144,7 +147,8 @@ impl TwoMass {
     /// Friction levels (stick, slide) at the last cable torque and speed.
     fn friction_levels(&self) -> (f64, f64) {
         let p = &self.params;
-        let coulomb = self.coulomb_base_nm + self.coulomb_share * libm::fabs(self.tau_c);
+        let rubbing = libm::fabs(self.tau_c).max(self.pre_floor_nm);
+        let coulomb = self.coulomb_base_nm + self.coulomb_share * rubbing;
         let stick = p.stiction_ratio * coulomb;
         (
             stick,
