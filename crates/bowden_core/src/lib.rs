@@ -41,6 +41,7 @@ pub mod experiment;
 pub mod export;
 pub mod figures;
 pub mod gain_check;
+pub mod identify;
 pub mod link;
 pub mod math;
 pub mod metrics;

@@ -36,3 +36,11 @@ fn the_seed_changes_the_noise_and_only_the_noise() {
     b.set("noise_counts", "0").unwrap();
     assert_eq!(run(&a).digest(), run(&b).digest());
 }
+
+#[test]
+fn the_capstan_fit_digest_is_its_committed_constant() {
+    assert_eq!(
+        common::golden::capstan_fit().digest_hex(),
+        common::golden::CAPSTAN_FIT
+    );
+}

@@ -14,3 +14,11 @@ fn every_golden_scenario_digest_is_its_committed_constant_in_wasm() {
         assert_eq!(run(&s).digest_hex(), *digest, "{l}");
     }
 }
+
+#[wasm_bindgen_test]
+fn the_capstan_fit_digest_is_its_committed_constant_in_wasm() {
+    assert_eq!(
+        common::golden::capstan_fit().digest_hex(),
+        common::golden::CAPSTAN_FIT
+    );
+}

@@ -21,3 +21,38 @@ pub const CASES: &[(&str, &str)] = &[
 /// The digest of the default scenario.
 #[allow(dead_code)]
 pub const DEFAULT_SCENARIO: &str = CASES[0].1;
+
+/// The capstan law (1) fitted back from exact data: F_out at F_in = 5…50 N
+/// and φ = 0…360° for μ = 0.12, F0 = 3 N, from μ = 0.3, F0 = 10 N. Its
+/// digest is pinned natively and in wasm.
+#[allow(dead_code)]
+pub fn capstan_fit() -> bowden_core::identify::Fit {
+    use bowden_core::identify::{fit, Bounded, FitOptions};
+    use bowden_core::plant::friction::capstan_out;
+    let mut data = Vec::new();
+    for i in 1..=10 {
+        for j in 0..=4 {
+            let f_in = 5.0 * f64::from(i);
+            let phi = f64::from(j) * core::f64::consts::FRAC_PI_2;
+            data.push((f_in, phi, capstan_out(f_in, 0.12, phi, 3.0)));
+        }
+    }
+    fit(
+        &[
+            Bounded::log("mu", 0.01, 1.0),
+            Bounded::linear("f0_n", 0.0, 50.0),
+        ],
+        &[0.3, 10.0],
+        FitOptions::default(),
+        |p| {
+            data.iter()
+                .map(|(f_in, phi, out)| capstan_out(*f_in, p[0], *phi, p[1]) - out)
+                .collect()
+        },
+    )
+    .expect("valid bounds")
+}
+
+/// The digest of [`capstan_fit`].
+#[allow(dead_code)]
+pub const CAPSTAN_FIT: &str = "12d22fc17a3ddb40";
