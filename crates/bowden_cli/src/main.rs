@@ -9,6 +9,7 @@
 // No unwrap on anything a user can send; tests may.
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
+mod calibrate;
 mod drive;
 #[cfg(unix)]
 mod pty;
@@ -68,6 +69,20 @@ enum Command {
         #[arg(long, value_enum, default_value_t = TableFormat::Md)]
         format: TableFormat,
     },
+    /// Fit the plant's unknown parameters (friction, cable, encoder noise) to the paper's numbers.
+    ///
+    /// Prints the fitted set and, for every number of the paper it uses, the
+    /// paper's value, the simulated one and the residual: training, held out
+    /// and infeasible apart, then Table I's trends at the fitted set.
+    Calibrate {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        #[command(flatten)]
+        fit: calibrate::FitArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = TableFormat::Md)]
+        format: TableFormat,
+    },
     /// The data of one of the paper's figures.
     Figure {
         /// Which figure.
@@ -120,9 +135,20 @@ fn main() -> ExitCode {
         Command::Table1 { scenario, format } => scenario.build().map(|s| {
             let t = table1::table1(&s);
             match format {
-                TableFormat::Md => report::table1_markdown(&t),
+                TableFormat::Md => report::table1_report(&t),
                 TableFormat::Json => json(&t),
             }
+        }),
+        Command::Calibrate {
+            scenario,
+            fit,
+            format,
+        } => scenario.build().and_then(|s| {
+            let c = calibrate::run(&s, &fit)?;
+            Ok(match format {
+                TableFormat::Md => calibrate::markdown(&c),
+                TableFormat::Json => json(&calibrate::json(&c)),
+            })
         }),
         Command::Figure {
             name,

@@ -3,9 +3,11 @@
 
 use std::fmt::Write;
 
+use bowden_core::calibrate::{self, JouleReading, OvershootReading, Readings, Role};
 use bowden_core::figures::{fig11, fig6, FIG6_FREQS_HZ, PAPER_PHIS_DEG};
-use bowden_core::table1::{table1, Table1, CONTROLLERS, PAPER, PAPER_SIGMA};
-use bowden_core::{gain_check, Metrics, Scenario};
+use bowden_core::params::V1_DEFAULTS;
+use bowden_core::table1::{table1, Table1, Trend, CONTROLLERS, PAPER, PAPER_SIGMA};
+use bowden_core::{gain_check, ControllerKind, Metrics, Scenario};
 
 /// Table I as markdown: one table per metric, simulated value and the
 /// paper's in parentheses, then the trends.
@@ -66,6 +68,12 @@ pub fn table1_markdown(t: &Table1) -> String {
         }
         out.push('\n');
     }
+    out
+}
+
+/// Table I's cells, then its trends and, for each that does not hold, why.
+pub fn table1_report(t: &Table1) -> String {
+    let mut out = table1_markdown(t);
     writeln!(
         out,
         "\n### The paper's trends\n\n| trend | in the simulation | numbers |\n|---|---|---|"
@@ -76,25 +84,53 @@ pub fn table1_markdown(t: &Table1) -> String {
             out,
             "| {} | {} | {} |",
             cell(trend.claim),
-            if trend.holds {
-                "holds"
-            } else {
-                "**does not hold**"
-            },
+            verdict(trend.holds),
             cell(&trend.detail)
         )
         .ok();
     }
+    reasons(&mut out, &t.trends);
     out
 }
 
+fn verdict(holds: bool) -> &'static str {
+    if holds {
+        "holds"
+    } else {
+        "**does not hold**"
+    }
+}
+
+/// For each trend that does not hold, its reason under an anchor the page
+/// links to (`#trend-<key>`).
+fn reasons(out: &mut String, trends: &[Trend]) {
+    let failing: Vec<&Trend> = trends.iter().filter(|t| !t.holds).collect();
+    if failing.is_empty() {
+        return;
+    }
+    out.push_str("\nWhere a trend does not hold:\n\n");
+    for t in failing {
+        let why = if t.reason.is_empty() {
+            "No physical reason is known: the calibrated model simply does not show it."
+        } else {
+            t.reason.as_str()
+        };
+        writeln!(
+            out,
+            "- <a id=\"trend-{}\"></a>**{}** {}\n",
+            t.key, t.claim, why
+        )
+        .ok();
+    }
+}
+
 /// Text for a markdown table cell: pipes escaped.
-fn cell(text: &str) -> String {
+pub fn cell(text: &str) -> String {
     text.replace('|', "\\|")
 }
 
 /// Four significant digits; a dash for a missing value.
-fn fmt(v: Option<f64>) -> String {
+pub fn fmt(v: Option<f64>) -> String {
     match v {
         None => "—".into(),
         Some(v) if !v.is_finite() => "—".into(),
@@ -109,12 +145,62 @@ fn fmt(v: Option<f64>) -> String {
 /// The whole report.
 pub fn reproduction() -> String {
     let base = Scenario::default();
+    let readings = Readings::default();
     let t = table1(&base);
     let mut out = String::new();
     out.push_str(HEADER);
+
+    out.push_str("\n## The calibration\n\n");
+    out.push_str(CALIBRATION_NOTES);
+    calibration_section(&mut out, &base, readings);
+
     out.push_str("\n## Table I\n\n");
     out.push_str(&table1_markdown(&t));
-    out.push_str(TREND_NOTES);
+    let mut implicit = base.clone();
+    implicit.set("obs", "sto_implicit").ok();
+    let ti = table1(&implicit);
+    out.push_str("\n### The paper's trends, under both observer discretisations\n\n");
+    out.push_str("| trend | sto_explicit (default) | sto_implicit | numbers (sto_explicit) |\n|---|---|---|---|\n");
+    for (a, b) in t.trends.iter().zip(&ti.trends) {
+        writeln!(
+            out,
+            "| {} | {} | {} | {} |",
+            cell(a.claim),
+            verdict(a.holds),
+            verdict(b.holds),
+            cell(&a.detail)
+        )
+        .ok();
+    }
+    writeln!(
+        out,
+        "\n{} of {} trends hold under the default explicit observer, {} under the implicit one.",
+        t.trends.iter().filter(|t| t.holds).count(),
+        t.trends.len(),
+        ti.trends.iter().filter(|t| t.holds).count()
+    )
+    .ok();
+    reasons(&mut out, &t.trends);
+    out.push_str(IMPLICIT_NOTES);
+    for tr in ti
+        .trends
+        .iter()
+        .filter(|t| ["tw_sse", "sigma"].contains(&t.key))
+    {
+        writeln!(out, "- sto_implicit, {}: {}", tr.key, tr.detail).ok();
+    }
+
+    out.push_str("\n## Which readings the numbers support\n\n");
+    out.push_str(READINGS_NOTES);
+    readings_section(&mut out, &base);
+
+    out.push_str("\n## Encoder noise and sample-time jitter\n\n");
+    out.push_str(NOISE_NOTES);
+    noise_section(&mut out, &base, readings);
+
+    out.push_str("\n## The adaptive stand-in on the calibrated plant\n\n");
+    out.push_str(ADAPTIVE_NOTES);
+    adaptive_section(&mut out, &base);
 
     out.push_str("\n## Fig. 11: 1 Hz sine tracking\n\n");
     let (_, cases) = fig11(&base);
@@ -153,7 +239,7 @@ pub fn reproduction() -> String {
     }
     out.push_str(FIG6_NOTES);
 
-    out.push_str("\n## Gain check at the paper's settings\n\n");
+    out.push_str("\n## Gain check at the calibrated settings\n\n");
     for (units, phi) in [("deg", 0.0), ("deg", 360.0), ("rad", 0.0), ("rad", 360.0)] {
         let mut s = base.clone();
         s.set("gain_units", units).ok();
@@ -203,6 +289,194 @@ pub fn reproduction() -> String {
     out
 }
 
+/// The fitted set beside the version-1 values, the costs, and every
+/// observation at the defaults by role.
+fn calibration_section(out: &mut String, base: &Scenario, readings: Readings) {
+    let v1 = Scenario::defaults_of("1");
+    let cost = |s: &Scenario| {
+        0.5 * calibrate::training_residuals(s, readings)
+            .iter()
+            .map(|r| r * r)
+            .sum::<f64>()
+    };
+    writeln!(
+        out,
+        "The training cost ½Σr² is **{}** at these defaults, against {} at the version-1 defaults (the model before calibration).\n",
+        fmt(Some(cost(base))),
+        fmt(Some(cost(&v1)))
+    )
+    .ok();
+    out.push_str("| parameter | version 1 | calibrated | fitted within |\n|---|---:|---:|---|\n");
+    let fitted = calibrate::default_fit();
+    for (key, old) in V1_DEFAULTS {
+        let now = base.value_text(key).unwrap_or_default();
+        let bounds = fitted
+            .iter()
+            .find(|b| b.key == *key)
+            .map(|b| format!("{}–{}", b.lo, b.hi))
+            .unwrap_or_else(|| "a reading, not fitted (below)".into());
+        writeln!(out, "| `{key}` | {old} | {now} | {bounds} |").ok();
+    }
+    out.push_str("\nEach bound's physical justification is in its parameter's description (`docs/LINKS.md`, the page's tooltips).\n");
+    let obs = calibrate::observations(base, readings);
+    for (role, title) in [
+        (Role::Training, "Training: fitted"),
+        (Role::HeldOut, "Held out: predicted, never fitted"),
+        (
+            Role::Infeasible,
+            "Infeasible: the paper's own parameters rule these out",
+        ),
+    ] {
+        writeln!(
+            out,
+            "\n### {title}\n\n| what | paper | sim | residual | note |\n|---|---:|---:|---:|---|"
+        )
+        .ok();
+        for o in obs.iter().filter(|o| o.role == role) {
+            let paper = if o.target == o.paper {
+                fmt(Some(o.paper))
+            } else {
+                format!("{} (read as {})", fmt(Some(o.paper)), fmt(Some(o.target)))
+            };
+            writeln!(
+                out,
+                "| {} | {paper} | {} | {} | {} |",
+                cell(&o.what),
+                fmt(Some(o.sim)),
+                fmt(Some(o.residual)),
+                cell(&o.note)
+            )
+            .ok();
+        }
+    }
+}
+
+/// The training cost at the calibrated plant under each alternative reading.
+fn readings_section(out: &mut String, base: &Scenario) {
+    let cost = |s: &Scenario, r: Readings| {
+        0.5 * calibrate::training_residuals(s, r)
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+    };
+    let chosen = Readings::default();
+    out.push_str("| reading | training cost |\n|---|---:|\n");
+    writeln!(out, "| the defaults: overshoot in % of the step, Joule in A²·ms, `pid_units=lk`, `obs_input=model`, `obs=sto_explicit`, `phi_ref_src=true`, `gain_units=deg` | **{}** |", fmt(Some(cost(base, chosen)))).ok();
+    let mut r = chosen;
+    r.overshoot = OvershootReading::Degrees;
+    writeln!(
+        out,
+        "| overshoot in degrees, as labelled | {} |",
+        fmt(Some(cost(base, r)))
+    )
+    .ok();
+    let mut r = chosen;
+    r.joule = JouleReading::MilliampSquaredSeconds;
+    writeln!(
+        out,
+        "| Joule in mA²·s, as labelled | {} |",
+        fmt(Some(cost(base, r)))
+    )
+    .ok();
+    for (key, value, what) in [
+        ("pid_units", "si", "PID gains in N·m per rad"),
+        ("obs_input", "law", "the observer fed the law's number u"),
+        ("obs", "sto_implicit", "the observer by implicit Euler"),
+        (
+            "phi_ref_src",
+            "given",
+            "the linearisation at φ_ref = 0° whatever the bend",
+        ),
+        ("gain_units", "rad", "the laws on radians"),
+    ] {
+        let mut s = base.clone();
+        s.set(key, value).ok();
+        writeln!(
+            out,
+            "| {what} (`{key}={value}`) | {} |",
+            fmt(Some(cost(&s, chosen)))
+        )
+        .ok();
+    }
+}
+
+/// How the trends move with the encoder noise and the jitter.
+fn noise_section(out: &mut String, base: &Scenario, readings: Readings) {
+    out.push_str("| noise (counts) | jitter (ms) | training cost | trends that hold | twisting/PID Joule at 0° | PID ITAE 360°/0° | σ obs/σ BD at 0° |\n|---:|---:|---:|---:|---:|---:|---:|\n");
+    for noise in [0.0, base.noise_counts, 0.5, 1.0, 1.5] {
+        for jitter in [0.0, base.jitter_ms] {
+            let mut s = base.clone();
+            s.noise_counts = noise;
+            s.jitter_ms = jitter;
+            let t = table1(&s);
+            let cost = 0.5
+                * calibrate::training_residuals(&s, readings)
+                    .iter()
+                    .map(|x| x * x)
+                    .sum::<f64>();
+            let m = |ctrl, i| t.cell(ctrl, i).map(|c| c.metrics);
+            let ratio = |a: Option<f64>, b: Option<f64>| a.zip(b).map(|(a, b)| a / b);
+            writeln!(
+                out,
+                "| {noise} | {jitter} | {} | {} of {} | {} | {} | {} |",
+                fmt(Some(cost)),
+                t.trends.iter().filter(|t| t.holds).count(),
+                t.trends.len(),
+                fmt(ratio(
+                    m("twisting", 0).map(|m| m.joule_ma2s),
+                    m("pid", 0).map(|m| m.joule_ma2s)
+                )),
+                fmt(ratio(
+                    m("pid", 3).map(|m| m.itae_deg_s),
+                    m("pid", 0).map(|m| m.itae_deg_s)
+                )),
+                fmt(ratio(
+                    m("twisting", 0).map(|m| m.sigma_obs_deg_s),
+                    m("twisting", 0).map(|m| m.sigma_bd_deg_s)
+                )),
+            )
+            .ok();
+        }
+    }
+}
+
+/// Whether the adaptive stand-in settles: its torque and motion after the
+/// first second of a 6 s step, at the old and the new λ.
+fn adaptive_section(out: &mut String, base: &Scenario) {
+    out.push_str("| λ | φ | τ rms after 1 s (N·m) | saturated samples after 1 s | θs peak to peak after 1 s (deg) |\n|---:|---:|---:|---:|---:|\n");
+    for lambda in [65.0, base.ad_lambda] {
+        for phi in PAPER_PHIS_DEG {
+            let mut s = bowden_core::table1::scenario(base, ControllerKind::Adaptive, phi);
+            s.ad_lambda = lambda;
+            s.dur_s = 6.0;
+            let traj = bowden_core::run(&s);
+            let late: Vec<usize> = (0..traj.len()).filter(|&i| traj.t_s[i] >= 1.0).collect();
+            let rms = (late
+                .iter()
+                .map(|&i| traj.tau_nm[i] * traj.tau_nm[i])
+                .sum::<f64>()
+                / late.len().max(1) as f64)
+                .sqrt();
+            let saturated = late
+                .iter()
+                .filter(|&&i| traj.tau_nm[i].abs() >= s.tau_max_nm)
+                .count();
+            let (lo, hi) = late
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &i| {
+                    (lo.min(traj.theta_s_rad[i]), hi.max(traj.theta_s_rad[i]))
+                });
+            writeln!(
+                out,
+                "| {lambda} | {phi}° | {} | {saturated} | {} |",
+                fmt(Some(rms)),
+                fmt(Some((hi - lo).to_degrees()))
+            )
+            .ok();
+        }
+    }
+}
+
 const HEADER: &str = "# Reproducing the paper
 
 Generated by `cargo run --release -p bowden_cli -- reproduce > docs/REPRODUCTION.md`;
@@ -212,93 +486,134 @@ it by hand. Every number below is a simulation of the default scenario
 
 ## What a model can and cannot show
 
-A model cannot match a real rig's numbers, and this one does not try to fit
-them. It aims at the paper's *trends*. The plant's physics is the paper's
-where the paper gives it (the capstan law (1), the dynamics (2)–(10), r_m, r_s,
-I_m, I_s, μ, F0, the gear, the torque limit, the encoder) and an inference
-where it does not (the cable stiffness and damping, the viscous growth with φ,
-the stiction, the encoder noise); each inference is named in the parameter
-table and below.
+The plant's physics is the paper's where the paper gives it (the capstan law
+(1), the dynamics (2)–(10), r_m, r_s, I_m, I_s, μ, the gear, the torque limit,
+the encoder, the gains) and is **calibrated** to the paper's own measurements
+where it does not: the friction beyond the capstan law, the cable, the motor's
+rotor, the encoder noise and the sample-time jitter. One parameter set serves
+every bend. A model fitted to one rig's table cannot match every number, and
+some of the paper's numbers cannot come from any plant with the paper's stated
+parameters; each such cell, and each trend the model misses, carries its
+argument below.
 
 ## Modelling choices
 
-- **Gain units (`gain_units=deg`, default).** The laws (13), (15) have
-  fractional powers, so the paper's gains mean different controllers on
-  degrees and on radians. Read as degrees, with the law's output used in (11)
-  as it is, the twisting law lands near Table I (rise ≈ 0.1 s at φ = 0°, tens of
-  degrees of overshoot); read as radians it is several times slower. A program
-  that keeps angles in degrees end to end does exactly this, so it is the
-  default; `rad` is the dimensionally consistent alternative. The observer is
-  always fed the acceleration that the nominal model (10) predicts for the
-  applied torque, in its own units.
-- **Observer (`obs=sto_explicit`, default).** With explicit Euler at h = 5 ms
-  the observer settles into a 2-cycle whose σ (22) is about 130 deg/s: the size
-  of the paper's 130–397 deg/s. The implicit scheme (`sto_implicit`,
-  control.md §3) removes it.
-- **Friction.** The two-mass plant loses T_C = r_s F0 (e^{μφ} − 1) +
-  (1 − e^{−μφ}) |τc| in the sheath, with stiction 1.3 T_C and a viscous
-  term (b0 + b1 φ/2π) θ̇ that grows with the bending, the paper's finding.
-  The pretension springs generate F0 (Sec. II-B); pretension keeps both cables
-  taut until one goes slack and the stiffness halves.
-- **Encoder noise (`noise_counts=1`, default).** One count of Gaussian noise
-  on the 8192-count encoder. The backward difference multiplies it by 1/h, so
-  the PID (and the adaptive law), which differentiate by backward difference,
-  draw current all the time, while the twisting law sees the observer's
-  smooth estimate. That is the mechanism of the paper's Joule gap.
-- **PID** on the torque in SI units: Kp = 140 N·m/rad, Ki = 1, Kd = 4, on the
-  backward-difference velocity.
-- **Adaptive baseline: a stand-in.** The paper's [9] is not identified. The
-  stand-in is a Slotine–Li adaptive law with a Coulomb + viscous regressor,
-  eight parameters. The adaptation gains of control.md §2 (γ_I = 1e-3) drove
-  Î, a derivative gain, out of the sampled loop's stable range within tens of
-  milliseconds in this plant, so the defaults are γ_I = 1e-5, γ_c = 1e-2,
-  γ_v = 1e-3, with projection bounds near ten times the plant's values.
-- **Table I's φ_ref** is 0°: the controller does not know the bending, which
-  is the robustness the paper tests. Steps run 3 s.
+- **Friction.** The two-mass plant loses, when sliding,
+  T_C = c0 + r_s F0 (e^{μφ} − 1) + (1 − e^{−μφ}) max(share · 2 T_pre r_s, |τc|):
+  a bend-independent Coulomb term (bearings), the paper's F0 term (6), and the
+  capstan share of the larger of the pretension that rubs (two antagonistic
+  cables rub with the sum of their tensions) and the transmitted torque.
+  Stiction is a multiple of T_C, with a Stribeck fall, and a viscous term
+  (b0 + b1 φ/2π) θ̇ grows with the bend.
+- **The motor's rotor** (N² J_rotor) is on the plant's main joint; the
+  controller's model (8) keeps the paper's I_m.
+- **Sample-time jitter.** Each sample is taken δ after its nominal time (σ
+  calibrated, about 1.5 ms for a Raspberry Pi under Linux), and the laws and
+  the backward difference still divide by h.
+- **Gain units (`gain_units=deg`).** The laws (13), (15) have fractional
+  powers; read as degrees, with the law's output used in (11) as it is, the
+  paper's gains land near Table I, as a program that keeps angles in degrees
+  end to end would. `rad` is the dimensionally consistent alternative.
+- **The observer** is explicit Euler (`obs=sto_explicit`), fed the acceleration
+  the nominal model predicts (`obs_input=model`); its 2-cycle gives the
+  paper's σ of 130–400 deg/s.
+- **The PID's gains are LK iqControl counts per degree (`pid_units=lk`)**, as
+  a program that sends its output straight as the 0xA1 torque command would:
+  under that reading the paper's PID errors are possible at all (below).
+- **φ_ref follows the bend (`phi_ref_src=true`)** in Table I: the paper names
+  a φ_ref only for Fig. 11 (90° at both bends), so its Table I runs read as
+  linearised at the bend they ran at. Fig. 11 keeps φ_ref = 90°.
+- **The adaptive baseline is a stand-in** (the paper's [9] is not
+  identified): a Slotine–Li law with a Coulomb + viscous regressor, eight
+  parameters, λ = 55 (below).
+- Steps run 3 s.
 ";
 
-const TREND_NOTES: &str = "
-Where a trend does not hold, the reasons we know of:
+const CALIBRATION_NOTES: &str = "The defaults are what `bowden calibrate --link 'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55'` prints: the
+version-1 model, with the readings chosen below, fitted by bounded
+Levenberg–Marquardt (`levenberg-marquardt` on `nalgebra`) after a Halton search
+of the bounds; a test checks that it prints exactly `v=2`. The objective is
+½Σr² over the training rows, each residual the gap to the paper over a
+tolerance of its kind: 0.1° + 25 % on |sse|, 3° on overshoot, 10 % on rise
+time, 30 % on the ITAE at 0° and 20 % on its growth from 0° at 90–360° (how a
+controller degrades with the bend is the paper's point), 30 % on Joule, 50 % on
+σ, and 1 % point outside Fig. 6's stated bands. The fitted values are rounded
+to four significant digits, and everything below is at the rounded values.
+";
 
-- **PID steady-state error.** The paper's PID ends 1.66° off at 360°. A PID
-  with Kp = 140 N·m/rad would need 4 N·m to sit 1.66° off, more than the
-  motor's 2.5 N·m, so the rig's friction (or its PID's units) must differ
-  from what the paper states; in the model, the PID's error stays near the
-  encoder's noise and friction level.
-- **σ of the backward difference.** The paper's 2,611–11,967 deg/s are 100 to
-  1,000 times what an 8192-count encoder read at 200 Hz can produce (one count
-  over 5 ms is 8.8 deg/s). Something on the rig (timing jitter, missed
-  samples) made the backward difference far noisier than quantisation; the
-  model has only encoder noise, so the observer's σ is not 6 % of it.
-- **Joule losses** are reported in mA²·s with i = τ / (Kt N). The paper's
-  values imply tens of mA rms, while accelerating I_s at the observed rates
-  takes amps, so only the ratios between controllers compare.
+const IMPLICIT_NOTES: &str = "
+Under `sto_implicit` the observer no longer chatters, and the twisting law
+stalls against the friction: the explicit scheme's 2-cycle is a dither that
+carries it through the stiction, and with the dither gone the phantom velocity
+the observer reads while the joint sticks (it is told the torque accelerates
+the joint) takes the push away:
+";
+
+const READINGS_NOTES: &str =
+    "The table gives the training cost at the calibrated plant with one reading
+changed at a time and nothing refitted. The overshoot row fits much better as
+a percentage of the 60° step than as degrees (the adaptive law's 47.75 would
+be an 80 % overshoot), and the Joule row as Σi²·Δt with Δt counted in ms.
+
+Refitted from the version-1 model under each alternative instead (`bowden
+calibrate --link 'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&KEY=VALUE'`,
+about 20 s each, run when these defaults were fitted), the cost at the rounded
+fit and the trends that then hold are:
+
+| reading | refitted cost | trends that hold |
+|---|---:|---:|
+| the defaults | 130.4 | 11 of 17 |
+| `phi_ref_src=given` | 158.9 | 13 of 17 |
+| `pid_units=si` | 176.9 | 11 of 17 |
+| `obs_input=law` | 196.1 | 12 of 17 |
+| `obs=sto_implicit` | 486.5 | 6 of 17 |
+
+The defaults are the lowest cost; with the linearisation at φ_ref = 0° the
+fit ends in a less frictional plant, where two more trends hold and the
+twisting law is slower. The implicit observer's σ is a hundredth of the
+paper's, which rules it out as what the paper ran.
+
+";
+
+const NOISE_NOTES: &str = "The AMT102 is a capacitive quadrature encoder: it reads whole counts and
+flickers by a count at most, so the fit keeps `noise_counts` within 0–1.5.
+How the trends move with it and with the jitter, everything else at the
+defaults:
+
+";
+
+const ADAPTIVE_NOTES: &str =
+    "At control.md's λ = 65 the stand-in hunts at 0° on the calibrated plant, with
+saturated samples after the first second; λ = 55 is the largest of 65, 55, 50, …
+at which it settles at every bend. Its other seven parameters are as before.
+It is a held-out model: none of its numbers was fitted.
+
 ";
 
 const FIG11_NOTES: &str = "
-The amplitude is 30° (Fig. 11 does not state it). The model's feedback
+Held out. The amplitude is 30° (Fig. 11 does not state it); φ_ref is 90° at
+both bends, λ1 = 6 and k1 = 600, as the paper gives. The model's feedback
 linearisation knows the load exactly (τd in (11)), so the load changes the
 error much less than on the rig, where the paper attributes the growth to the
-cable stretching under load, which this model's cable does only through its
-stiffness.
+cable stretching under load.
 ";
 
 const FIG6_NOTES: &str = "
 The motor is in position mode: the main joint follows ±2° sines exactly (a
 geared motor's own position loop is stiff and fast next to the cables), and
 θs answers through the cables. Amplitudes are half the peak-to-peak of the
-last period. The paper reports ±6 % up to 5 Hz and +8 % at 10 Hz at 360°;
-the cable stiffness of 600 N·m/rad (a resonance near 34 Hz) was chosen to
-approach it.
+last period. The paper reports ±6 % up to 5 Hz, +8 % at 10 Hz at 360°, and
+±3.5 % below 2 Hz; the calibration fits the cable's stiffness and damping to
+those.
 ";
 
 const GAIN_NOTES: &str = "
-λ0 is derived from the disturbance bound of Fig. 2 (F0 term, viscous term
-neglected), in the observer's units. With the paper's gains, (19) admits
-λ0 < k2·k3/k1 = 0.76, so the conditions hold only where the bound is small;
-and (14) asks w to vanish with the velocity error, which Coulomb friction does
-not. The paper's gains therefore give practical, not exact, finite-time
-stability, consistent with its non-zero steady-state errors.
+λ0 is derived from the disturbance bound of Fig. 2 with the calibrated plant's
+whole friction at rest (the F0 term, the pretension that rubs and the bearings;
+viscous term neglected), in the observer's units. With the paper's gains, (19)
+admits λ0 < k2·k3/k1 = 0.76, and (14) asks w to vanish with the velocity
+error, which Coulomb friction does not: the paper's gains give practical, not
+exact, finite-time stability, consistent with its non-zero steady-state errors.
 ";
 
 const UNITS_NOTES: &str = "

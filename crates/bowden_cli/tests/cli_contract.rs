@@ -144,12 +144,24 @@ fn csv_has_the_documented_columns_and_a_row_per_sample() {
 }
 
 #[test]
-fn table1_has_twelve_cells_and_the_trends() {
+fn table1_has_twelve_cells_and_the_trends_each_failure_with_its_reason() {
     let v = json(&["table1", "--format", "json"]);
     assert_eq!(v["cells"].as_array().map(Vec::len), Some(12));
-    assert_eq!(v["trends"].as_array().map(Vec::len), Some(6));
+    let trends = v["trends"].as_array().expect("a list of trends");
+    assert_eq!(trends.len(), 17);
     let md = stdout(&["table1"]);
     assert!(md.contains("| twisting |") && md.contains("| adaptive |"));
+    for t in trends {
+        let key = t["key"].as_str().unwrap_or_default();
+        let holds = t["holds"].as_bool().expect("a verdict");
+        let reason = t["reason"].as_str().unwrap_or_default();
+        assert_eq!(holds, reason.is_empty(), "{key}: {reason}");
+        if !holds {
+            // The markdown gives each failure its anchor and its reason.
+            assert!(md.contains(&format!("<a id=\"trend-{key}\"></a>")), "{key}");
+            assert!(md.contains(reason), "{key}");
+        }
+    }
 }
 
 #[test]
@@ -176,4 +188,65 @@ fn reproduction_doc_is_what_the_cli_generates() {
         committed == generated,
         "docs/REPRODUCTION.md is stale: run `cargo run --release -p bowden_cli -- reproduce > docs/REPRODUCTION.md`"
     );
+}
+
+#[test]
+fn calibrating_the_version_1_model_prints_todays_defaults() {
+    // docs/REPRODUCTION.md's command: the version-1 model with the chosen
+    // readings, fitted, is exactly the v=2 defaults.
+    let v = json(&[
+        "calibrate",
+        "--link",
+        "v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["link"], "v=2", "{}", v["params"]);
+    assert_eq!(v["params"].as_object().map(|p| p.len()), Some(13));
+    for group in ["training", "held_out", "infeasible"] {
+        let rows = v[group].as_array().expect("a list");
+        assert!(!rows.is_empty(), "{group}");
+        for row in rows {
+            assert!(row["what"].is_string() && row["paper"].is_f64(), "{row}");
+        }
+    }
+    assert!(v["trends"].as_array().is_some_and(|t| t.len() >= 10));
+    assert!(v["cost"].as_f64().is_some_and(|c| c.is_finite() && c > 0.0));
+    let digest = v["digest"].as_str().unwrap_or_default();
+    assert!(digest.len() == 16 && digest.chars().all(|c| c.is_ascii_hexdigit()));
+}
+
+#[test]
+fn calibrate_refuses_a_bad_fit_with_one_line_and_exit_code_2() {
+    for (args, needle) in [
+        (
+            &["--fit", "nope"][..],
+            "--fit: unknown key `nope`; allowed: numeric keys",
+        ),
+        (&["--fit", "obs"][..], "`obs` is a choice, not a number"),
+        (&["--fit", "f0_n,f0_n"][..], "`f0_n` is listed twice"),
+        (
+            &["--bound", "f0_n=5:1"][..],
+            "`f0_n`: the bounds 5:1 are inverted or empty; allowed: LO < HI",
+        ),
+        (
+            &["--bound", "f0_n=0:100"][..],
+            "`f0_n`: the bounds 0:100 are outside its range; allowed: within 0 to 50",
+        ),
+        (
+            &["--bound", "stribeck_rad_s=0:0.1"][..],
+            "`stribeck_rad_s`: the lower bound 0 is not positive",
+        ),
+        (&["--bound", "mu=0:1"][..], "`mu` is not fitted"),
+        (&["--bound", "f0_n=a:1"][..], "`a` is not a finite number"),
+        (&["--bound", "f0_n"][..], "expected KEY=LO:HI"),
+    ] {
+        let mut all = vec!["calibrate"];
+        all.extend_from_slice(args);
+        let out = bowden(&all);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
 }

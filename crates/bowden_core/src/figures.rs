@@ -309,6 +309,7 @@ pub fn fig11_scenario(base: &Scenario, phi_deg: f64, load_kg: f64) -> Scenario {
     s.exp = ExperimentKind::Sine;
     s.freq_hz = 1.0;
     s.phi_ref_deg = 90.0;
+    s.phi_ref_src = crate::scenario::PhiRefSource::Given;
     s.l1 = 6.0;
     s.k1 = 600.0;
     s.phi_deg = phi_deg;

@@ -4,8 +4,8 @@ use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
 
-use crate::math::deg_to_rad;
-use crate::plant::friction::{disturbance_w, effective_inertia};
+use crate::plant::friction::effective_inertia;
+use crate::plant::PlantParams;
 use crate::scenario::{Lambda0Source, Scenario};
 
 /// One inequality, evaluated.
@@ -49,11 +49,14 @@ impl GainCheck {
 /// The bound of the disturbance w of (12) over bending angles in
 /// [0, `phi_deg`], with the viscous term neglected as in Fig. 2, in rad/s².
 ///
-/// w = I⁻¹ F0 (1 − e^{μφ}) r_m grows with φ, so the bound is its value at φ.
+/// Fig. 2's w = I⁻¹ F0 (1 − e^{μφ}) r_m, with the plant's whole Coulomb
+/// friction at rest in place of the F0 term alone (the two are the same for
+/// a plant with no pretension friction and no bend-independent friction,
+/// the paper's). It grows with φ, so the bound is its value at φ.
 pub fn disturbance_bound_rad_s2(s: &Scenario) -> f64 {
-    let phi = deg_to_rad(s.phi_deg);
-    let inertia = effective_inertia(s.im_kgm2, s.is_kgm2, s.rm_m, s.rs_m, s.mu, phi);
-    disturbance_w(s.f0_n, s.mu, phi, s.rm_m, inertia)
+    let p = PlantParams::from_scenario(s);
+    let inertia = effective_inertia(s.im_kgm2, s.is_kgm2, s.rm_m, s.rs_m, s.mu, p.phi_rad);
+    p.static_coulomb_nm() / inertia
 }
 
 fn condition(
@@ -109,10 +112,16 @@ impl core::fmt::Display for Short {
 /// ```
 /// use bowden_core::gain_check::check;
 /// use bowden_core::Scenario;
-/// // The paper's gains at φ = 0, in radians: w = 0, every condition holds.
-/// let mut s = Scenario::default();
+/// // The paper's gains at φ = 0, in radians, on the paper's plant (no
+/// // friction at all without a bend: the version-1 defaults): w = 0, every
+/// // condition holds.
+/// let mut s = Scenario::defaults_of("1");
 /// s.set("gain_units", "rad").unwrap();
 /// assert!(check(&s).all_hold());
+/// // The calibrated plant's bearings rub even without a bend: λ0 > λ1.
+/// let mut s = Scenario::default();
+/// s.set("gain_units", "rad").unwrap();
+/// assert!(!check(&s).all_hold());
 /// ```
 pub fn check(s: &Scenario) -> GainCheck {
     let per_rad = s.gain_units.per_rad();

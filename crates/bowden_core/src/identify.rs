@@ -11,7 +11,7 @@
 //! slips), which is what the calibration needs.
 //!
 //! Everything is plain `f64` arithmetic and `libm`, in a fixed order, so a fit
-//! gives the same bits natively and in wasm ([`Fit::digest`] pins that).
+//! gives the same bits natively and in wasm ([`Fit::digest_hex`] pins that).
 
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -91,7 +91,7 @@ impl Bounded {
     }
 
     /// The coordinate z of `value`, which must lie within the bounds. A value
-    /// on a bound maps to ±[`Z_MAX`], as near the bound as z reaches.
+    /// on a bound maps to ±36, as near the bound as z reaches.
     pub fn coordinate(&self, value: f64) -> f64 {
         let s = match self.scale {
             Scale::Linear => (value - self.lo) / (self.hi - self.lo),
@@ -109,7 +109,8 @@ impl Bounded {
         }
     }
 
-    fn check(&self, start: f64) -> Result<(), FitError> {
+    /// Checks the bounds: finite, `lo < hi`, and `0 < lo` on a log scale.
+    pub fn validate(&self) -> Result<(), FitError> {
         let key = || self.key.clone();
         if !(self.lo.is_finite() && self.hi.is_finite()) {
             return Err(FitError::NonFiniteBound { key: key() });
@@ -127,9 +128,14 @@ impl Bounded {
                 lo: self.lo,
             });
         }
+        Ok(())
+    }
+
+    fn check(&self, start: f64) -> Result<(), FitError> {
+        self.validate()?;
         if !(self.lo..=self.hi).contains(&start) {
             return Err(FitError::StartOutOfBounds {
-                key: key(),
+                key: self.key.clone(),
                 start,
                 lo: self.lo,
                 hi: self.hi,

@@ -59,7 +59,7 @@ pub enum ControllerKind {
     Twisting,
     /// PID on the torque.
     Pid,
-    /// The Slotine–Li adaptive friction compensator (stand-in for [9]).
+    /// The Slotine–Li adaptive friction compensator (stand-in for \[9\]).
     Adaptive,
 }
 
@@ -105,6 +105,15 @@ pub enum ObserverKind {
     StoExplicit,
     /// Backward difference of the measurement.
     Diff,
+}
+
+/// Where the feedback linearisation takes its bending angle from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PhiRefSource {
+    /// `phi_ref_deg`.
+    Given,
+    /// The plant's true `phi_deg`.
+    True,
 }
 
 /// What the super-twisting observer (15) is given as its known input.
@@ -205,7 +214,7 @@ macro_rules! scenario_fields {
 }
 
 scenario_fields! {
-    numbers { dur_s, ref_deg, amp_deg, freq_hz, sweep_f0_hz, sweep_f1_hz, sweep_amp_deg, phi_deg, mu, f0_n, load_kg, arm_m, rm_m, rs_m, im_kgm2, is_kgm2, k_cable_nm_per_rad, c_cable_nms_per_rad, pretension_n, pre_friction, backlash_deg, coulomb0_nm, visc0_nms_per_rad, visc1_nms_per_rad, stiction_ratio, stribeck_rad_s, phi_ref_deg, mu_ref, l1, l2, alpha, kp, ki, kd, ad_lambda, ad_kd, ad_gamma_i, ad_gamma_c, ad_gamma_v, ad_i0_kgm2, ad_fc0_nm, ad_fv0_nms_per_rad, ad_veps_rad_s, k1, k2, k3, k4, eps, lambda0, h_ms, plant_dt_ms, cpr, noise_counts, seed, tau_max_nm, kt_nm_per_a, gear }
+    numbers { dur_s, ref_deg, amp_deg, freq_hz, sweep_f0_hz, sweep_f1_hz, sweep_amp_deg, phi_deg, mu, f0_n, load_kg, arm_m, rm_m, rs_m, im_kgm2, rotor_kgm2, is_kgm2, k_cable_nm_per_rad, c_cable_nms_per_rad, pretension_n, pre_friction, backlash_deg, coulomb0_nm, visc0_nms_per_rad, visc1_nms_per_rad, stiction_ratio, stribeck_rad_s, phi_ref_deg, mu_ref, l1, l2, alpha, kp, ki, kd, ad_lambda, ad_kd, ad_gamma_i, ad_gamma_c, ad_gamma_v, ad_i0_kgm2, ad_fc0_nm, ad_fv0_nms_per_rad, ad_veps_rad_s, k1, k2, k3, k4, eps, lambda0, h_ms, plant_dt_ms, cpr, noise_counts, jitter_ms, seed, tau_max_nm, kt_nm_per_a, gear }
     choices {
         exp: ExperimentKind { "step" => Step, "sine" => Sine, "sweep" => Sweep },
         model: ModelKind { "two_mass" => TwoMass, "rigid" => Rigid, "double_integrator" => DoubleIntegrator },
@@ -214,6 +223,7 @@ scenario_fields! {
         pid_units: PidUnits { "si" => Si, "lk" => Lk },
         obs: ObserverKind { "sto_implicit" => StoImplicit, "sto_explicit" => StoExplicit, "diff" => Diff },
         obs_input: ObserverInput { "model" => Model, "law" => Law },
+        phi_ref_src: PhiRefSource { "given" => Given, "true" => True },
         gain_units: GainUnits { "deg" => Degrees, "rad" => Radians },
         lambda0_src: Lambda0Source { "derived" => Derived, "given" => Given },
     }
@@ -392,6 +402,14 @@ impl Scenario {
             return Some(alloc::format!("{v}"));
         }
         self.choice(key).map(String::from)
+    }
+
+    /// The bending angle the feedback linearisation (11) assumes, deg.
+    pub fn assumed_phi_deg(&self) -> f64 {
+        match self.phi_ref_src {
+            PhiRefSource::Given => self.phi_ref_deg,
+            PhiRefSource::True => self.phi_deg,
+        }
     }
 
     /// The control period h in seconds.

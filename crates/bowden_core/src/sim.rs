@@ -2,7 +2,7 @@
 //! observer at the control period, one recorded row per period.
 
 use crate::control_loop::{ControlLoop, LoopOutput};
-use crate::encoder::Encoder;
+use crate::encoder::{Encoder, Normal};
 use crate::experiment::Experiment;
 use crate::plant::{AnyPlant, Plant};
 use crate::scenario::Scenario;
@@ -49,6 +49,7 @@ pub fn run(scenario: &Scenario) -> Trajectory {
         scenario.noise_counts,
         scenario.seed as u64,
     );
+    let mut jitter = SampleJitter::of(scenario);
     let mut control = ControlLoop::from_scenario(scenario, plant.angle_rad());
     let amps_per_nm = 1.0 / (scenario.kt_nm_per_a * scenario.gear);
 
@@ -75,10 +76,44 @@ pub fn run(scenario: &Scenario) -> Trajectory {
         let out = control.step(y, reference);
         traj.push(row(t, reference.pos_rad, &plant, &out, amps_per_nm));
         if k < steps.periods {
-            plant.step_many(out.tau_nm, steps.dt_secs, steps.substeps);
+            let dt = jitter
+                .as_mut()
+                .map_or(steps.dt_secs, |j| j.next_substep(h, steps.substeps));
+            plant.step_many(out.tau_nm, dt, steps.substeps);
         }
     }
     traj
+}
+
+/// When each closed-loop sample is really taken: δ_k after its nominal time
+/// k·h, Gaussian with σ = `jitter_ms`, cut at ±0.45 h so that samples keep
+/// their order. The first sample is on time. The plant runs in real time
+/// between samples; the laws, which count samples, do not know.
+struct SampleJitter {
+    normal: Normal,
+    sigma_secs: f64,
+    offset_secs: f64,
+}
+
+impl SampleJitter {
+    /// `None` without jitter: the run then keeps its fixed sub-step, bit for bit.
+    fn of(s: &Scenario) -> Option<Self> {
+        (s.jitter_ms > 0.0).then(|| Self {
+            // Its own stream, so that jitter does not change the encoder noise.
+            normal: Normal::new((s.seed as u64) ^ 0x9e37_79b9_7f4a_7c15),
+            sigma_secs: s.jitter_ms * 1e-3,
+            offset_secs: 0.0,
+        })
+    }
+
+    /// The sub-step of the period from this sample to the next.
+    fn next_substep(&mut self, h: f64, substeps: usize) -> f64 {
+        let limit = 0.45 * h;
+        let next = (self.sigma_secs * self.normal.sample()).clamp(-limit, limit);
+        let dt = (h + next - self.offset_secs) / substeps as f64;
+        self.offset_secs = next;
+        dt
+    }
 }
 
 fn row(t: f64, ref_rad: f64, plant: &AnyPlant, out: &LoopOutput, amps_per_nm: f64) -> Row {

@@ -85,12 +85,18 @@ pub struct Cell {
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Trend {
-    /// The claim, in words.
+    /// A stable name for the trend, for links to its reason (`tw_sse`, …).
+    pub key: &'static str,
+    /// The claim, in words, with where the paper makes it.
     pub claim: &'static str,
     /// Whether the simulation shows it.
     pub holds: bool,
     /// The simulated numbers behind the verdict.
     pub detail: String,
+    /// Why the model misses it, with the numbers: for a verdict of "does
+    /// not hold". Empty when it holds, or where nothing is known to stand in
+    /// the way.
+    pub reason: String,
 }
 
 /// The simulated Table I.
@@ -153,62 +159,256 @@ fn list(v: &[f64]) -> String {
     parts.join(", ")
 }
 
+/// The twisting law's push at rest `err_deg` off the target, N·m: the
+/// position term of (13) alone, made a torque by (11) with the inertia it
+/// assumes at the true bend `phi_deg`.
+fn twisting_push_nm(base: &Scenario, phi_deg: f64, err_deg: f64) -> f64 {
+    let mut s = base.clone();
+    s.phi_deg = phi_deg;
+    let nominal = crate::controller::NominalModel::from_scenario(&s);
+    let err = crate::math::deg_to_rad(err_deg) * s.gain_units.per_rad();
+    nominal.inertia_kgm2 * s.l2 * libm::pow(err, s.alpha / (2.0 - s.alpha))
+}
+
+/// Why the model can miss a trend: the physical argument, with the numbers
+/// of `base` and of the paper.
+fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
+    let amps_per_nm = 1.0 / (base.kt_nm_per_a * base.gear);
+    match key {
+        "sigma" => {
+            let q_deg = 360.0 / if base.cpr > 0.0 { base.cpr } else { 8192.0 };
+            let per_count = libm::sqrt(6.0) * q_deg / base.h_secs();
+            format!(
+                "The paper's backward-difference σ is 2,611–11,967 deg/s. With a {}-count encoder read every {} ms, white noise of n counts gives σ = √6·n·{:.1} = {:.1}·n deg/s, so the paper's values need {:.0}–{:.0} counts ({:.1}–{:.1}°) of noise on every sample, which no working encoder gives; the calibrated sample-time jitter ({} ms) adds tens of deg/s, not thousands. The observer's own σ, 130–400 deg/s in the paper, is the explicit scheme's 2-cycle, which the model reproduces.",
+                base.cpr,
+                base.h_ms,
+                q_deg / base.h_secs(),
+                per_count,
+                2611.0 / per_count,
+                11967.0 / per_count,
+                2611.0 / per_count * q_deg,
+                11967.0 / per_count * q_deg,
+                base.jitter_ms
+            )
+        }
+        "joule" => {
+            let amps = libm::sqrt(PAPER[1].joule_ma2s[0] * 1e-3 / base.dur_s);
+            let dither = amps / amps_per_nm;
+            // Where the twisting law's push falls to the dither's level: its
+            // position term grows as e^{α/(2−α)}.
+            let stall = |phi| {
+                let push = twisting_push_nm(base, phi, 0.23);
+                0.23 * libm::pow(dither / push, (2.0 - base.alpha) / base.alpha)
+            };
+            format!(
+                "The paper's PID draws 18,913–20,510 A²·ms (its Joule row read as Σi²·Δt with Δt in ms) at every bend: {amps:.1} A rms over {} s, {dither:.1} N·m, all run long. Only a derivative acting on noise at rest makes a PID do that. A friction that holds a PID dithering by ±{dither:.1} N·m 0.21–1.66° off would stop the twisting law where its push falls below {dither:.1} N·m, about {:.0}° short of the target at 90° and {:.0}° at 360° (its push 0.23° off is only {:.2}–{:.2} N·m), not 0.23° off as the paper's twisting ends. One plant cannot give both; the calibration keeps the errors, so its PID draws less current than the paper's.",
+                base.dur_s,
+                stall(90.0),
+                stall(360.0),
+                twisting_push_nm(base, 90.0, 0.23),
+                twisting_push_nm(base, 360.0, 0.23)
+            )
+        }
+        "tw_joule_360" => {
+            let mut at360 = crate::plant::PlantParams::from_scenario(base);
+            at360.phi_rad = crate::math::deg_to_rad(360.0);
+            let push = twisting_push_nm(base, 360.0, 0.23);
+            let hold = (push * amps_per_nm) * (push * amps_per_nm) * (base.dur_s - 0.2) * 1e3;
+            format!(
+                "The calibrated plant rubs {:.2} N·m at rest at 360° against {:.2} N·m at 0°, and the twisting law pushes against it, which draws current a straight sheath does not need. The paper's twisting draws less at 360° than at 0° while ending 0.23° off there, where its own law pushes {:.2} N·m: holding that for the {:.1} s after the rise alone takes {:.0} A²·ms, against the paper's total of 1,917.",
+                at360.static_coulomb_nm(),
+                crate::plant::PlantParams::from_scenario(&{
+                    let mut s0 = base.clone();
+                    s0.phi_deg = 0.0;
+                    s0
+                })
+                .static_coulomb_nm(),
+                push,
+                base.dur_s - 0.2,
+                hold
+            )
+        }
+        "tw_itae_54" => {
+            let pid = metric(cells, "pid", |m| Some(m.itae_deg_s));
+            format!(
+                "The PID of the calibrated plant degrades with φ (ITAE ×{:.1} from 0° to 360°) but less than the paper's (×6.8): its errors come from friction alone, without the noise-driven dither that the paper's PID Joule implies (see the Joule trend).",
+                pid[3] / pid[0]
+            )
+        }
+        "fig11" => format!(
+            "A held-out prediction that misses: the calibrated friction ({} of the pretension rubbing, {} N·m in the bearings) biases the observer's velocity estimate at Fig. 11's lower k1 = 600, and the sine's peaks fall short. Fig. 11 is not fitted; this is what the Table I calibration predicts for it.",
+            base.pre_friction, base.coulomb0_nm
+        ),
+        "tw_beats_ad_joule" => "The adaptive stand-in is not the paper's [9], which is not identified: on the calibrated plant it holds the joint against the same friction as the twisting law and draws about the same current at 360°. The paper's adaptive law draws about 21,000 A²·ms at every bend, the noise-driven level of its PID (see the Joule trend).".into(),
+        _ => String::new(),
+    }
+}
+
 fn trends(cells: &[Cell], base: &Scenario) -> Vec<Trend> {
     let mut out = Vec::new();
+    let mut push = |key: &'static str, claim, holds, detail| {
+        out.push(Trend {
+            key,
+            claim,
+            holds,
+            detail,
+            reason: if holds {
+                String::new()
+            } else {
+                reason(key, base, cells)
+            },
+        });
+    };
+    let tw_sse = metric(cells, "twisting", |m| m.sse_deg.map(libm::fabs));
+    push(
+        "tw_sse",
+        "Twisting holds its accuracy: |steady-state error| under 0.4 % of the step (0.24°) at every φ (Sec. V-C, VI)",
+        tw_sse.iter().all(|e| *e < 0.24),
+        format!("|sse| at 0/90/180/360°: {} deg", list(&tw_sse)),
+    );
     let pid_sse = metric(cells, "pid", |m| m.sse_deg.map(libm::fabs));
-    out.push(Trend {
-        claim: "PID's |steady-state error| grows with φ: at 360° at least 3× that at 0°",
-        holds: pid_sse[3] >= 3.0 * pid_sse[0],
-        detail: format!("|sse| at 0/90/180/360°: {} deg", list(&pid_sse)),
-    });
+    push(
+        "pid_sse",
+        "PID's |steady-state error| grows with φ: at 360° at least 3× that at 0° (Sec. V-C: 83×)",
+        pid_sse[3] >= 3.0 * pid_sse[0],
+        format!("|sse| at 0/90/180/360°: {} deg", list(&pid_sse)),
+    );
+    let tw_itae = metric(cells, "twisting", |m| Some(m.itae_deg_s));
+    let pid_itae = metric(cells, "pid", |m| Some(m.itae_deg_s));
+    push(
+        "pid_itae",
+        "PID's ITAE grows with φ: at 360° at least 3× that at 0° (Sec. V-C: over six times)",
+        pid_itae[3] >= 3.0 * pid_itae[0],
+        format!("PID ITAE at 0/90/180/360°: {} deg·s", list(&pid_itae)),
+    );
+    push(
+        "tw_beats_pid",
+        "Twisting's ITAE is below PID's at 90°, 180° and 360° (Table I)",
+        (1..4).all(|i| tw_itae[i] < pid_itae[i]),
+        format!(
+            "ITAE twisting {}, PID {} deg·s",
+            list(&tw_itae),
+            list(&pid_itae)
+        ),
+    );
+    let reduction: Vec<f64> = (2..4).map(|i| 1.0 - tw_itae[i] / pid_itae[i]).collect();
+    push(
+        "tw_itae_54",
+        "At 180° and 360° twisting's ITAE is over 54 % below PID's (Sec. VI)",
+        reduction.iter().all(|r| *r > 0.54),
+        format!("reduction at 180/360°: {}", list(&reduction)),
+    );
+    push(
+        "pid_beats_tw_0",
+        "At 0° PID's ITAE is below twisting's (Sec. V-C: nearly three times lower)",
+        pid_itae[0] < tw_itae[0],
+        format!(
+            "ITAE at 0°: PID {:.3}, twisting {:.3} deg·s",
+            pid_itae[0], tw_itae[0]
+        ),
+    );
+    push(
+        "tw_itae_0",
+        "Twisting's ITAE is highest at 0°, where it oscillates most (Sec. V-C)",
+        (1..4).all(|i| tw_itae[i] < tw_itae[0]),
+        format!("twisting ITAE at 0/90/180/360°: {} deg·s", list(&tw_itae)),
+    );
     let tw_os = metric(cells, "twisting", |m| m.overshoot_deg);
-    out.push(Trend {
-        claim: "The twisting overshoot falls as φ grows",
-        holds: tw_os.windows(2).all(|w| w[1] < w[0]),
-        detail: format!("overshoot at 0/90/180/360°: {} deg", list(&tw_os)),
-    });
+    push(
+        "tw_os",
+        "The twisting overshoot falls as φ grows (Table I: by 96 % at 360°)",
+        tw_os.windows(2).all(|w| w[1] < w[0]),
+        format!("overshoot at 0/90/180/360°: {} deg", list(&tw_os)),
+    );
+    let tw_rise = metric(cells, "twisting", |m| m.rise_time_s);
+    let pid_rise = metric(cells, "pid", |m| m.rise_time_s);
+    let ad_rise = metric(cells, "adaptive", |m| m.rise_time_s);
+    push(
+        "tw_rise",
+        "The twisting rise time grows with φ: at 360° at least 10 % longer than at 0° (Sec. V-C: 23 %)",
+        tw_rise[3] >= 1.1 * tw_rise[0],
+        format!("twisting rise at 0/90/180/360°: {} s", list(&tw_rise)),
+    );
+    push(
+        "pid_rise",
+        "PID rises faster than twisting at every φ (Sec. V-C)",
+        pid_rise.iter().zip(&tw_rise).all(|(p, t)| p < t),
+        format!(
+            "rise time PID {} s, twisting {} s",
+            list(&pid_rise),
+            list(&tw_rise)
+        ),
+    );
+    push(
+        "ad_rise",
+        "The adaptive law rises faster than twisting at 0°, 90° and 180° (Sec. V-C)",
+        (0..3).all(|i| ad_rise[i] < tw_rise[i]),
+        format!(
+            "rise time adaptive {} s, twisting {} s",
+            list(&ad_rise),
+            list(&tw_rise)
+        ),
+    );
     let tw_j = metric(cells, "twisting", |m| Some(m.joule_ma2s));
     let pid_j = metric(cells, "pid", |m| Some(m.joule_ma2s));
+    let ad_j = metric(cells, "adaptive", |m| Some(m.joule_ma2s));
     let ratio: Vec<f64> = tw_j.iter().zip(&pid_j).map(|(a, b)| a / b).collect();
-    out.push(Trend {
-        claim:
-            "Twisting's Joule loss is at most 25 % of PID's at every φ (the paper: 84–91 % lower)",
-        holds: ratio.iter().all(|r| *r <= 0.25),
-        detail: format!("twisting/PID Joule at 0/90/180/360°: {}", list(&ratio)),
-    });
+    push(
+        "joule",
+        "Twisting's Joule loss is at most 25 % of PID's at every φ (Sec. V-C: over 84 % lower)",
+        ratio.iter().all(|r| *r <= 0.25),
+        format!("twisting/PID Joule at 0/90/180/360°: {}", list(&ratio)),
+    );
+    push(
+        "tw_joule_360",
+        "Twisting's Joule loss is least at 360° (Sec. V-C: 40 % below 0°)",
+        (0..3).all(|i| tw_j[3] < tw_j[i]),
+        format!("twisting Joule at 0/90/180/360°: {} mA²·s", list(&tw_j)),
+    );
+    let ad_itae = metric(cells, "adaptive", |m| Some(m.itae_deg_s));
+    push(
+        "tw_beats_ad_itae",
+        "At 360° twisting's ITAE is at least 50 % below the adaptive law's (Sec. V-C: 85 %)",
+        tw_itae[3] <= 0.5 * ad_itae[3],
+        format!(
+            "ITAE at 360°: twisting {:.3}, adaptive {:.3} deg·s",
+            tw_itae[3], ad_itae[3]
+        ),
+    );
+    push(
+        "tw_beats_ad_joule",
+        "At 360° twisting's Joule loss is at least 50 % below the adaptive law's (Sec. V-C: 91 %)",
+        tw_j[3] <= 0.5 * ad_j[3],
+        format!(
+            "Joule at 360°: twisting {:.0}, adaptive {:.0} mA²·s",
+            tw_j[3], ad_j[3]
+        ),
+    );
     let sig_obs = metric(cells, "twisting", |m| Some(m.sigma_obs_deg_s));
     let sig_bd = metric(cells, "twisting", |m| Some(m.sigma_bd_deg_s));
     let sig_ratio: Vec<f64> = sig_obs.iter().zip(&sig_bd).map(|(a, b)| a / b).collect();
-    out.push(Trend {
-        claim: "The super-twisting σ is at most 6 % of the backward-difference σ (the paper: over 94 % lower)",
-        holds: sig_ratio.iter().all(|r| *r <= 0.06),
-        detail: format!(
+    push(
+        "sigma",
+        "The super-twisting σ is at most 6 % of the backward-difference σ (Sec. V-C: over 94 % lower)",
+        sig_ratio.iter().all(|r| *r <= 0.06),
+        format!(
             "σ observer / σ backward difference at 0/90/180/360°: {} ({} vs {} deg/s)",
             list(&sig_ratio),
             list(&sig_obs),
             list(&sig_bd)
         ),
-    });
-    let tw_rise = metric(cells, "twisting", |m| m.rise_time_s);
-    let pid_rise = metric(cells, "pid", |m| m.rise_time_s);
-    out.push(Trend {
-        claim: "PID rises faster than twisting",
-        holds: pid_rise.iter().zip(&tw_rise).all(|(p, t)| p < t),
-        detail: format!(
-            "rise time PID {} s, twisting {} s",
-            list(&pid_rise),
-            list(&tw_rise)
-        ),
-    });
+    );
     let mae = |load| {
         let s = fig11_scenario(base, 90.0, load);
         Metrics::of(&run(&s), &s).mae_deg.unwrap_or(f64::NAN)
     };
     let (free, loaded) = (mae(0.0), mae(0.25));
-    out.push(Trend {
-        claim: "At 1 Hz and φ = 90°, the sine error is under 2° with no load and grows by under 1° with 0.25 kg",
-        holds: free < 2.0 && loaded - free < 1.0,
-        detail: format!("mean |error| {free:.3}° with no load, {loaded:.3}° with 0.25 kg"),
-    });
+    let growth = loaded - free;
+    push(
+        "fig11",
+        "At 1 Hz and φ = 90°, the sine error is under 2° with no load, and 0.25 kg adds between 0 and 1° (Sec. V-C, Fig. 11)",
+        free < 2.0 && (0.0..1.0).contains(&growth),
+        format!("mean |error| {free:.3}° with no load, {loaded:.3}° with 0.25 kg: {growth:+.3}°"),
+    );
     out
 }

@@ -184,12 +184,12 @@ fn empty_links_give_the_defaults() {
     for empty in [
         "",
         "#",
-        "v=1",
-        "#v=1",
-        "v=1&",
-        "&v=1&&",
+        "v=2",
+        "#v=2",
+        "v=2&",
+        "&v=2&&",
         "http://x/#",
-        "  v=1\n",
+        "  v=2\n",
     ] {
         assert_eq!(link::decode(empty), Ok(Scenario::default()), "{empty:?}");
         assert_eq!(
@@ -198,6 +198,11 @@ fn empty_links_give_the_defaults() {
             "{empty:?}"
         );
     }
+    // A bare v=1 is the version-1 defaults, which are not today's.
+    for old in ["v=1", "#v=1&", "  v=1\n"] {
+        assert_eq!(link::decode(old), Ok(Scenario::defaults_of("1")), "{old:?}");
+    }
+    assert_ne!(Scenario::defaults_of("1"), Scenario::default());
 }
 
 #[test]
@@ -260,7 +265,7 @@ fn hostile_text_stays_one_short_line() {
 #[test]
 fn lenient_decoding_keeps_the_good_pairs() {
     let (s, errors) =
-        link::decode_lenient("#v=1&phi_deg=90&phi_dg=1&mu=NaN&ctrl=pid&obs=kalman&l1=6&junk");
+        link::decode_lenient("#v=2&phi_deg=90&phi_dg=1&mu=NaN&ctrl=pid&obs=kalman&l1=6&junk");
     let mut expected = Scenario::default();
     for (key, text) in [("phi_deg", "90"), ("ctrl", "pid"), ("l1", "6")] {
         expected.set(key, text).expect("a valid setting");
@@ -278,7 +283,7 @@ fn lenient_decoding_keeps_the_good_pairs() {
     );
     // The strict decoder stops at the first of them.
     assert_eq!(
-        link::decode("#v=1&phi_deg=90&phi_dg=1&mu=NaN"),
+        link::decode("#v=2&phi_deg=90&phi_dg=1&mu=NaN"),
         Err(errors[0].clone())
     );
     assert!(matches!(

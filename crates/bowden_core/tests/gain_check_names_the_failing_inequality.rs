@@ -80,10 +80,17 @@ fn nineteen_k4_bound() {
 
 #[test]
 fn derived_lambda0_is_the_fig2_bound_in_the_observers_units() {
-    let mut s = Scenario::default();
+    // The version-1 plant has the paper's friction alone: Fig. 2's
+    // F0 (e^{μφ} − 1) r_m / I with F0 = 1 N, μ = 0.1, φ = 360°.
+    let mut s = Scenario::defaults_of("1");
     s.set("phi_deg", "360").unwrap();
     let bound = disturbance_bound_rad_s2(&s);
-    assert!((bound - 1.146).abs() < 1e-3, "{bound}");
+    let gain = (0.1 * std::f64::consts::TAU).exp();
+    let fig2 = 1.0 * (gain - 1.0) * 0.032 / (4.7e-5 + 0.013 * gain);
+    assert!(
+        (bound - fig2).abs() < 1e-12 && (bound - 1.146).abs() < 1e-3,
+        "{bound}"
+    );
     let deg = check(&s);
     assert!((deg.lambda0 - bound.to_degrees()).abs() < 1e-9);
     s.set("gain_units", "rad").unwrap();
@@ -93,5 +100,24 @@ fn derived_lambda0_is_the_fig2_bound_in_the_observers_units() {
     assert_eq!(
         rad.first_failure().map(|c| c.inequality),
         Some("k3 > λ0·k1/k2")
+    );
+}
+
+#[test]
+fn derived_lambda0_counts_the_calibrated_plants_whole_friction_at_rest() {
+    // At the calibrated defaults the bound is the rest friction over I: the
+    // F0 term, the pretension that rubs and the bend-independent Coulomb.
+    let mut s = Scenario::default();
+    s.set("phi_deg", "180").unwrap();
+    let gain = (0.1 * std::f64::consts::PI).exp();
+    let friction = s.f0_n * (gain - 1.0) * s.rm_m
+        + (1.0 - 1.0 / gain) * s.pre_friction * 2.0 * s.pretension_n * s.rs_m
+        + s.coulomb0_nm;
+    let inertia = s.im_kgm2 + s.is_kgm2 * gain;
+    let bound = disturbance_bound_rad_s2(&s);
+    assert!((bound - friction / inertia).abs() < 1e-12, "{bound}");
+    assert!(
+        bound > 10.0,
+        "{bound}: the calibrated friction is far above Fig. 2's"
     );
 }

@@ -22,3 +22,14 @@ fn the_capstan_fit_digest_is_its_committed_constant_in_wasm() {
         common::golden::CAPSTAN_FIT
     );
 }
+
+#[wasm_bindgen_test]
+fn a_small_calibration_gives_its_committed_digest_in_wasm() {
+    let c = common::golden::small_calibration();
+    assert_eq!(
+        c.digest_hex(),
+        common::golden::SMALL_CALIBRATION,
+        "{:?}",
+        c.params
+    );
+}

@@ -20,10 +20,11 @@ pub struct NominalModel {
 }
 
 impl NominalModel {
-    /// The model with the scenario's `phi_ref_deg`, `mu_ref` and the known
+    /// The model with the scenario's assumed φ (`phi_ref_deg`, or the true φ
+    /// with `phi_ref_src = true`), `mu_ref` and the known
     /// geometry and load.
     pub fn from_scenario(s: &Scenario) -> Self {
-        let phi_ref = deg_to_rad(s.phi_ref_deg);
+        let phi_ref = deg_to_rad(s.assumed_phi_deg());
         Self {
             inertia_kgm2: effective_inertia(
                 s.im_kgm2, s.is_kgm2, s.rm_m, s.rs_m, s.mu_ref, phi_ref,

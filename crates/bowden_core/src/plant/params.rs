@@ -23,7 +23,7 @@ pub struct PlantParams {
     pub rm_m: f64,
     /// Secondary pulley radius r_s, m.
     pub rs_m: f64,
-    /// Main joint inertia I_m, kg·m².
+    /// Main joint inertia, kg·m²: the paper's I_m plus the reflected rotor.
     pub im_kgm2: f64,
     /// Secondary joint inertia I_s, kg·m².
     pub is_kgm2: f64,
@@ -60,7 +60,8 @@ impl PlantParams {
             arm_m: s.arm_m,
             rm_m: s.rm_m,
             rs_m: s.rs_m,
-            im_kgm2: s.im_kgm2,
+            // x + 0 is x to the bit: no rotor, the paper's I_m exactly.
+            im_kgm2: s.im_kgm2 + s.rotor_kgm2,
             is_kgm2: s.is_kgm2,
             k_cable_nm_per_rad: s.k_cable_nm_per_rad,
             c_cable_nms_per_rad: s.c_cable_nms_per_rad,
@@ -96,6 +97,18 @@ impl PlantParams {
     pub fn viscous(&self) -> f64 {
         self.visc0_nms_per_rad
             + self.visc1_nms_per_rad * self.phi_rad / (2.0 * core::f64::consts::PI)
+    }
+
+    /// The Coulomb friction of the sheath and bearings with the joint at rest
+    /// and both cables taut, N·m: the bend-independent part, the F0 term of
+    /// (6), and the pretension that rubs, `(1 − e^{−μφ}) share · 2 T_pre r_s`.
+    /// The rigid plant uses it as its Coulomb level; the two-mass plant adds
+    /// the transmitted torque's share once that exceeds the pretension's.
+    pub fn static_coulomb_nm(&self) -> f64 {
+        let gain = self.capstan_gain();
+        self.f0_n * (gain - 1.0) * self.rm_m
+            + (1.0 - 1.0 / gain) * self.pre_friction * 2.0 * self.pretension_n * self.rs_m
+            + self.coulomb0_nm
     }
 
     /// The external load τd = m g ℓ sin θs, N·m.

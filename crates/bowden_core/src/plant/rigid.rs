@@ -5,9 +5,12 @@ use super::{Plant, PlantParams};
 
 /// The one-mass model (9):
 /// `I θ̈s = τa − (r_m/r_s) e^{μφ} τd − f(φ, θ̇s) − F0 (e^{μφ} − 1) r_m δs`,
-/// with I from (8). The Coulomb term F0 (e^{μφ} − 1) r_m acts against the
-/// motion (δs as sgn θ̇s; (4)'s 0/1 form makes δm/δs undefined when moving
-/// backwards) with stiction at rest.
+/// with I from (8). The Coulomb term acts against the motion (δs as sgn θ̇s;
+/// (4)'s 0/1 form makes δm/δs undefined when moving backwards) with stiction
+/// at rest. Its level is the plant's friction at rest
+/// ([`PlantParams::static_coulomb_nm`]): the F0 term F0 (e^{μφ} − 1) r_m,
+/// plus the pretension that rubs and the bend-independent Coulomb of the
+/// calibrated plant.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rigid {
     params: PlantParams,
@@ -26,13 +29,7 @@ impl Rigid {
         Self {
             inertia: params.effective_inertia(),
             load_gain: params.rm_m / params.rs_m * gain,
-            coulomb_nm: params.f0_n * (gain - 1.0) * params.rm_m
-                + (1.0 - 1.0 / gain)
-                    * params.pre_friction
-                    * 2.0
-                    * params.pretension_n
-                    * params.rs_m
-                + params.coulomb0_nm,
+            coulomb_nm: params.static_coulomb_nm(),
             viscous: params.viscous(),
             params,
             theta: 0.0,

@@ -7,26 +7,27 @@ use super::{Plant, PlantParams};
 /// secondary, Δ = ρ θm − θs:
 ///
 /// ```text
-/// I_m θ̈m = τa − ρ τc
+/// I_m θ̈m = τa − ρ τc                 (I_m: the joint plus the reflected rotor)
 /// I_s θ̈s = τc − T_f − f(φ) θ̇s − τd
 /// τc     = K(τc) · dz(Δ) + c · (ρ θ̇m − θ̇s)     (dz: the backlash dead zone)
 /// T_f    : Coulomb + stiction + Stribeck at the level
-///          T_C = r_s F0 (e^{μφ} − 1) + (1 − e^{−μφ}) |τc|
+///          T_C = c0 + r_s F0 (e^{μφ} − 1) + (1 − e^{−μφ}) max(s · 2 T_pre r_s, |τc|)
 /// ```
 ///
-/// T_C is the capstan law (1) applied to the sheath: the tension-independent
-/// F0 term as in (6), and the share 1 − e^{−μφ} of the transmitted tension
-/// that the bend takes. The pretension springs are what generate F0 (Sec.
-/// II-B), so the pretension adds no friction of its own; it keeps both cables
-/// taut. While |τc| < 2 T_pre r_s both cables carry load and the stiffness is
-/// K; beyond that the unloaded cable goes slack and only one carries it, K/2.
-/// This lumped form is an inference, documented in `docs/REPRODUCTION.md`;
-/// it aims at the paper's trends, not at the rig's numbers.
+/// T_C is the capstan law (1) applied to the sheath: a bend-independent
+/// Coulomb term c0 (the bearings), the tension-independent F0 term as in
+/// (6), and the share 1 − e^{−μφ} of the tension that rubs: a pair of
+/// antagonistic cables rubs with the sum of their tensions, which is the
+/// pretension (its share s that presses on the sheath) until the transmitted
+/// torque exceeds it. While |τc| < 2 T_pre r_s both cables carry load and
+/// the stiffness is K; beyond that the unloaded cable goes slack and only one
+/// carries it, K/2. This lumped form is an inference, calibrated to the
+/// paper's numbers (`docs/REPRODUCTION.md`).
 ///
 /// Each sub-step is implicit Euler in the velocities, with the friction
 /// solved as a set-valued law, so it is stable for any stiffness, damping and
 /// friction level the parameter table allows. (Implicit Euler adds a
-/// numerical damping of K·dt to the cable; 0.06 N·m·s/rad at the defaults.)
+/// numerical damping of K·dt to the cable; 0.1 N·m·s/rad at the defaults.)
 #[derive(Clone, Debug, PartialEq)]
 pub struct TwoMass {
     params: PlantParams,

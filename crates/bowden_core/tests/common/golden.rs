@@ -1,9 +1,22 @@
 // The golden digests, shared by the native and the wasm tests: one scenario
 // of each model, each controller and each experiment, as links. A change
 // here is a change of the simulation's numbers: say why in the commit.
+//
+// The v=2 links run the calibrated defaults. The v=1 links keep the digests
+// they had before v=2 existed: a v=1 link is read on top of the version-1
+// defaults, so old links give their old numbers (docs/LINKS.md).
 
 /// (link, digest of `run(decode(link))`).
 pub const CASES: &[(&str, &str)] = &[
+    ("v=2", "ccc686939e24b31e"),
+    ("v=2&model=rigid", "0cc66b66623657e2"),
+    ("v=2&model=double_integrator", "032983aa08f00b2f"),
+    ("v=2&exp=sine&phi_deg=90&ctrl=pid", "7778d3f08d96fec0"),
+    (
+        "v=2&exp=sweep&phi_deg=360&obs=sto_implicit",
+        "ab1b389477ea29eb",
+    ),
+    ("v=2&ctrl=adaptive&phi_deg=180", "589acd306bc150c0"),
     ("v=1", "328dcb7f7ab533cc"),
     ("v=1&model=rigid", "408c5552fa8fab7e"),
     ("v=1&model=double_integrator", "c80097af142a98db"),
@@ -56,3 +69,31 @@ pub fn capstan_fit() -> bowden_core::identify::Fit {
 /// The digest of [`capstan_fit`].
 #[allow(dead_code)]
 pub const CAPSTAN_FIT: &str = "12d22fc17a3ddb40";
+
+/// A small calibration of the version-1 model: the cable's stiffness and
+/// damping over 4 Halton points and one short descent. Its digest is pinned
+/// natively and in wasm, so the calibration gives the same bits everywhere.
+#[allow(dead_code)]
+pub fn small_calibration() -> bowden_core::calibrate::Calibration {
+    use bowden_core::calibrate::{calibrate, CalibrationOptions};
+    use bowden_core::identify::{Bounded, FitOptions};
+    let options = CalibrationOptions {
+        fit: vec![
+            Bounded::log("k_cable_nm_per_rad", 100.0, 2000.0),
+            Bounded::log("c_cable_nms_per_rad", 0.01, 2.0),
+        ],
+        samples: 4,
+        descents: 1,
+        solver: FitOptions {
+            fd_step: 0.1,
+            patience: 4,
+            tol: 1e-10,
+        },
+        ..CalibrationOptions::default()
+    };
+    calibrate(&bowden_core::Scenario::defaults_of("1"), &options).expect("valid options")
+}
+
+/// The digest of [`small_calibration`].
+#[allow(dead_code)]
+pub const SMALL_CALIBRATION: &str = "7cb8adbcddb989ca";
