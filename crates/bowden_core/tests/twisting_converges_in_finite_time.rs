@@ -10,23 +10,25 @@
 
 use bowden_core::controller::{Twisting, TwistingGains};
 
+/// The integration step, s.
+const DT: f64 = 1e-5;
+
 /// Last time |x1| ≥ δ for each δ, on x1'' = u with exact state feedback,
 /// from x1 = −1 at rest, integrated exactly for a held u over 10 µs.
 fn last_exceedances(gains: TwistingGains, deltas: &[f64]) -> Vec<f64> {
-    let dt = 1e-5;
     let controller = Twisting::new(gains);
     let (mut x1, mut x2) = (-1.0_f64, 0.0_f64);
     let mut last = vec![0.0; deltas.len()];
     for k in 0..1_000_000 {
-        let t = k as f64 * dt;
+        let t = k as f64 * DT;
         for (d, l) in deltas.iter().zip(last.iter_mut()) {
             if x1.abs() >= *d {
                 *l = t;
             }
         }
         let u = controller.u(x2, x1);
-        x1 += dt * (x2 + 0.5 * u * dt);
-        x2 += dt * u;
+        x1 += DT * (x2 + 0.5 * u * DT);
+        x2 += DT * u;
     }
     last
 }
@@ -43,7 +45,9 @@ fn twisting_settles_in_finite_time_on_double_integrator() {
     let first = t[1] - t[0];
     let second = t[2] - t[1];
     assert!(t[2] < 9.0, "not settled to 1e-9 within 9 s: {t:?}");
-    assert!(first > 0.0 && second >= 0.0, "{t:?}");
+    // The 1e-9 band is crossed many steps after the 1e-6 one: the shrinking
+    // below is measured, not the two bands passed within one step.
+    assert!(first > 0.0 && second > 100.0 * DT, "{t:?}");
     assert!(
         second < 0.3 * first,
         "increments do not shrink as for finite-time convergence: {t:?}"

@@ -216,9 +216,10 @@ mod tests {
                 let (a, q) = (1.385, 4.75);
                 let r = solve_magnitude(a, q, eps, c);
                 let residual = a * r + q * libm::pow(r, eps) - c;
-                assert!(r >= 0.0);
+                // Relative to c: an absolute bound would let r = 0 pass for
+                // the smallest c.
                 assert!(
-                    libm::fabs(residual) <= 1e-12 * c.max(1.0),
+                    libm::fabs(residual) <= 1e-12 * c,
                     "eps {eps} c {c}: {residual}"
                 );
             }
