@@ -6,7 +6,11 @@
 //! ```sh
 //! BLESS=1 cargo test -p bowden_core --test links_doc_lists_every_key
 //! ```
+//!
+//! With `CI` set, `BLESS` is refused: CI checks the doc and never rewrites it.
 #![cfg(not(target_arch = "wasm32"))]
+
+use std::ffi::OsStr;
 
 use bowden_core::params::V1_DEFAULTS;
 use bowden_core::{link, ParamKind, ParamSpec, PARAMS};
@@ -66,11 +70,28 @@ fn between<'a>(doc: &'a str, begin: &str, end: &str) -> &'a str {
     inside
 }
 
+/// Whether to rewrite the doc, from the `BLESS` and `CI` variables: an
+/// error when both are set, so that a CI run can never bless and pass.
+fn blessing(bless: Option<&OsStr>, ci: Option<&OsStr>) -> Result<bool, String> {
+    match (bless, ci) {
+        (None, _) => Ok(false),
+        (Some(_), None) => Ok(true),
+        (Some(_), Some(ci)) => Err(format!(
+            "BLESS is refused with CI set (CI={}): CI checks docs/LINKS.md and never rewrites it",
+            ci.to_string_lossy()
+        )),
+    }
+}
+
 #[test]
 fn links_doc_lists_every_key() {
     let doc = doc();
     let table = between(&doc, BEGIN, END);
-    if std::env::var_os("BLESS").is_some() {
+    let bless = blessing(
+        std::env::var_os("BLESS").as_deref(),
+        std::env::var_os("CI").as_deref(),
+    );
+    if bless.unwrap_or_else(|e| panic!("{e}")) {
         let blessed = doc.replacen(table, &format!("\n{}", key_table()), 1);
         std::fs::write(PATH, blessed).expect("docs/LINKS.md is writable");
         return;
@@ -80,6 +101,19 @@ fn links_doc_lists_every_key() {
         key_table().trim(),
         "docs/LINKS.md's key table is not the one PARAMS generates; regenerate it with \
          `BLESS=1 cargo test -p bowden_core --test links_doc_lists_every_key`"
+    );
+}
+
+#[test]
+fn bless_is_refused_when_ci_is_set() {
+    let yes = Some(OsStr::new("1"));
+    assert_eq!(blessing(None, None), Ok(false));
+    assert_eq!(blessing(None, yes), Ok(false));
+    assert_eq!(blessing(yes, None), Ok(true));
+    let err = blessing(yes, Some(OsStr::new("true"))).unwrap_err();
+    assert!(
+        err.contains("BLESS is refused with CI set (CI=true)"),
+        "{err}"
     );
 }
 
