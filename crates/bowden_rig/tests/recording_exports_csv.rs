@@ -4,12 +4,13 @@
 mod common;
 
 use bowden_core::Scenario;
+use bowden_rig::lk::LkCommand;
 use bowden_rig::session::CSV_HEADER;
 use bowden_rig::{AdapterKind, Recording};
-use common::Bench;
+use common::{wrote, Bench, Wrote};
 
-#[test]
-fn csv_has_the_documented_header_and_one_row_per_period() {
+/// A 0.5 s step on SLCAN, run past its end.
+fn half_second_run() -> Bench {
     let mut scenario = Scenario::default();
     scenario.set("dur_s", "0.5").unwrap();
     let mut b = Bench::with_adapter(&scenario, AdapterKind::Slcan);
@@ -17,6 +18,12 @@ fn csv_has_the_documented_header_and_one_row_per_period() {
     for _ in 0..200 {
         b.step();
     }
+    b
+}
+
+#[test]
+fn csv_has_the_documented_header_and_one_row_per_period() {
+    let b = half_second_run();
     let r = b.session.recording();
     assert_eq!(r.len(), 101);
     let csv = r.to_csv();
@@ -45,9 +52,28 @@ fn csv_has_the_documented_header_and_one_row_per_period() {
         assert_eq!(r.column(name).map(<[f64]>::len), Some(101), "{name}");
     }
     assert_eq!(r.column("nope"), None);
-    // The recorded command is what went over the wire, as a torque.
+}
+
+#[test]
+fn recorded_commands_are_the_torque_commands_on_the_wire() {
+    let b = half_second_run();
+    let r = b.session.recording();
+    // The recorded command is what went over the wire: the torque commands
+    // read back from the SLCAN bytes, one a period in order, are the
+    // recorded iq_control, and within half an LSB of the recorded torque.
+    let sent: Vec<i16> = wrote(AdapterKind::Slcan, &b.written)
+        .into_iter()
+        .filter_map(|w| match w {
+            Wrote::Command(LkCommand::Torque(iq)) => Some(iq.get()),
+            _ => None,
+        })
+        .collect();
+    let recorded: Vec<i16> = r.iq_control.iter().map(|&iq| iq as i16).collect();
+    assert_eq!(sent, recorded);
+    assert!(sent.iter().any(|&iq| iq != 0), "the step commands torque");
     let model = b.session.config().motor;
-    for (tau, iq) in r.tau_cmd_nm.iter().zip(&r.iq_control) {
-        assert_eq!(model.iq_control_for_torque(*tau).get() as f64, *iq);
+    for (&iq, &tau) in sent.iter().zip(&r.tau_cmd_nm) {
+        let error = (model.torque_nm(iq) - tau).abs();
+        assert!(error <= 0.5 * model.nm_per_lsb(), "{iq} LSB for {tau} N·m");
     }
 }
