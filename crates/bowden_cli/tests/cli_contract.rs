@@ -102,8 +102,14 @@ fn bad_input_exits_2_with_one_line_that_names_the_problem() {
 fn run_json_carries_link_digest_metrics_and_gain_check() {
     let v = json(&["run", "--set", "phi_deg=90", "--set", "ctrl=pid"]);
     assert_eq!(v["link"], "v=2&phi_deg=90&ctrl=pid");
-    assert_eq!(v["digest"].as_str().map(str::len), Some(16));
-    for key in [
+    let digest = v["digest"].as_str().unwrap_or_default();
+    assert!(
+        digest.len() == 16 && digest.bytes().all(|b| b.is_ascii_hexdigit()),
+        "digest {digest:?}"
+    );
+    // A step has every metric but the sine's two, each a finite number.
+    let metrics = v["metrics"].as_object().expect("metrics is an object");
+    let step = [
         "sse_deg",
         "overshoot_deg",
         "rise_time_s",
@@ -111,14 +117,46 @@ fn run_json_carries_link_digest_metrics_and_gain_check() {
         "joule_ma2s",
         "sigma_obs_deg_s",
         "sigma_bd_deg_s",
-        "mae_deg",
-        "max_delay_s",
-    ] {
-        assert!(v["metrics"].get(key).is_some(), "{key}");
+    ];
+    let sine = ["mae_deg", "max_delay_s"];
+    let mut keys: Vec<&str> = metrics.keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    let mut expected: Vec<&str> = step.iter().chain(&sine).copied().collect();
+    expected.sort_unstable();
+    assert_eq!(keys, expected);
+    for key in step {
+        let value = metrics[key].as_f64();
+        assert!(value.is_some_and(f64::is_finite), "{key}: {}", metrics[key]);
     }
-    assert!(v["gain_check"]["conditions"]
-        .as_array()
-        .is_some_and(|c| c.len() >= 9));
+    for key in sine {
+        assert!(metrics[key].is_null(), "{key} of a step: {}", metrics[key]);
+    }
+    // Every condition names its equation and says whether it holds, in its
+    // flag and in its detail alike.
+    let check = &v["gain_check"];
+    assert!(
+        check["lambda0"]
+            .as_f64()
+            .is_some_and(|l| l.is_finite() && l > 0.0),
+        "{}",
+        check["lambda0"]
+    );
+    let conditions = check["conditions"].as_array().expect("conditions");
+    assert!(conditions.len() >= 9, "{conditions:?}");
+    for c in conditions {
+        let equation = c["equation"].as_str().unwrap_or_default();
+        assert!(equation.starts_with('(') && equation.ends_with(')'), "{c}");
+        assert!(
+            !c["inequality"].as_str().unwrap_or_default().is_empty(),
+            "{c}"
+        );
+        let holds = c["holds"].as_bool().expect("holds is a bool");
+        let verdict = if holds { " holds" } else { " fails" };
+        assert!(
+            c["detail"].as_str().unwrap_or_default().ends_with(verdict),
+            "{c}"
+        );
+    }
 }
 
 #[test]
@@ -154,11 +192,35 @@ fn table1_has_twelve_cells_and_the_trends() {
 
 #[test]
 fn every_figure_prints_a_csv_with_a_header() {
-    for name in ["fig2", "fig3", "fig4", "fig11"] {
+    for (name, header) in [
+        (
+            "fig2",
+            "phi_deg,w_mu_0.05_rad_s2,w_mu_0.1_rad_s2,w_mu_0.15_rad_s2,w_mu_0.2_rad_s2",
+        ),
+        ("fig3", "curve,t_s,x1,x2"),
+        ("fig4", "curve,t_s,e1,e2"),
+        (
+            "fig11",
+            "t_s,ref_deg,theta_s_phi_90_load_0_deg,theta_s_phi_90_load_0.25_deg,\
+             theta_s_phi_90_load_0.5_deg,theta_s_phi_180_load_0_deg,\
+             theta_s_phi_180_load_0.25_deg,theta_s_phi_180_load_0.5_deg",
+        ),
+    ] {
         let text = stdout(&["figure", name]);
-        let header = text.lines().next().unwrap_or_default();
-        assert!(header.contains(','), "{name}: {header}");
-        assert!(text.lines().count() > 10, "{name}");
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some(header), "{name}");
+        let columns = header.split(',').count();
+        let mut rows = 0;
+        for line in lines {
+            let values: Vec<f64> = line
+                .split(',')
+                .map(|x| x.parse().unwrap_or(f64::NAN))
+                .collect();
+            assert_eq!(values.len(), columns, "{name}: {line}");
+            assert!(values.iter().all(|x| x.is_finite()), "{name}: {line}");
+            rows += 1;
+        }
+        assert!(rows > 10, "{name}: {rows} rows");
     }
     let bad = bowden(&["figure", "fig99"]);
     assert_eq!(bad.status.code(), Some(2));
