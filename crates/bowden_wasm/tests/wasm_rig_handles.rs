@@ -2,7 +2,9 @@
 //! back, as the page's virtual-rig mode runs them, step to 60°.
 #![cfg(target_arch = "wasm32")]
 
+use bowden_rig::session::CSV_HEADER;
 use bowden_wasm::{Recording, Rig, VirtualRig};
+use wasm_bindgen::{JsError, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 fn pump(rig: &mut Rig, device: &mut VirtualRig, t: f64) {
@@ -78,10 +80,34 @@ fn a_motor_that_stops_replying_ends_the_run_on_a_fault() {
     assert!(rig.stop_is_fault());
 }
 
+/// The message of a handle's error, as the page shows it.
+fn message<T>(result: Result<T, JsError>) -> String {
+    let Err(err) = result else {
+        panic!("expected an error");
+    };
+    js_sys::Error::from(JsValue::from(err)).message().into()
+}
+
 #[wasm_bindgen_test]
-fn a_bad_adapter_or_motor_id_is_an_error_not_a_panic() {
-    assert!(Rig::new("v=1", "gs_usb", 1).is_err());
-    assert!(Rig::new("v=1", "slcan", 33).is_err());
-    assert!(VirtualRig::new("v=1&phi_deg=9999", "slcan", 1).is_err());
-    assert!(Recording::from_csv("not,a,recording\n1,2,3\n").is_err());
+fn a_bad_adapter_motor_id_link_or_csv_is_an_error_that_names_it() {
+    assert_eq!(
+        message(Rig::new("v=1", "gs_usb", 1)),
+        "unknown adapter `gs_usb`; allowed: slcan, usbcana"
+    );
+    assert_eq!(
+        message(Rig::new("v=1", "slcan", 33)),
+        "motor id 33 is out of range; allowed: 1 to 32"
+    );
+    assert_eq!(
+        message(VirtualRig::new("v=1&phi_deg=9999", "slcan", 1)),
+        "`phi_deg`: 9999 is out of range; allowed: 0 to 720 deg"
+    );
+    assert_eq!(
+        message(Recording::from_csv("not,a,recording\n1,2,3\n")),
+        format!("not a Bowden Lab rig recording: the first line must be `{CSV_HEADER}`")
+    );
+    assert_eq!(
+        message(Recording::from_csv(&format!("{CSV_HEADER}\n1,2,3\n"))),
+        "line 2: expected 10 finite numbers separated by commas"
+    );
 }
