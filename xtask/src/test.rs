@@ -368,7 +368,8 @@ fn parse_cargo(out: &str) -> Tally {
     t
 }
 
-/// Reads node's TAP summary: `# pass N`, `# fail N`, `# skipped N`, `# todo N`.
+/// Reads node's TAP summary: `# pass N`, `# fail N`, `# cancelled N`,
+/// `# skipped N`, `# todo N`. A test that timed out is cancelled, and fails.
 fn parse_node(out: &str) -> Tally {
     let mut t = Tally::default();
     for line in out.lines() {
@@ -379,7 +380,7 @@ fn parse_node(out: &str) -> Tally {
         let Ok(n) = n.parse::<usize>() else { continue };
         match label {
             "pass" => t.passed += n,
-            "fail" => t.failed += n,
+            "fail" | "cancelled" => t.failed += n,
             "skipped" | "todo" => t.skipped += n,
             _ => {}
         }
@@ -453,6 +454,22 @@ mod tests {
                 passed: 3,
                 failed: 1,
                 skipped: 1
+            }
+        );
+    }
+
+    #[test]
+    fn node_tests_that_timed_out_are_cancelled_and_count_as_failed() {
+        // What node 20 prints for one test that passed and two that ran past
+        // their timeout: they are not in `# fail`.
+        let out = "not ok 2 - slow\n  ---\n  failureType: 'testTimeoutFailure'\n  ...\n\
+                   1..3\n# tests 3\n# suites 0\n# pass 1\n# fail 0\n# cancelled 2\n# skipped 0\n# todo 0\n";
+        assert_eq!(
+            parse_node(out),
+            Tally {
+                passed: 1,
+                failed: 2,
+                skipped: 0
             }
         );
     }
