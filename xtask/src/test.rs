@@ -304,36 +304,30 @@ fn node_test(files: &[PathBuf]) -> Command {
 
 /// `*.test.mjs` under `dir`, sorted.
 fn js_files(dir: &Path) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+    sorted_entries(dir)
         .into_iter()
-        .flatten()
-        .flatten()
-        .map(|e| e.path())
         .filter(|p| p.to_string_lossy().ends_with(".test.mjs"))
-        .collect();
-    files.sort();
-    files
+        .collect()
 }
 
-/// For each crate, its wasm-only integration tests: `tests/wasm_*.rs`.
+/// For each crate under `crates/`, its integration tests that hold
+/// wasm-bindgen tests, found by what they contain, not by their name:
+/// `tests/NAME.rs` or `tests/NAME/main.rs`, as cargo finds them.
 fn wasm_tests(root: &Path) -> Vec<(String, Vec<String>)> {
     let mut out = Vec::new();
-    let Ok(crates) = std::fs::read_dir(root.join("crates")) else {
-        return out;
-    };
-    let mut crates: Vec<PathBuf> = crates.flatten().map(|e| e.path()).collect();
-    crates.sort();
-    for dir in crates {
-        let mut tests: Vec<String> = std::fs::read_dir(dir.join("tests"))
+    for dir in sorted_entries(&root.join("crates")) {
+        let mut tests: Vec<String> = sorted_entries(&dir.join("tests"))
             .into_iter()
-            .flatten()
-            .flatten()
-            .filter_map(|e| {
-                let name = e.file_name().to_string_lossy().into_owned();
-                name.strip_prefix("wasm_")
-                    .is_some()
-                    .then(|| name.strip_suffix(".rs").map(String::from))
-                    .flatten()
+            .filter_map(|path| {
+                let (name, source) = if path.is_dir() {
+                    (path.file_name()?, path.join("main.rs"))
+                } else if path.extension()? == "rs" {
+                    (path.file_stem()?, path.clone())
+                } else {
+                    return None;
+                };
+                let text = std::fs::read_to_string(&source).ok()?;
+                is_wasm_test(&text).then(|| name.to_string_lossy().into_owned())
             })
             .collect();
         tests.sort();
@@ -342,6 +336,26 @@ fn wasm_tests(root: &Path) -> Vec<(String, Vec<String>)> {
         }
     }
     out
+}
+
+/// Whether a test file's source holds a `#[wasm_bindgen_test]` or configures
+/// wasm-bindgen-test: then only the wasm layer runs its tests.
+fn is_wasm_test(source: &str) -> bool {
+    source.lines().map(str::trim_start).any(|line| {
+        line.starts_with("#[wasm_bindgen_test") || line.starts_with("wasm_bindgen_test_configure!")
+    })
+}
+
+/// The entries of `dir`, sorted; none if it cannot be read.
+fn sorted_entries(dir: &Path) -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    paths.sort();
+    paths
 }
 
 /// Sums cargo's `test result: … N passed; N failed; N ignored` lines.
@@ -498,6 +512,55 @@ mod tests {
             parse_unittest("Traceback …\nModuleNotFoundError: can\n"),
             Tally::default()
         );
+    }
+
+    #[test]
+    fn wasm_tests_are_found_by_what_they_hold_not_by_their_name() {
+        let root = std::env::temp_dir().join(format!("xtask-wasm-tests-{}", std::process::id()));
+        let tests = root.join("crates/some_crate/tests");
+        std::fs::create_dir_all(tests.join("in_a_folder")).unwrap();
+        let wasm = "#![cfg(target_arch = \"wasm32\")]\nuse wasm_bindgen_test::*;\n\n#[wasm_bindgen_test]\nfn f() {}\n";
+        std::fs::write(tests.join("renamed_handles.rs"), wasm).unwrap();
+        std::fs::write(tests.join("in_a_folder/main.rs"), wasm).unwrap();
+        std::fs::write(
+            tests.join("configured.rs"),
+            "wasm_bindgen_test_configure!(run_in_browser);\n",
+        )
+        .unwrap();
+        // Native: a mention in a comment is not a test.
+        std::fs::write(
+            tests.join("wasm_named_but_native.rs"),
+            "// Not a #[wasm_bindgen_test].\n#[test]\nfn g() {}\n",
+        )
+        .unwrap();
+        std::fs::write(tests.join("notes.txt"), "#[wasm_bindgen_test]\n").unwrap();
+        std::fs::create_dir_all(root.join("crates/native_only/tests")).unwrap();
+        let found = wasm_tests(&root);
+        std::fs::remove_dir_all(&root).ok();
+        assert_eq!(
+            found,
+            vec![(
+                "some_crate".to_string(),
+                vec![
+                    "configured".to_string(),
+                    "in_a_folder".to_string(),
+                    "renamed_handles".to_string()
+                ]
+            )]
+        );
+    }
+
+    #[test]
+    fn this_workspace_has_its_wasm_tests_found() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let found = wasm_tests(&root);
+        let names: Vec<&str> = found
+            .iter()
+            .flat_map(|(_, tests)| tests.iter().map(String::as_str))
+            .collect();
+        assert!(names.contains(&"wasm_golden_digest"), "{found:?}");
+        assert!(names.contains(&"wasm_rig_handles"), "{found:?}");
+        assert!(!names.contains(&"golden_digest"), "{found:?}");
     }
 
     #[test]
