@@ -358,28 +358,76 @@ fn sorted_entries(dir: &Path) -> Vec<PathBuf> {
     paths
 }
 
-/// Sums cargo's `test result: … N passed; N failed; N ignored` lines.
+/// Sums cargo's test binaries. Each prints `running N tests`, a line a test
+/// (`test NAME ... ok`), then `test result: … N passed; N failed; N
+/// ignored`. A binary that crashed prints no result: the tests it reported
+/// count as they did, and the rest of its N as failed.
 fn parse_cargo(out: &str) -> Tally {
     let mut t = Tally::default();
-    for line in out
-        .lines()
-        .filter(|l| l.trim_start().starts_with("test result:"))
-    {
-        for part in line.split([';', '.']) {
-            let mut words = part.split_whitespace().rev();
-            let (Some(label), Some(n)) = (words.next(), words.next()) else {
-                continue;
-            };
-            let Ok(n) = n.parse::<usize>() else { continue };
-            match label {
-                "passed" => t.passed += n,
-                "failed" => t.failed += n,
-                "ignored" => t.skipped += n,
-                _ => {}
+    // The binary that has not printed its result yet: its N, and what its
+    // tests reported.
+    let mut open: Option<(usize, Tally)> = None;
+    for line in out.lines().map(str::trim_start) {
+        if let Some(n) = running_count(line) {
+            if let Some(crashed) = open.replace((n, Tally::default())) {
+                t.add(unreported_failed(crashed));
             }
+        } else if line.starts_with("test result:") {
+            t.add(result_counts(line));
+            open = None;
+        } else if let (Some((_, seen)), Some(outcome)) = (open.as_mut(), test_outcome(line)) {
+            seen.add(outcome);
+        }
+    }
+    if let Some(crashed) = open {
+        t.add(unreported_failed(crashed));
+    }
+    t
+}
+
+/// `running N tests` (or `running 1 test`): N.
+fn running_count(line: &str) -> Option<usize> {
+    let (n, word) = line.strip_prefix("running ")?.split_once(' ')?;
+    matches!(word, "test" | "tests").then(|| n.parse().ok())?
+}
+
+/// `test NAME ... ok`, `... FAILED` or `... ignored[, why]`: one test's tally.
+fn test_outcome(line: &str) -> Option<Tally> {
+    let (_, outcome) = line.strip_prefix("test ")?.rsplit_once(" ... ")?;
+    let mut t = Tally::default();
+    match outcome {
+        "ok" => t.passed = 1,
+        "FAILED" => t.failed = 1,
+        o if o.starts_with("ignored") => t.skipped = 1,
+        _ => return None,
+    }
+    Some(t)
+}
+
+/// The counts of a `test result: … N passed; N failed; N ignored` line.
+fn result_counts(line: &str) -> Tally {
+    let mut t = Tally::default();
+    for part in line.split([';', '.']) {
+        let mut words = part.split_whitespace().rev();
+        let (Some(label), Some(n)) = (words.next(), words.next()) else {
+            continue;
+        };
+        let Ok(n) = n.parse::<usize>() else { continue };
+        match label {
+            "passed" => t.passed += n,
+            "failed" => t.failed += n,
+            "ignored" => t.skipped += n,
+            _ => {}
         }
     }
     t
+}
+
+/// A binary of `n` tests that ended without its result: what it reported,
+/// and every test it did not report as failed.
+fn unreported_failed((n, mut seen): (usize, Tally)) -> Tally {
+    seen.failed += n.saturating_sub(seen.passed + seen.failed + seen.skipped);
+    seen
 }
 
 /// Reads node's TAP summary: `# pass N`, `# fail N`, `# cancelled N`,
@@ -455,6 +503,39 @@ mod tests {
                 passed: 8,
                 failed: 3,
                 skipped: 2
+            }
+        );
+    }
+
+    #[test]
+    fn a_crashed_test_binary_fails_every_test_it_did_not_report() {
+        // What `cargo test --no-fail-fast` printed for a binary of five tests
+        // one of which called `process::abort()`, between two that passed:
+        // its results never came.
+        let out = "running 0 tests\n\n\
+                   test result: ok. 0 passed; 0 failed; 0 ignored; 0 measured; 0 filtered out; finished in 0.00s\n\n\
+                   running 5 tests\n\
+                   error: test failed, to rerun pass `--test a`\n\n\
+                   Caused by:\n  process didn't exit successfully: `target/debug/deps/a-fe48` (signal: 6, SIGABRT: process abort signal)\n\
+                   running 1 test\ntest fine ... ok\n\n\
+                   test result: ok. 1 passed; 0 failed; 0 ignored; 0 measured; 0 filtered out; finished in 0.00s\n";
+        assert_eq!(
+            parse_cargo(out),
+            Tally {
+                passed: 1,
+                failed: 5,
+                skipped: 0
+            }
+        );
+        // One that had reported some of its tests, last in the output: those
+        // count as they did.
+        let out = "running 4 tests\ntest a ... ok\ntest b ... ignored, slow\ntest c ... FAILED\n";
+        assert_eq!(
+            parse_cargo(out),
+            Tally {
+                passed: 1,
+                failed: 2,
+                skipped: 1
             }
         );
     }
