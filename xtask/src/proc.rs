@@ -41,11 +41,13 @@ pub fn run_captured_within(
     use std::sync::mpsc;
 
     echo(cmd);
+    group::lead(cmd);
     let mut child = cmd
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .map_err(|e| format!("cannot start {}: {e}", name(cmd)))?;
+    let _running = group::Running::of(&child);
     let (tx, rx) = mpsc::channel::<String>();
     let readers: Vec<_> = [
         child
@@ -84,10 +86,10 @@ pub fn run_captured_within(
             }
             Err(mpsc::RecvTimeoutError::Disconnected) => break,
             Err(mpsc::RecvTimeoutError::Timeout) => {
-                child.kill().ok();
+                group::kill(&mut child);
                 child.wait().ok();
-                // The readers are left behind: a grandchild may still hold
-                // the pipes open.
+                // The readers are left behind: a process that left the group
+                // (setsid) may still hold the pipes open.
                 return Err(format!(
                     "{} was still running after {limit:?} and was killed",
                     name(cmd)
@@ -100,6 +102,94 @@ pub fn run_captured_within(
     }
     let status = child.wait().map_err(|e| format!("{}: {e}", name(cmd)))?;
     Ok((status.success(), out))
+}
+
+/// Each captured command leads a process group of its own, and a timeout
+/// kills the group: the processes it started too (cargo's test binaries,
+/// node's test files), which outlived a kill of the command alone. The
+/// terminal's Ctrl-C then reaches xtask only, which passes it on.
+#[cfg(unix)]
+mod group {
+    use std::os::unix::process::CommandExt;
+    use std::process::{Child, Command};
+    use std::sync::atomic::{AtomicI32, Ordering};
+    use std::sync::Once;
+
+    use nix::sys::signal::{killpg, Signal};
+    use nix::unistd::Pid;
+
+    /// The group of the captured command running now; 0 when none is.
+    static RUNNING: AtomicI32 = AtomicI32::new(0);
+
+    /// Makes `cmd` start a new process group, the child its leader.
+    pub fn lead(cmd: &mut Command) {
+        cmd.process_group(0);
+        static HANDLER: Once = Once::new();
+        HANDLER.call_once(|| {
+            // Ctrl-C (and, with ctrlc's `termination`, SIGTERM and SIGHUP):
+            // the layer's group goes with xtask.
+            let set = ctrlc::set_handler(|| {
+                kill_group(RUNNING.load(Ordering::SeqCst));
+                eprintln!("xtask: interrupted; the running layer was killed");
+                std::process::exit(130);
+            });
+            if let Err(e) = set {
+                eprintln!("xtask: Ctrl-C will not stop a running layer: {e}");
+            }
+        });
+    }
+
+    /// While alive, `child`'s group is the one Ctrl-C kills.
+    pub struct Running;
+
+    impl Running {
+        pub fn of(child: &Child) -> Self {
+            RUNNING.store(group_of(child), Ordering::SeqCst);
+            Running
+        }
+    }
+
+    impl Drop for Running {
+        fn drop(&mut self) {
+            RUNNING.store(0, Ordering::SeqCst);
+        }
+    }
+
+    /// Kills `child` and every process of its group.
+    pub fn kill(child: &mut Child) {
+        kill_group(group_of(child));
+        child.kill().ok();
+    }
+
+    fn group_of(child: &Child) -> i32 {
+        i32::try_from(child.id()).unwrap_or(0)
+    }
+
+    fn kill_group(group: i32) {
+        if group > 0 {
+            killpg(Pid::from_raw(group), Signal::SIGKILL).ok();
+        }
+    }
+}
+
+/// Elsewhere, a timeout kills the command alone.
+#[cfg(not(unix))]
+mod group {
+    use std::process::{Child, Command};
+
+    pub fn lead(_cmd: &mut Command) {}
+
+    pub struct Running;
+
+    impl Running {
+        pub fn of(_child: &Child) -> Self {
+            Running
+        }
+    }
+
+    pub fn kill(child: &mut Child) {
+        child.kill().ok();
+    }
 }
 
 /// The first line a command prints, if it runs at all.
@@ -144,6 +234,39 @@ mod tests {
             err.contains("sleep was still running after 300ms and was killed"),
             "{err}"
         );
+    }
+
+    /// Whether process `pid` is running (not gone, and not a zombie
+    /// waiting for a parent to reap it).
+    #[cfg(target_os = "linux")]
+    fn running(pid: &str) -> bool {
+        std::fs::read_to_string(format!("/proc/{pid}/stat")).is_ok_and(|stat| {
+            let state = stat.rsplit_once(") ").map(|(_, rest)| &rest[..1]);
+            !matches!(state, Some("Z" | "X"))
+        })
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_command_that_hangs_is_killed_with_its_children() {
+        // A shell that starts a sleep (as node starts Chromium, or cargo a
+        // test binary) and waits for it; the sleep's pid goes to a file.
+        let pidfile = std::env::temp_dir().join(format!("xtask-grandchild-{}", std::process::id()));
+        let script = format!("sleep 300 & echo $! > '{}'; wait", pidfile.display());
+        let err = run_captured_within(
+            Command::new("sh").args(["-c", &script]),
+            Duration::from_millis(500),
+        )
+        .unwrap_err();
+        assert!(err.contains("was killed"), "{err}");
+        let pid = std::fs::read_to_string(&pidfile).unwrap();
+        std::fs::remove_file(&pidfile).ok();
+        let pid = pid.trim();
+        let deadline = Instant::now() + Duration::from_secs(5);
+        while running(pid) && Instant::now() < deadline {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        assert!(!running(pid), "the grandchild {pid} outlived its layer");
     }
 
     #[test]
