@@ -53,8 +53,11 @@ export class Pacer {
   /**
    * @param {object} o
    * @param {number} o.periodMs the period h
-   * @param {() => void} o.step one period's work; if it throws, the loop
-   *   stops and the error propagates
+   * @param {(startMs: number) => void} o.step one period's work, given the
+   *   time its period started (on the clock `now`): the grid's time, so that
+   *   successive ones are never less than h − REGRID_MS apart, whatever
+   *   delays the step itself. If it throws, the loop stops and the error
+   *   propagates
    * @param {() => boolean} [o.measuring] whether the period that just ended
    *   counts in the statistics (default: all do)
    * @param {() => number} [o.now] a monotonic clock in ms
@@ -155,7 +158,7 @@ export class Pacer {
     }
     this.lastStart = t;
     try {
-      this.step();
+      this.step(t);
     } catch (err) {
       // A step that fails ends the loop; the caller hears of it.
       this.stop();

@@ -18,6 +18,9 @@ let reader = null;
 let writer = null;
 const inbox = [];
 let pacer = null;
+// A run requested and waiting for the next period: its message's
+// { resolve, reject }.
+let startRequest = null;
 let t0 = 0;
 let tick = 0;
 let posted = 0;
@@ -84,8 +87,9 @@ function lost(why) {
   status({ event: 'disconnected', detail: why });
 }
 
-function step() {
-  const s = now();
+/** One period, which started at `startMs` (performance.now()). */
+function step(startMs) {
+  const s = (startMs - t0) / 1000;
   if (inbox.length) {
     for (const { bytes, at } of inbox) rig.receive(bytes, at);
     inbox.length = 0;
@@ -95,10 +99,36 @@ function step() {
     const back = virtualRig.takeOutput();
     if (back) rig.receive(back, s);
   }
-  rig.tick(s);
+  if (!startRequest || !begin(s)) rig.tick(s);
   flush();
   if (tick % 10 === 0) status({ jitter: jitterStats() });
   tick += 1;
+}
+
+/**
+ * Starts the requested run at `s`, the start of this period: its t = 0.
+ * Whether it started; if not, the request is refused with the session's
+ * reason and the period is an ordinary one.
+ */
+function begin(s) {
+  const { resolve, reject } = startRequest;
+  startRequest = null;
+  try {
+    rig.start(s);
+  } catch (err) {
+    reject(err);
+    return false;
+  }
+  posted = 0;
+  resolve();
+  return true;
+}
+
+/** A requested run that will not start: refused with `why`, or quietly. */
+function cancelStart(why) {
+  if (why) startRequest?.reject(new Error(why));
+  else startRequest?.resolve();
+  startRequest = null;
 }
 
 /** The run's period statistics, and the worker's wasm memory. */
@@ -106,10 +136,10 @@ function jitterStats() {
   return { ...(pacer?.stats() ?? {}), wasmBytes: wasmMemory?.buffer.byteLength ?? 0 };
 }
 
-function guarded() {
+function guarded(startMs) {
   if (!rig || closing) return;
   try {
-    step();
+    step(startMs);
   } catch (err) {
     // The loop ends with the motor off; Connect starts a new one.
     pacer?.stop();
@@ -119,6 +149,7 @@ function guarded() {
 
 /** Any failure in the worker: stop the motor first, then report. */
 function emergency(err) {
+  cancelStart('the hardware loop failed before the run started');
   try {
     rig?.stop(now());
     rig?.disconnect(now());
@@ -164,6 +195,7 @@ async function openSerial(m) {
 
 async function close() {
   closing = true;
+  cancelStart('the adapter was closed before the run started');
   pacer?.stop();
   pacer = null;
   // Disconnecting mid-run is an exit like any other: motor off first,
@@ -227,13 +259,22 @@ const handlers = {
     flush();
   },
   start() {
-    posted = 0;
+    if (!pacer) throw new Error('connect first');
     // The period statistics are the run's.
     pacer.resetStats();
-    rig.start(now());
-    flush();
+    // The run starts at the start of the next period, on the pacer's grid,
+    // so that its t = 0 and every later sample are whole periods apart.
+    // Started when this message came, its first period could be any
+    // fraction of h: a run one sample longer, a controller's first step
+    // over the wrong h.
+    cancelStart();
+    return new Promise((resolve, reject) => {
+      startRequest = { resolve, reject };
+    });
   },
   stop() {
+    // A Stop before the run began: it does not begin.
+    cancelStart();
     rig?.stop(now());
     flush();
     status();

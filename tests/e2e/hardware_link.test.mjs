@@ -5,6 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { REGRID_MS } from '../../web/pacer.js';
 import { ARTIFACTS, BASE_URL, collectErrors, goto, launch } from './browser.mjs';
 
 const HERE = new URL('.', import.meta.url).pathname;
@@ -46,6 +47,30 @@ async function open() {
   return { page, errors };
 }
 
+/**
+ * The newest stored recording once the page lists it: its times, and the
+ * duration and period of its link, in seconds.
+ */
+async function storedRun(page) {
+  await page.waitForFunction(() => document.querySelectorAll('#rig-recordings li').length > 0);
+  return page.evaluate(async () => {
+    const [{ openStore }, { recordingColumns, Sim }] = await Promise.all([import('./web/recording-store.js'), import('./pkg/bowden_wasm.js')]);
+    const store = await openStore();
+    const [run] = await store.list();
+    const rows = await store.rows(run.id);
+    const ncols = recordingColumns().length;
+    const sim = new Sim();
+    sim.loadLink(run.link);
+    const out = {
+      t: Array.from({ length: rows.length / ncols }, (_, i) => rows[i * ncols]),
+      durS: Number(sim.get('dur_s')),
+      hS: Number(sim.get('h_ms')) / 1000,
+    };
+    sim.free();
+    return out;
+  });
+}
+
 const stateIs = (page, state, timeout = 8000) =>
   page.waitForFunction((s) => document.getElementById('rig-panel').dataset.state === s, state, { timeout });
 
@@ -66,10 +91,29 @@ test('connect, arm and step to 60 degrees through Web Serial', async () => {
   assert.match(await page.textContent('#rig-status'), /the experiment finished/i);
   const sse = Number(await page.getAttribute('#rig-metrics [data-metric="sse_deg"]', 'data-value'));
   assert.ok(Math.abs(sse) < 2, `steady-state error ${sse}°`);
-  // 601 periods in 3 s on time; a period that starts late moves the grid
-  // (none is cut short), so a loaded machine records a few fewer.
   const samples = Number(await page.getAttribute('#rig-panel', 'data-samples'));
-  assert.ok(samples >= 570 && samples <= 601, `${samples} samples`);
+  const { t, durS, hS } = await storedRun(page);
+  assert.equal(t.length, samples, 'the recording holds every sample the page showed');
+  // The schedule (web/pacer.js): the run starts at the start of a period,
+  // t = 0, and sample k is stamped with its period's start, k·h + L_k, L_k
+  // being how far the grid has moved by then: a late period moves it, and
+  // none is cut short (one late by under REGRID_MS keeps the grid, so the
+  // next can follow it by only h − REGRID_MS). The run records every period
+  // that starts by dur + h/2: on time, dur/h + 1 of them; with the grid moved
+  // by L at the last sample, floor((dur + h/2 − L)/h) + 1, the most it can
+  // record. The tolerance is one sample, below: the period that found the
+  // run over is not recorded, and if it started late it may have been one
+  // the grid had before dur + h/2 (only a stall of over a period there would
+  // cost a second).
+  const onTime = Math.round(durS / hS) + 1;
+  const late = t[t.length - 1] - (t.length - 1) * hS;
+  const expected = Math.floor((durS + hS / 2 - late) / hS) + 1;
+  const what = `${samples} samples; on time ${onTime}, and the schedule implies ${expected} with the grid moved ${(late * 1000).toFixed(2)} ms`;
+  assert.equal(t[0], 0, "the first sample is the run's t = 0");
+  assert.ok(samples <= onTime && samples <= expected && samples >= expected - 1, what);
+  // The first period included, which a start off the grid cut short.
+  const shortest = Math.min(...t.slice(1).map((x, i) => x - t[i]));
+  assert.ok(shortest >= hS - REGRID_MS / 1000 - 1e-9, `a period of ${(shortest * 1000).toFixed(3)} ms`);
   const written = await page.evaluate(() => window.__written.map((w) => String.fromCharCode(...w.bytes)).join(''));
   assert.ok(written.startsWith('C\rS8\rO\r'), written.slice(0, 40));
   assert.match(written, /t1418A1/, 'torque commands went out');

@@ -98,6 +98,22 @@ test('a late start makes one long period; the next is a full h, not a short one'
   assert.equal(p.stats().skipped, 0);
 });
 
+test('each step is given the time its period started, never less than h − REGRID_MS after the last', () => {
+  // Timers late by up to 2 ms, some of them past the regrid threshold.
+  const w = world({ lateness: (k) => [0.05, 0.2, 2, 0.1, 0.24][k % 5] });
+  const given = [];
+  const p = pacerIn(w, {
+    step: (startMs) => {
+      given.push(startMs);
+      w.step();
+    },
+  });
+  p.start();
+  w.run(p, 500);
+  assert.deepEqual(given, w.starts);
+  for (const d of periods(given)) assert.ok(d >= H - REGRID_MS, `${d}`);
+});
+
 test('a stall longer than a period skips the missed periods instead of bursting them', () => {
   // Step 50 takes 12 ms (a collection, a busy core).
   const w = world({ work: (k) => (k === 50 ? 12 : 0.05) });
