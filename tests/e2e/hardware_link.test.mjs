@@ -149,12 +149,16 @@ test('unplugging mid-run writes motor off, says so, and keeps the recording', as
   await page.close();
 });
 
-/** Of the writes from the k-th on, one is motor off (0x80) and no torque command follows it. */
+/**
+ * Of the writes from the k-th on, one is motor off (0x80) and no torque
+ * command follows it. Returns what was written before that motor off.
+ */
 async function assertMotorOffSince(page, k, what) {
   const after = await page.evaluate((from) => window.__written.slice(from).map((w) => String.fromCharCode(...w.bytes)).join(''), k);
   const off = after.indexOf('t14188000000000000000\r');
   assert.ok(off >= 0, `${what}: after it the worker wrote ${JSON.stringify(after)}`);
   assert.ok(!after.slice(off).includes('t1418A1'), `${what}: no torque command after motor off`);
+  return after.slice(0, off);
 }
 
 test('STOP and the Escape key each stop a run with motor off', async () => {
@@ -298,11 +302,11 @@ test('an adapter error reply (BEL) while armed stops the motor', async () => {
   await connectAndArm(page);
   await page.click('#rig-run');
   await stateIs(page, 'running');
+  const k = await page.evaluate(() => window.__written.length);
   await page.evaluate(() => new BroadcastChannel('bowden-fake-serial').postMessage({ type: 'garbage', bytes: [0x07] }));
   await stateIs(page, 'idle', 5000);
   assert.match(await page.textContent('#rig-status'), /Stopped: .*error.*Motor off was sent/);
-  const written = await page.evaluate(() => window.__written.map((w) => String.fromCharCode(...w.bytes)).join(''));
-  assert.ok(written.endsWith('t14188000000000000000\rC\r') || written.includes('t14188000000000000000\r'), 'motor off');
+  await assertMotorOffSince(page, k, 'BEL');
   await page.close();
 });
 
@@ -311,10 +315,13 @@ test('a velocity limit set in the page stops the motor when the step exceeds it'
   await page.click('.rig-setup summary');
   await page.fill('#rig-velocity-limit', '100');
   await connectAndArm(page);
+  const k = await page.evaluate(() => window.__written.length);
   await page.click('#rig-run');
   await stateIs(page, 'idle', 8000);
   const text = await page.textContent('#rig-status');
   assert.match(text, /Stopped: .*velocity.*Motor off was sent/i);
+  const before = await assertMotorOffSince(page, k, 'velocity limit');
+  assert.match(before, /t1418A1/, 'the run sent torque before the limit stopped it');
   await page.close();
 });
 
