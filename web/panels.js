@@ -87,10 +87,16 @@ const TABLE1_METRICS = [
   ['joule_ma2s', 'Joule (mA²·s)'],
 ];
 
-/** Table I: 12 rows (controller × φ), simulated beside the paper's values. */
+/**
+ * Table I: 12 rows (controller × φ), simulated beside the paper's values.
+ * Each row keeps its controller and φ in `data-ctrl` and `data-phi-deg`,
+ * each cell its metric and exact simulated number in `data-metric` and
+ * `data-value`, and each trend its verdict in `data-holds`.
+ */
 export function showTable1(table, trendsList, result, paper) {
   const controllers = ['twisting', 'pid', 'adaptive'];
   const rows = [];
+  const cells = [];
   controllers.forEach((ctrl, ci) => {
     PHIS.forEach((phi, pi) => {
       const cell = result.cells.find((c) => c.ctrl === ctrl && c.phi_deg === phi);
@@ -100,12 +106,21 @@ export function showTable1(table, trendsList, result, paper) {
         row.push({ sim: formatMetric('', sim), paper: String(paper[ci][key][pi]) });
       }
       rows.push(row);
+      cells.push({ ctrl, phi, metrics: cell?.metrics ?? {} });
     });
   });
   fillTable(table, ['Controller, bend', ...TABLE1_METRICS.map(([, h]) => h)], rows);
+  table.querySelectorAll('tbody tr').forEach((tr, i) => {
+    const { ctrl, phi, metrics } = cells[i];
+    Object.assign(tr.dataset, { ctrl, phiDeg: String(phi) });
+    tr.querySelectorAll('td').forEach((td, j) => {
+      const key = TABLE1_METRICS[j][0];
+      Object.assign(td.dataset, { metric: key, value: String(metrics[key] ?? '') });
+    });
+  });
   trendsList.replaceChildren();
   for (const t of result.trends) {
-    const li = el('li', { class: t.holds ? 'holds' : 'fails' });
+    const li = el('li', { class: t.holds ? 'holds' : 'fails', 'data-holds': String(t.holds) });
     li.append(el('span', { class: 'mark', 'aria-hidden': 'true' }, t.holds ? '✓' : '✗'));
     const claim = el('span', { class: 'claim' });
     claim.append(el('strong', {}, `${t.holds ? 'Holds' : 'Does not hold'}: `), document.createTextNode(t.claim));
