@@ -1,5 +1,6 @@
 // The teaching page end to end: controls, URL state, sharing, bad links,
-// animation, comparison, Table I, exports and layouts, in headless Chromium.
+// animation, comparison, exports and layouts, in headless Chromium (Table I
+// is checked against the CLI in page_shows_the_cli_numbers.test.mjs).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -37,6 +38,51 @@ function cli(args) {
   return execFileSync(CLI, args, { encoding: 'utf8' });
 }
 
+/** The colours of each plot's series, as in web/main.js. */
+const PLOT_SERIES = {
+  'plot-theta': ['--ref', '--theta', '--motor-line'],
+  'plot-velocity': ['--bd', '--accent', '--ref'],
+  'plot-torque': ['--torque', '--current'],
+  'plot-phase': ['--theta'],
+  'plot-observer': ['--accent'],
+  'plot-fig2': ['--series-1', '--series-2', '--series-3', '--series-4'],
+};
+
+/**
+ * For each plot of PLOT_SERIES, how many columns of its canvas hold a pixel
+ * of one of its series' colours, and the width of its plotting area, in
+ * canvas pixels.
+ */
+async function seriesInk(page) {
+  return page.evaluate(async (plots) => {
+    // uPlot draws on the next frame.
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+    // A colour as the canvas spells it, #rrggbb.
+    const probe = document.createElement('canvas').getContext('2d');
+    const rgb = (name) => {
+      probe.fillStyle = getComputedStyle(document.documentElement).getPropertyValue(name).trim();
+      return [1, 3, 5].map((i) => parseInt(probe.fillStyle.slice(i, i + 2), 16));
+    };
+    const out = {};
+    for (const [id, names] of Object.entries(plots)) {
+      const host = document.getElementById(id);
+      const canvas = host.querySelector('canvas');
+      const colours = names.map(rgb);
+      const { data, width } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+      const columns = new Set();
+      for (let i = 0; i < data.length; i += 4) {
+        // Within a little of a series colour: a line's own pixels, not the
+        // axes' grey or an antialiased edge.
+        const near = colours.some(([r, g, b]) => Math.abs(data[i] - r) + Math.abs(data[i + 1] - g) + Math.abs(data[i + 2] - b) <= 24);
+        if (near && data[i + 3] > 200) columns.add((i / 4) % width);
+      }
+      const plotWidth = Math.round(host.querySelector('.u-over').getBoundingClientRect().width * devicePixelRatio);
+      out[id] = { columns: columns.size, plotWidth };
+    }
+    return out;
+  }, PLOT_SERIES);
+}
+
 test('changing phi re-simulates: the metrics and the URL change', async () => {
   const { page, errors } = await open();
   const before = await metrics(page);
@@ -53,12 +99,16 @@ test('changing phi re-simulates: the metrics and the URL change', async () => {
 test('a slider works from the keyboard', async () => {
   const { page } = await open();
   const slider = page.locator('[data-key="phi_deg"] input[type="range"]');
+  assert.equal(await slider.inputValue(), '0');
   await slider.focus();
   await page.keyboard.press('ArrowRight');
   await page.keyboard.press('ArrowRight');
   await page.waitForFunction(() => location.hash.includes('phi_deg='));
-  const value = Number(await page.inputValue('#param-phi_deg'));
-  assert.ok(value > 0, `${value}`);
+  // Two of the slider's 1000 steps over 0–720°, 1.44°, snapped to phi's
+  // whole degrees.
+  assert.equal(await slider.inputValue(), '2');
+  assert.equal(await page.inputValue('#param-phi_deg'), '1');
+  assert.equal(new URL(page.url()).hash, '#v=2&phi_deg=1');
   await page.close();
 });
 
@@ -147,20 +197,6 @@ test('the canvas animates while playing', async () => {
   await page.close();
 });
 
-test('Reproduce Table I shows 12 rows beside the paper and the trends', async () => {
-  const { page } = await open();
-  await page.click('#reproduce');
-  await page.locator('#table1-panel').waitFor({ state: 'visible' });
-  const rows = page.locator('#table1-table tbody tr');
-  assert.equal(await rows.count(), 12);
-  const first = await rows.nth(0).textContent();
-  assert.match(first, /twisting, φ = 0°/);
-  assert.match(first, /\(28\.51\)/, 'the paper overshoot is shown beside the simulated one');
-  assert.equal(await page.locator('#table1-trends li').count(), 6);
-  await page.locator('#table1-panel').screenshot({ path: join(ARTIFACTS, 'table1.png') });
-  await page.close();
-});
-
 test('Compare runs the three controllers and tabulates them', async () => {
   const { page } = await open('#v=2&phi_deg=90');
   await page.click('#compare');
@@ -187,8 +223,9 @@ for (const viewport of [
     assert.ok(overflow <= 0, `horizontal overflow of ${overflow} px`);
     const box = await page.locator('#mechanism').boundingBox();
     assert.ok(box.width > 300, JSON.stringify(box));
-    for (const id of ['plot-theta', 'plot-velocity', 'plot-torque', 'plot-phase', 'plot-observer', 'plot-fig2']) {
-      assert.equal(await page.locator(`#${id} canvas`).count(), 1, id);
+    // Each plot draws its series across its plotting area.
+    for (const [id, ink] of Object.entries(await seriesInk(page))) {
+      assert.ok(ink.columns >= 0.9 * ink.plotWidth, `${id}: ${JSON.stringify(ink)}`);
     }
     await page.screenshot({ path: join(ARTIFACTS, `page-${viewport.width}x${viewport.height}.png`), fullPage: true });
     assert.deepEqual(errors, []);
