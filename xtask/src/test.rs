@@ -632,16 +632,35 @@ mod tests {
     }
 
     #[test]
-    fn this_workspace_has_its_wasm_tests_found() {
+    fn every_wasm_only_test_file_of_this_workspace_is_run_as_a_wasm_test() {
+        // A file compiled for wasm32 only has no test natively: unless the
+        // wasm layer runs it, its tests run nowhere.
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let found = wasm_tests(&root);
-        let names: Vec<&str> = found
-            .iter()
-            .flat_map(|(_, tests)| tests.iter().map(String::as_str))
-            .collect();
-        assert!(names.contains(&"wasm_golden_digest"), "{found:?}");
-        assert!(names.contains(&"wasm_rig_handles"), "{found:?}");
-        assert!(!names.contains(&"golden_digest"), "{found:?}");
+        let mut wasm_only = 0;
+        for dir in sorted_entries(&root.join("crates")) {
+            let package = dir.file_name().unwrap().to_string_lossy().into_owned();
+            for file in sorted_entries(&dir.join("tests")) {
+                let text = std::fs::read_to_string(&file).unwrap_or_default();
+                if !text.contains("#![cfg(target_arch = \"wasm32\")]") {
+                    continue;
+                }
+                wasm_only += 1;
+                let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+                assert!(
+                    found
+                        .iter()
+                        .any(|(p, tests)| *p == package && tests.contains(&name)),
+                    "{}: wasm-only, and not found as a wasm test",
+                    file.display()
+                );
+            }
+        }
+        assert!(
+            wasm_only > 0,
+            "no wasm-only test file under {}",
+            root.display()
+        );
     }
 
     #[test]
