@@ -304,36 +304,30 @@ fn node_test(files: &[PathBuf]) -> Command {
 
 /// `*.test.mjs` under `dir`, sorted.
 fn js_files(dir: &Path) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+    sorted_entries(dir)
         .into_iter()
-        .flatten()
-        .flatten()
-        .map(|e| e.path())
         .filter(|p| p.to_string_lossy().ends_with(".test.mjs"))
-        .collect();
-    files.sort();
-    files
+        .collect()
 }
 
-/// For each crate, its wasm-only integration tests: `tests/wasm_*.rs`.
+/// For each crate under `crates/`, its integration tests that hold
+/// wasm-bindgen tests, found by what they contain, not by their name:
+/// `tests/NAME.rs` or `tests/NAME/main.rs`, as cargo finds them.
 fn wasm_tests(root: &Path) -> Vec<(String, Vec<String>)> {
     let mut out = Vec::new();
-    let Ok(crates) = std::fs::read_dir(root.join("crates")) else {
-        return out;
-    };
-    let mut crates: Vec<PathBuf> = crates.flatten().map(|e| e.path()).collect();
-    crates.sort();
-    for dir in crates {
-        let mut tests: Vec<String> = std::fs::read_dir(dir.join("tests"))
+    for dir in sorted_entries(&root.join("crates")) {
+        let mut tests: Vec<String> = sorted_entries(&dir.join("tests"))
             .into_iter()
-            .flatten()
-            .flatten()
-            .filter_map(|e| {
-                let name = e.file_name().to_string_lossy().into_owned();
-                name.strip_prefix("wasm_")
-                    .is_some()
-                    .then(|| name.strip_suffix(".rs").map(String::from))
-                    .flatten()
+            .filter_map(|path| {
+                let (name, source) = if path.is_dir() {
+                    (path.file_name()?, path.join("main.rs"))
+                } else if path.extension()? == "rs" {
+                    (path.file_stem()?, path.clone())
+                } else {
+                    return None;
+                };
+                let text = std::fs::read_to_string(&source).ok()?;
+                is_wasm_test(&text).then(|| name.to_string_lossy().into_owned())
             })
             .collect();
         tests.sort();
@@ -344,31 +338,100 @@ fn wasm_tests(root: &Path) -> Vec<(String, Vec<String>)> {
     out
 }
 
-/// Sums cargo's `test result: … N passed; N failed; N ignored` lines.
+/// Whether a test file's source holds a `#[wasm_bindgen_test]` or configures
+/// wasm-bindgen-test: then only the wasm layer runs its tests.
+fn is_wasm_test(source: &str) -> bool {
+    source.lines().map(str::trim_start).any(|line| {
+        line.starts_with("#[wasm_bindgen_test") || line.starts_with("wasm_bindgen_test_configure!")
+    })
+}
+
+/// The entries of `dir`, sorted; none if it cannot be read.
+fn sorted_entries(dir: &Path) -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    paths.sort();
+    paths
+}
+
+/// Sums cargo's test binaries. Each prints `running N tests`, a line a test
+/// (`test NAME ... ok`), then `test result: … N passed; N failed; N
+/// ignored`. A binary that crashed prints no result: the tests it reported
+/// count as they did, and the rest of its N as failed.
 fn parse_cargo(out: &str) -> Tally {
     let mut t = Tally::default();
-    for line in out
-        .lines()
-        .filter(|l| l.trim_start().starts_with("test result:"))
-    {
-        for part in line.split([';', '.']) {
-            let mut words = part.split_whitespace().rev();
-            let (Some(label), Some(n)) = (words.next(), words.next()) else {
-                continue;
-            };
-            let Ok(n) = n.parse::<usize>() else { continue };
-            match label {
-                "passed" => t.passed += n,
-                "failed" => t.failed += n,
-                "ignored" => t.skipped += n,
-                _ => {}
+    // The binary that has not printed its result yet: its N, and what its
+    // tests reported.
+    let mut open: Option<(usize, Tally)> = None;
+    for line in out.lines().map(str::trim_start) {
+        if let Some(n) = running_count(line) {
+            if let Some(crashed) = open.replace((n, Tally::default())) {
+                t.add(unreported_failed(crashed));
             }
+        } else if line.starts_with("test result:") {
+            t.add(result_counts(line));
+            open = None;
+        } else if let (Some((_, seen)), Some(outcome)) = (open.as_mut(), test_outcome(line)) {
+            seen.add(outcome);
+        }
+    }
+    if let Some(crashed) = open {
+        t.add(unreported_failed(crashed));
+    }
+    t
+}
+
+/// `running N tests` (or `running 1 test`): N.
+fn running_count(line: &str) -> Option<usize> {
+    let (n, word) = line.strip_prefix("running ")?.split_once(' ')?;
+    matches!(word, "test" | "tests").then(|| n.parse().ok())?
+}
+
+/// `test NAME ... ok`, `... FAILED` or `... ignored[, why]`: one test's tally.
+fn test_outcome(line: &str) -> Option<Tally> {
+    let (_, outcome) = line.strip_prefix("test ")?.rsplit_once(" ... ")?;
+    let mut t = Tally::default();
+    match outcome {
+        "ok" => t.passed = 1,
+        "FAILED" => t.failed = 1,
+        o if o.starts_with("ignored") => t.skipped = 1,
+        _ => return None,
+    }
+    Some(t)
+}
+
+/// The counts of a `test result: … N passed; N failed; N ignored` line.
+fn result_counts(line: &str) -> Tally {
+    let mut t = Tally::default();
+    for part in line.split([';', '.']) {
+        let mut words = part.split_whitespace().rev();
+        let (Some(label), Some(n)) = (words.next(), words.next()) else {
+            continue;
+        };
+        let Ok(n) = n.parse::<usize>() else { continue };
+        match label {
+            "passed" => t.passed += n,
+            "failed" => t.failed += n,
+            "ignored" => t.skipped += n,
+            _ => {}
         }
     }
     t
 }
 
-/// Reads node's TAP summary: `# pass N`, `# fail N`, `# skipped N`, `# todo N`.
+/// A binary of `n` tests that ended without its result: what it reported,
+/// and every test it did not report as failed.
+fn unreported_failed((n, mut seen): (usize, Tally)) -> Tally {
+    seen.failed += n.saturating_sub(seen.passed + seen.failed + seen.skipped);
+    seen
+}
+
+/// Reads node's TAP summary: `# pass N`, `# fail N`, `# cancelled N`,
+/// `# skipped N`, `# todo N`. A test that timed out is cancelled, and fails.
 fn parse_node(out: &str) -> Tally {
     let mut t = Tally::default();
     for line in out.lines() {
@@ -379,7 +442,7 @@ fn parse_node(out: &str) -> Tally {
         let Ok(n) = n.parse::<usize>() else { continue };
         match label {
             "pass" => t.passed += n,
-            "fail" => t.failed += n,
+            "fail" | "cancelled" => t.failed += n,
             "skipped" | "todo" => t.skipped += n,
             _ => {}
         }
@@ -445,6 +508,39 @@ mod tests {
     }
 
     #[test]
+    fn a_crashed_test_binary_fails_every_test_it_did_not_report() {
+        // What `cargo test --no-fail-fast` printed for a binary of five tests
+        // one of which called `process::abort()`, between two that passed:
+        // its results never came.
+        let out = "running 0 tests\n\n\
+                   test result: ok. 0 passed; 0 failed; 0 ignored; 0 measured; 0 filtered out; finished in 0.00s\n\n\
+                   running 5 tests\n\
+                   error: test failed, to rerun pass `--test a`\n\n\
+                   Caused by:\n  process didn't exit successfully: `target/debug/deps/a-fe48` (signal: 6, SIGABRT: process abort signal)\n\
+                   running 1 test\ntest fine ... ok\n\n\
+                   test result: ok. 1 passed; 0 failed; 0 ignored; 0 measured; 0 filtered out; finished in 0.00s\n";
+        assert_eq!(
+            parse_cargo(out),
+            Tally {
+                passed: 1,
+                failed: 5,
+                skipped: 0
+            }
+        );
+        // One that had reported some of its tests, last in the output: those
+        // count as they did.
+        let out = "running 4 tests\ntest a ... ok\ntest b ... ignored, slow\ntest c ... FAILED\n";
+        assert_eq!(
+            parse_cargo(out),
+            Tally {
+                passed: 1,
+                failed: 2,
+                skipped: 1
+            }
+        );
+    }
+
+    #[test]
     fn node_tap_summary_is_read() {
         let out = "ok 1 - a\n# tests 5\n# suites 0\n# pass 3\n# fail 1\n# cancelled 0\n# skipped 1\n# todo 0\n";
         assert_eq!(
@@ -453,6 +549,22 @@ mod tests {
                 passed: 3,
                 failed: 1,
                 skipped: 1
+            }
+        );
+    }
+
+    #[test]
+    fn node_tests_that_timed_out_are_cancelled_and_count_as_failed() {
+        // What node 20 prints for one test that passed and two that ran past
+        // their timeout: they are not in `# fail`.
+        let out = "not ok 2 - slow\n  ---\n  failureType: 'testTimeoutFailure'\n  ...\n\
+                   1..3\n# tests 3\n# suites 0\n# pass 1\n# fail 0\n# cancelled 2\n# skipped 0\n# todo 0\n";
+        assert_eq!(
+            parse_node(out),
+            Tally {
+                passed: 1,
+                failed: 2,
+                skipped: 0
             }
         );
     }
@@ -480,6 +592,74 @@ mod tests {
         assert_eq!(
             parse_unittest("Traceback …\nModuleNotFoundError: can\n"),
             Tally::default()
+        );
+    }
+
+    #[test]
+    fn wasm_tests_are_found_by_what_they_hold_not_by_their_name() {
+        let root = std::env::temp_dir().join(format!("xtask-wasm-tests-{}", std::process::id()));
+        let tests = root.join("crates/some_crate/tests");
+        std::fs::create_dir_all(tests.join("in_a_folder")).unwrap();
+        let wasm = "#![cfg(target_arch = \"wasm32\")]\nuse wasm_bindgen_test::*;\n\n#[wasm_bindgen_test]\nfn f() {}\n";
+        std::fs::write(tests.join("renamed_handles.rs"), wasm).unwrap();
+        std::fs::write(tests.join("in_a_folder/main.rs"), wasm).unwrap();
+        std::fs::write(
+            tests.join("configured.rs"),
+            "wasm_bindgen_test_configure!(run_in_browser);\n",
+        )
+        .unwrap();
+        // Native: a mention in a comment is not a test.
+        std::fs::write(
+            tests.join("wasm_named_but_native.rs"),
+            "// Not a #[wasm_bindgen_test].\n#[test]\nfn g() {}\n",
+        )
+        .unwrap();
+        std::fs::write(tests.join("notes.txt"), "#[wasm_bindgen_test]\n").unwrap();
+        std::fs::create_dir_all(root.join("crates/native_only/tests")).unwrap();
+        let found = wasm_tests(&root);
+        std::fs::remove_dir_all(&root).ok();
+        assert_eq!(
+            found,
+            vec![(
+                "some_crate".to_string(),
+                vec![
+                    "configured".to_string(),
+                    "in_a_folder".to_string(),
+                    "renamed_handles".to_string()
+                ]
+            )]
+        );
+    }
+
+    #[test]
+    fn every_wasm_only_test_file_of_this_workspace_is_run_as_a_wasm_test() {
+        // A file compiled for wasm32 only has no test natively: unless the
+        // wasm layer runs it, its tests run nowhere.
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let found = wasm_tests(&root);
+        let mut wasm_only = 0;
+        for dir in sorted_entries(&root.join("crates")) {
+            let package = dir.file_name().unwrap().to_string_lossy().into_owned();
+            for file in sorted_entries(&dir.join("tests")) {
+                let text = std::fs::read_to_string(&file).unwrap_or_default();
+                if !text.contains("#![cfg(target_arch = \"wasm32\")]") {
+                    continue;
+                }
+                wasm_only += 1;
+                let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+                assert!(
+                    found
+                        .iter()
+                        .any(|(p, tests)| *p == package && tests.contains(&name)),
+                    "{}: wasm-only, and not found as a wasm test",
+                    file.display()
+                );
+            }
+        }
+        assert!(
+            wasm_only > 0,
+            "no wasm-only test file under {}",
+            root.display()
         );
     }
 
