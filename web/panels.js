@@ -120,12 +120,29 @@ export function showTable1(table, trendsList, result, paper) {
   });
   trendsList.replaceChildren();
   for (const t of result.trends) {
-    const li = el('li', { class: t.holds ? 'holds' : 'fails', 'data-holds': String(t.holds) });
-    li.append(el('span', { class: 'mark', 'aria-hidden': 'true' }, t.holds ? '✓' : '✗'));
+    const li = el('li', { class: t.holds ? 'holds' : 'fails', 'data-holds': String(t.holds), 'data-key': t.key });
+    const whyId = `trend-why-${t.key}`;
+    // A ✗ is a link to its reason, written under the trend.
+    const mark = t.holds
+      ? el('span', { class: 'mark', 'aria-hidden': 'true' }, '✓')
+      : el('a', { class: 'mark', href: `#${whyId}`, title: 'Why it does not hold' }, '✗');
+    li.append(mark);
     const claim = el('span', { class: 'claim' });
     claim.append(el('strong', {}, `${t.holds ? 'Holds' : 'Does not hold'}: `), document.createTextNode(t.claim));
     li.append(claim);
     li.append(el('span', { class: 'detail' }, t.detail));
+    if (!t.holds && t.reason) {
+      const why = el('p', { class: 'reason', id: whyId, tabindex: '-1' });
+      why.append(el('strong', {}, 'Why: '), document.createTextNode(t.reason));
+      li.append(why);
+      // The address's fragment is the experiment link: following the anchor
+      // would replace it, so the link moves the focus instead.
+      mark.addEventListener('click', (event) => {
+        event.preventDefault();
+        why.scrollIntoView({ block: 'nearest' });
+        why.focus({ preventScroll: true });
+      });
+    }
     trendsList.append(li);
   }
 }

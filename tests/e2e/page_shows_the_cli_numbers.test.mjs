@@ -120,10 +120,17 @@ test('Reproduce Table I shows every cell and trend verdict the CLI computes, bes
         text: td.textContent,
       })),
     })),
-    trends: [...document.querySelectorAll('#table1-trends li')].map((li) => ({
-      holds: li.dataset.holds,
-      text: li.textContent,
-    })),
+    trends: [...document.querySelectorAll('#table1-trends li')].map((li) => {
+      const link = li.querySelector('a.mark');
+      const target = link ? document.querySelector(link.getAttribute('href')) : null;
+      return {
+        holds: li.dataset.holds,
+        text: li.textContent,
+        link: link?.textContent ?? null,
+        reason: target?.textContent ?? null,
+        reasonInside: target ? li.contains(target) : false,
+      };
+    }),
   }));
   // Every cell of the CLI's table is a row of the page's, and no other.
   assert.equal(shown.rows.length, cli.cells.length);
@@ -151,7 +158,22 @@ test('Reproduce Table I shows every cell and trend verdict the CLI computes, bes
     assert.equal(li.holds, String(trend.holds), trend.claim);
     assert.ok(li.text.includes(`${trend.holds ? 'Holds' : 'Does not hold'}: ${trend.claim}`), `${trend.claim}: ${li.text}`);
     assert.ok(li.text.includes(trend.detail), `${trend.claim}: ${li.text}`);
+    // Each ✗ is a link to its reason, the CLI's text, under the trend; a ✓ links nowhere.
+    if (trend.holds) {
+      assert.equal(li.link, null, trend.claim);
+    } else {
+      assert.equal(li.link, '✗', trend.claim);
+      assert.equal(li.reason, `Why: ${trend.reason}`, trend.claim);
+      assert.ok(li.reasonInside, trend.claim);
+    }
   });
+  assert.ok(cli.trends.some((t) => !t.holds), 'the calibrated defaults leave trends that do not hold; their links are tested');
+  // Following a ✗ focuses its reason and leaves the experiment link alone.
+  const before = await page.evaluate(() => location.hash);
+  const failing = cli.trends.find((t) => !t.holds);
+  await page.click(`#table1-trends li[data-key="${failing.key}"] a.mark`);
+  assert.equal(await page.evaluate(() => document.activeElement?.id), `trend-why-${failing.key}`);
+  assert.equal(await page.evaluate(() => location.hash), before);
   mkdirSync(ARTIFACTS, { recursive: true });
   await page.locator('#table1-panel').screenshot({ path: join(ARTIFACTS, 'table1.png') });
   await page.screenshot({ path: join(ARTIFACTS, 'page.png'), fullPage: true });

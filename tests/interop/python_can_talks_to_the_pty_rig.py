@@ -193,8 +193,15 @@ class RigTests:
         coasting = self.hold(0, 0.15)
         self.assertTrue(all(s["iq"] == 0 for s in coasting))
         speeds = [s["speed_dps"] for s in coasting]
-        # 1 dps: the reply's resolution.
-        self.assertTrue(all(b <= a + 1 for a, b in zip(speeds, speeds[1:])), f"no acceleration: {speeds}")
+        # Nothing pushes, so the motor gains no speed overall: by thirds of
+        # the phase the mean speed falls. Sample to sample it may rise a
+        # little: the motor's rotor and the secondary ring through the cable
+        # as the cable unloads (about 130 Hz on the calibrated plant), which
+        # a single reply can catch on the upswing; by less than 5 %.
+        thirds = [speeds[i * len(speeds) // 3 : (i + 1) * len(speeds) // 3] for i in range(3)]
+        means = [sum(t) / len(t) for t in thirds]
+        self.assertTrue(means[0] > means[1] > means[2], f"no acceleration: {means} from {speeds}")
+        self.assertLessEqual(max(speeds), 1.05 * speeds[0] + 1, f"no acceleration: {speeds}")
         self.assertLess(speeds[-1], speeds[0], "friction slows it")
         echo = self.command(lk(0x80))
         self.assertEqual(bytes(echo.data), lk(0x80))
