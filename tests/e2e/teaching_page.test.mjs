@@ -232,3 +232,26 @@ for (const viewport of [
     await page.close();
   });
 }
+
+test('a v=1 link opens the run it always did, and the address becomes the same run as a v=2 link', async () => {
+  const old = '#v=1&phi_deg=90&ctrl=pid';
+  const then = JSON.parse(cli(['run', '--link', old]));
+  const { page, errors } = await open(old);
+  // The page writes the canonical link of what it runs: v=2, naming every
+  // version-1 default that differs from today's.
+  await page.waitForFunction(() => location.hash.startsWith('#v=2&'));
+  const hash = new URL(page.url()).hash;
+  assert.equal(hash, `#${then.link}`);
+  assert.match(hash, /&f0_n=1&/);
+  // The numbers are the version-1 run's, bit for bit: the page's metrics are
+  // the CLI's for the old link, and differ from today's defaults at 90°.
+  const shown = await metrics(page);
+  for (const [key, value] of Object.entries(then.metrics).filter(([, v]) => v !== null)) {
+    assert.equal(shown[key], value, key);
+  }
+  assert.equal(await page.locator('#digest').textContent(), then.digest);
+  const now = JSON.parse(cli(['run', '--link', '#v=2&phi_deg=90&ctrl=pid']));
+  assert.notEqual(now.digest, then.digest);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

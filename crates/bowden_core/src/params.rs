@@ -367,7 +367,7 @@ pub const PARAMS: &[ParamSpec] = &[
         group: "assumptions",
         kind: number(0.0, 0.0, 720.0, 1.0),
         equation: "(11)",
-        doc: "The bending angle the feedback linearisation (11) assumes. It is not measured on a real exosuit; the gap to the true φ is the paper's point. Fig. 11 uses 90°.",
+        doc: "The bending angle the feedback linearisation (11) assumes when phi_ref_src = given. It is not measured on a real exosuit; the gap to the true φ is the paper's point. Fig. 11 uses 90°.",
     },
     ParamSpec {
         key: "mu_ref",
