@@ -159,6 +159,16 @@ fn finite(v: f64) -> serde_json::Value {
     }
 }
 
+/// The three roles of an observation, with their titles.
+pub const TITLES: [(Role, &str); 3] = [
+    (Role::Training, "Training: fitted"),
+    (Role::HeldOut, "Held out: predicted, never fitted"),
+    (
+        Role::Infeasible,
+        "Infeasible: the paper's own parameters rule these out",
+    ),
+];
+
 /// The calibration as markdown: the fitted set, then the residuals by role.
 pub fn markdown(c: &Calibration) -> String {
     let mut out = String::new();
@@ -219,6 +229,18 @@ pub fn markdown(c: &Calibration) -> String {
         .ok();
     }
     out
+}
+
+/// The observations of one role as a markdown table under `title`.
+pub fn observation_table(out: &mut String, observations: &[Observation], role: Role, title: &str) {
+    writeln!(
+        out,
+        "\n### {title}\n\n| what | paper | sim | residual | note |\n|---|---:|---:|---:|---|"
+    )
+    .ok();
+    for o in observations.iter().filter(|o| o.role == role) {
+        row(out, o);
+    }
 }
 
 fn row(out: &mut String, o: &Observation) {

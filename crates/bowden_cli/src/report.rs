@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use bowden_core::calibrate::{self, JouleReading, OvershootReading, Readings, Role};
+use bowden_core::calibrate::{self, JouleReading, OvershootReading, Readings};
 use bowden_core::figures::{fig11, fig6, FIG6_FREQS_HZ, PAPER_PHIS_DEG};
 use bowden_core::params::V1_DEFAULTS;
 use bowden_core::table1::{table1, Table1, Trend, CONTROLLERS, PAPER, PAPER_SIGMA};
@@ -293,12 +293,7 @@ pub fn reproduction() -> String {
 /// observation at the defaults by role.
 fn calibration_section(out: &mut String, base: &Scenario, readings: Readings) {
     let v1 = Scenario::defaults_of("1");
-    let cost = |s: &Scenario| {
-        0.5 * calibrate::training_residuals(s, readings)
-            .iter()
-            .map(|r| r * r)
-            .sum::<f64>()
-    };
+    let cost = |s: &Scenario| calibrate::training_cost(s, readings);
     writeln!(
         out,
         "The training cost ½Σr² is **{}** at these defaults, against {} at the version-1 defaults (the model before calibration).\n",
@@ -319,46 +314,14 @@ fn calibration_section(out: &mut String, base: &Scenario, readings: Readings) {
     }
     out.push_str("\nEach bound's physical justification is in its parameter's description (`docs/LINKS.md`, the page's tooltips).\n");
     let obs = calibrate::observations(base, readings);
-    for (role, title) in [
-        (Role::Training, "Training: fitted"),
-        (Role::HeldOut, "Held out: predicted, never fitted"),
-        (
-            Role::Infeasible,
-            "Infeasible: the paper's own parameters rule these out",
-        ),
-    ] {
-        writeln!(
-            out,
-            "\n### {title}\n\n| what | paper | sim | residual | note |\n|---|---:|---:|---:|---|"
-        )
-        .ok();
-        for o in obs.iter().filter(|o| o.role == role) {
-            let paper = if o.target == o.paper {
-                fmt(Some(o.paper))
-            } else {
-                format!("{} (read as {})", fmt(Some(o.paper)), fmt(Some(o.target)))
-            };
-            writeln!(
-                out,
-                "| {} | {paper} | {} | {} | {} |",
-                cell(&o.what),
-                fmt(Some(o.sim)),
-                fmt(Some(o.residual)),
-                cell(&o.note)
-            )
-            .ok();
-        }
+    for (role, title) in crate::calibrate::TITLES {
+        crate::calibrate::observation_table(out, &obs, role, title);
     }
 }
 
 /// The training cost at the calibrated plant under each alternative reading.
 fn readings_section(out: &mut String, base: &Scenario) {
-    let cost = |s: &Scenario, r: Readings| {
-        0.5 * calibrate::training_residuals(s, r)
-            .iter()
-            .map(|x| x * x)
-            .sum::<f64>()
-    };
+    let cost = calibrate::training_cost;
     let chosen = Readings::default();
     out.push_str("| reading | training cost |\n|---|---:|\n");
     writeln!(out, "| the defaults: overshoot in % of the step, Joule in A²·ms, `pid_units=lk`, `obs_input=model`, `obs=sto_explicit`, `phi_ref_src=true`, `gain_units=deg` | **{}** |", fmt(Some(cost(base, chosen)))).ok();
@@ -409,11 +372,7 @@ fn noise_section(out: &mut String, base: &Scenario, readings: Readings) {
             s.noise_counts = noise;
             s.jitter_ms = jitter;
             let t = table1(&s);
-            let cost = 0.5
-                * calibrate::training_residuals(&s, readings)
-                    .iter()
-                    .map(|x| x * x)
-                    .sum::<f64>();
+            let cost = calibrate::training_cost(&s, readings);
             let m = |ctrl, i| t.cell(ctrl, i).map(|c| c.metrics);
             let ratio = |a: Option<f64>, b: Option<f64>| a.zip(b).map(|(a, b)| a / b);
             writeln!(

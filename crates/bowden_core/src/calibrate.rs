@@ -1,8 +1,8 @@
 //! Calibration of the plant to the paper's own measurements.
 //!
 //! The paper gives the geometry, the inertias, μ and the gains, but not the
-//! friction beyond the capstan law, the cable's stiffness and damping, or the
-//! encoder's noise. This module fits those to a *training* subset of the
+//! friction beyond the capstan law, the cable's stiffness and damping, the
+//! motor's rotor, the encoder's noise or its loop's timing. This module fits those to a *training* subset of the
 //! paper's published numbers with one documented objective, and reports the
 //! rest, held out, as predictions:
 //!
@@ -206,12 +206,6 @@ pub struct Observation {
     pub note: String,
 }
 
-/// The simulated values the observations need, by group.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Groups {
-    held_out: bool,
-}
-
 /// The step of Table I, deg.
 const STEP_DEG: f64 = 60.0;
 
@@ -233,19 +227,26 @@ fn pid_push_nm(s: &Scenario, err_deg: f64) -> f64 {
 /// σ, Fig. 6 (training); the adaptive cells, Fig. 11, σ of the backward
 /// difference and Fig. 2 (held out); and the infeasible cells.
 pub fn observations(s: &Scenario, readings: Readings) -> Vec<Observation> {
-    collect(s, readings, Groups { held_out: true })
+    collect(s, readings, true)
+}
+
+/// The training cost ½Σr² at `s` (infinite if a residual is not finite).
+pub fn training_cost(s: &Scenario, readings: Readings) -> f64 {
+    cost(&training_residuals(s, readings))
 }
 
 /// The training residuals at `s`, in a fixed order.
 pub fn training_residuals(s: &Scenario, readings: Readings) -> Vec<f64> {
-    collect(s, readings, Groups { held_out: false })
+    collect(s, readings, false)
         .iter()
         .filter(|o| o.role == Role::Training)
         .map(|o| o.residual)
         .collect()
 }
 
-fn collect(s: &Scenario, readings: Readings, groups: Groups) -> Vec<Observation> {
+/// The observations at `s`; the held-out ones only with `held_out` (the
+/// training objective leaves out their runs).
+fn collect(s: &Scenario, readings: Readings, held_out: bool) -> Vec<Observation> {
     let mut out = Vec::new();
     let mut push = |what: String, paper: f64, target: f64, sim: f64, form: Form, role, note| {
         out.push(Observation {
@@ -259,7 +260,7 @@ fn collect(s: &Scenario, readings: Readings, groups: Groups) -> Vec<Observation>
         });
     };
     let rise_floor = fastest_rise_s(STEP_DEG, s.tau_max_nm, s.im_kgm2 + s.is_kgm2);
-    let controllers: &[(ControllerKind, &str, usize)] = if groups.held_out {
+    let controllers: &[(ControllerKind, &str, usize)] = if held_out {
         &[
             (ControllerKind::Twisting, "twisting", 0),
             (ControllerKind::Pid, "pid", 1),
@@ -410,7 +411,7 @@ fn collect(s: &Scenario, readings: Readings, groups: Groups) -> Vec<Observation>
                     Role::Training,
                     String::new(),
                 );
-                if groups.held_out {
+                if held_out {
                     let counts = backward_difference_noise_counts(s, PAPER_SIGMA[1][i]);
                     push(
                         format!("backward-difference σ (22) at φ = {phi}° (deg/s)"),
@@ -468,7 +469,7 @@ fn collect(s: &Scenario, readings: Readings, groups: Groups) -> Vec<Observation>
         );
     }
 
-    if groups.held_out {
+    if held_out {
         for (phi, load, paper) in FIG11_PAPER {
             let f = fig11_scenario(s, phi, load);
             let m = Metrics::of(&run(&f), &f);
@@ -728,16 +729,14 @@ fn start_point(base: &Scenario, fit: &[Bounded], k: usize) -> Vec<f64> {
     fit.iter()
         .enumerate()
         .map(|(d, b)| {
-            let u = if k == 0 {
+            if k == 0 {
                 let margin = 0.02 * (b.hi - b.lo);
-                let v = base
+                return base
                     .number(&b.key)
                     .unwrap_or(b.lo)
                     .clamp(b.lo + margin, b.hi - margin);
-                return v;
-            } else {
-                0.02 + 0.96 * halton(k, d)
-            };
+            }
+            let u = 0.02 + 0.96 * halton(k, d);
             match b.scale {
                 Scale::Linear => b.lo + u * (b.hi - b.lo),
                 Scale::Log => libm::exp(libm::log(b.lo) + u * (libm::log(b.hi) - libm::log(b.lo))),

@@ -229,10 +229,13 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
             )
         }
         "tw_itae_54" => {
+            let tw = metric(cells, "twisting", |m| Some(m.itae_deg_s));
             let pid = metric(cells, "pid", |m| Some(m.itae_deg_s));
             format!(
-                "The PID of the calibrated plant degrades with φ (ITAE ×{:.1} from 0° to 360°) but less than the paper's (×6.8): its errors come from friction alone, without the noise-driven dither that the paper's PID Joule implies (see the Joule trend).",
-                pid[3] / pid[0]
+                "A shortfall of the fit, not an impossibility: the calibrated PID degrades with φ (ITAE ×{:.1} from 0° to 360°, the paper's ×6.8) and twisting beats it at every bend, but by {:.0} % at 180° and {:.0} % at 360°, where the paper reports over 54 % at both.",
+                pid[3] / pid[0],
+                100.0 * (1.0 - tw[2] / pid[2]),
+                100.0 * (1.0 - tw[3] / pid[3])
             )
         }
         "fig11" => format!(
