@@ -46,7 +46,7 @@ pub struct TwoMass {
     theta_s: f64,
     omega_s: f64,
     tau_c: f64,
-    cache: Coefficients,
+    table: CableTable,
 }
 
 impl TwoMass {
@@ -67,14 +67,9 @@ impl TwoMass {
             theta_s: 0.0,
             omega_s: 0.0,
             tau_c: 0.0,
-            cache: Coefficients {
+            table: CableTable {
                 dt: f64::NAN,
-                c: f64::NAN,
-                a: 0.0,
-                b: 0.0,
-                inv_am: 0.0,
-                rc_over_am: 0.0,
-                inv_d: 0.0,
+                sets: [Coefficients::default(); 3],
             },
         }
     }
@@ -85,11 +80,11 @@ impl TwoMass {
     }
 }
 
-/// The sub-step's matrix coefficients, which change only with dt and the
-/// cable's contact and slack state: cached, with the divisions done once.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The sub-step's matrix coefficients for one state of the cable, with
+/// their divisions done once.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Coefficients {
-    dt: f64,
+    /// The implicit cable damping C (cable damping plus K·dt; 0 in the gap).
     c: f64,
     a: f64,
     b: f64,
@@ -101,76 +96,96 @@ struct Coefficients {
     inv_d: f64,
 }
 
+/// The cable's states: inside the backlash gap, both cables taut, one slack.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum CableState {
+    Gap = 0,
+    Taut = 1,
+    Slack = 2,
+}
+
+/// The coefficients of the three cable states at one sub-step dt: a cable
+/// that dithers across the backlash gap or the slack point switches between
+/// them without a division.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct CableTable {
+    dt: f64,
+    sets: [Coefficients; 3],
+}
+
 impl TwoMass {
-    fn coefficients(&mut self, dt: f64, c: f64) -> Coefficients {
-        let k = self.cache;
-        if k.dt == dt && k.c == c {
-            return k;
+    /// Makes the table for `dt` unless it is the one held (it changes once
+    /// a period with sample-time jitter, else never).
+    fn prepare(&mut self, dt: f64) {
+        if self.table.dt != dt {
+            let p = &self.params;
+            let set = |c: f64| {
+                let a = p.im_kgm2 / dt;
+                let b = p.is_kgm2 / dt;
+                let am = a + self.rho * self.rho * c;
+                let d = b + self.viscous + c * a / am;
+                Coefficients {
+                    c,
+                    a,
+                    b,
+                    inv_am: 1.0 / am,
+                    rc_over_am: self.rho * c / am,
+                    inv_d: 1.0 / d,
+                }
+            };
+            let k = p.k_cable_nm_per_rad;
+            self.table = CableTable {
+                dt,
+                sets: [
+                    set(0.0),
+                    set(p.c_cable_nms_per_rad + k * dt),
+                    set(p.c_cable_nms_per_rad + 0.5 * k * dt),
+                ],
+            };
         }
-        let p = &self.params;
-        let a = p.im_kgm2 / dt;
-        let b = p.is_kgm2 / dt;
-        let am = a + self.rho * self.rho * c;
-        let d = b + self.viscous + c * a / am;
-        self.cache = Coefficients {
-            dt,
-            c,
-            a,
-            b,
-            inv_am: 1.0 / am,
-            rc_over_am: self.rho * c / am,
-            inv_d: 1.0 / d,
-        };
-        self.cache
     }
 
-    /// The cable's spring torque at stretch `delta` and its implicit damping
-    /// (cable damping plus K·dt), both zero inside the backlash gap.
-    fn cable(&self, delta: f64, dt: f64) -> (f64, f64) {
+    /// The cable's spring torque at stretch `delta` and its state: nothing
+    /// is transmitted inside the backlash gap, damping included, and one
+    /// slack cable halves the stiffness (decided on the last τc).
+    fn cable(&self, delta: f64) -> (f64, CableState) {
         let p = &self.params;
         let half_gap = 0.5 * p.backlash_rad;
-        // Inside the backlash gap nothing is transmitted, damping included.
         if libm::fabs(delta) <= half_gap && half_gap > 0.0 {
-            return (0.0, 0.0);
+            return (0.0, CableState::Gap);
         }
-        // One cable slack: half the stiffness (decided on the last τc).
-        let k = if libm::fabs(self.tau_c) > self.slack_nm {
-            0.5 * p.k_cable_nm_per_rad
+        let (k, state) = if libm::fabs(self.tau_c) > self.slack_nm {
+            (0.5 * p.k_cable_nm_per_rad, CableState::Slack)
         } else {
-            p.k_cable_nm_per_rad
+            (p.k_cable_nm_per_rad, CableState::Taut)
         };
-        (
-            k * (delta - libm::copysign(half_gap, delta)),
-            p.c_cable_nms_per_rad + k * dt,
-        )
+        (k * (delta - libm::copysign(half_gap, delta)), state)
     }
 
-    /// Friction levels (stick, slide) at the last cable torque and speed.
+    /// The stiction level at the last cable torque, and the Coulomb level it
+    /// is a multiple of.
     fn friction_levels(&self) -> (f64, f64) {
-        let p = &self.params;
         let rubbing = libm::fabs(self.tau_c).max(self.pre_floor_nm);
         let coulomb = self.coulomb_base_nm + self.coulomb_share * rubbing;
-        let stick = p.stiction_ratio * coulomb;
-        (
-            stick,
-            stribeck(coulomb, stick, p.stribeck_rad_s, self.omega_s),
-        )
+        (self.params.stiction_ratio * coulomb, coulomb)
     }
 }
 
-impl Plant for TwoMass {
-    fn step(&mut self, tau_nm: f64, dt: f64) {
+impl TwoMass {
+    /// One sub-step, the table prepared for `dt`.
+    #[inline(always)]
+    fn substep(&mut self, tau_nm: f64, dt: f64) {
         let rho = self.rho;
         // τc = spring + C·ν' with ν' = ρ ω_m' − ω_s' (implicit in the rates).
-        let (spring, c) = self.cable(rho * self.theta_m - self.theta_s, dt);
+        let (spring, state) = self.cable(rho * self.theta_m - self.theta_s);
         let Coefficients {
+            c,
             a,
             b,
             inv_am,
             rc_over_am,
             inv_d,
-            ..
-        } = self.coefficients(dt, c);
+        } = self.table.sets[state as usize];
         let p = &self.params;
         // Motor: (a + ρ²C) ω_m' = a ω_m + τa − ρ spring + ρ C ω_s'.
         let m0 = a * self.omega_m + tau_nm - rho * spring;
@@ -185,8 +200,15 @@ impl Plant for TwoMass {
                 q * inv_d
             }
         } else {
-            let (stick, slide) = self.friction_levels();
-            friction_step_scaled(q, inv_d, stick, slide)
+            let (stick, coulomb) = self.friction_levels();
+            if libm::fabs(q) <= stick {
+                // It sticks: the Stribeck level, the one costly call of the
+                // sub-step, cannot change the outcome (`friction_step`).
+                0.0
+            } else {
+                let slide = stribeck(coulomb, stick, self.params.stribeck_rad_s, self.omega_s);
+                friction_step_scaled(q, inv_d, stick, slide)
+            }
         };
         let omega_m = (m0 + rho * c * omega_s) * inv_am;
 
@@ -195,6 +217,21 @@ impl Plant for TwoMass {
         self.omega_s = omega_s;
         self.theta_m += dt * omega_m;
         self.theta_s += dt * omega_s;
+    }
+}
+
+impl Plant for TwoMass {
+    fn step(&mut self, tau_nm: f64, dt: f64) {
+        self.prepare(dt);
+        self.substep(tau_nm, dt);
+    }
+
+    /// One period: the table is checked once, not at every sub-step.
+    fn step_many(&mut self, tau_nm: f64, dt: f64, count: usize) {
+        self.prepare(dt);
+        for _ in 0..count {
+            self.substep(tau_nm, dt);
+        }
     }
 
     fn angle_rad(&self) -> f64 {
@@ -214,15 +251,18 @@ impl Plant for TwoMass {
     }
 
     fn step_position(&mut self, theta_m_rad: f64, dt: f64) -> f64 {
-        let p = &self.params;
         let rho = self.rho;
         let omega_m = (theta_m_rad - self.theta_m) / dt;
         // The motor side is prescribed; the secondary is implicit as in `step`.
-        let (spring, c) = self.cable(rho * theta_m_rad - self.theta_s, dt);
+        let (spring, state) = self.cable(rho * theta_m_rad - self.theta_s);
+        self.prepare(dt);
+        let c = self.table.sets[state as usize].c;
+        let p = &self.params;
         let b = p.is_kgm2 / dt;
         let d = b + self.viscous + c;
         let q = b * self.omega_s + spring + c * rho * omega_m - p.load_torque(self.theta_s);
-        let (stick, slide) = self.friction_levels();
+        let (stick, coulomb) = self.friction_levels();
+        let slide = stribeck(coulomb, stick, p.stribeck_rad_s, self.omega_s);
         let omega_s = friction_step(q, d, stick, slide);
         self.tau_c = spring + c * (rho * omega_m - omega_s);
         let tau = p.im_kgm2 * (omega_m - self.omega_m) / dt + rho * self.tau_c;
