@@ -11,6 +11,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { performance } from 'node:perf_hooks';
+import { rigidScenario, runRigid } from './js_rigid_loop.mjs';
 
 const PKG = process.env.BOWDEN_PKG ?? fileURLToPath(new URL('../../target/site/pkg/', import.meta.url));
 
@@ -43,6 +44,27 @@ function fmt(x, digits) {
   return x.toLocaleString('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits });
 }
 
+/**
+ * The plain-JavaScript loop does the core's steps: with no noise and no
+ * jitter, for both observers, its θs stays within 0.01° of the core's over
+ * the whole run (only the last bits of Math's functions differ from libm's).
+ */
+function referenceCheck(Sim) {
+  for (const obs of ['sto_explicit', 'sto_implicit']) {
+    const sim = new Sim();
+    sim.loadLink(`v=2&model=rigid&phi_deg=180&obs=${obs}&noise_counts=0&jitter_ms=0`);
+    sim.run();
+    const core = sim.column('theta_s_rad');
+    const [, , theta] = runRigid(rigidScenario((k) => sim.get(k)));
+    let gap = 0;
+    for (let i = 0; i < core.length; i += 1) gap = Math.max(gap, Math.abs(core[i] - theta[i]));
+    sim.free();
+    if (!(theta.length === core.length && (gap * 180) / Math.PI < 0.01)) {
+      throw new Error(`the JavaScript loop departs from the core by ${(gap * 180) / Math.PI}° (${obs})`);
+    }
+  }
+}
+
 async function main() {
   const js = join(PKG, 'bowden_wasm.js');
   const wasmPath = join(PKG, 'bowden_wasm_bg.wasm');
@@ -53,7 +75,7 @@ async function main() {
   const pkg = await import(pathToFileURL(js).href);
   // `--target web` fetches its .wasm by URL unless given the bytes.
   await pkg.default({ module_or_path: readFileSync(wasmPath) });
-  const { Sim, table1 } = pkg;
+  const { Sim, table1, figure } = pkg;
 
   // The default scenario as the build itself reports it (its sub-steps are
   // whole at the defaults: h = 5 ms of 0.1 ms sub-steps).
@@ -74,7 +96,70 @@ async function main() {
   if (probe.digest() !== digest) throw new Error('the re-run changed the digest');
   probe.free();
 
+  referenceCheck(Sim);
+
+  // Every Table I cell, each a `Sim` loaded with its link, in turn.
+  const CELLS = [];
+  for (const model of ['two_mass', 'rigid']) {
+    for (const ctrl of ['twisting', 'pid', 'adaptive']) {
+      for (const phi of [0, 90, 180, 360]) CELLS.push({ model, ctrl, phi });
+    }
+  }
+  const cellLink = ({ model, ctrl, phi }) => `v=2${model === 'rigid' ? '&model=rigid' : ''}${phi ? `&phi_deg=${phi}` : ''}${ctrl === 'twisting' ? '' : `&ctrl=${ctrl}`}`;
+  const sims = CELLS.map((cell) => {
+    const sim = new Sim();
+    const errors = sim.loadLink(cellLink(cell));
+    if (errors.length) throw new Error(`${cellLink(cell)}: ${errors.join('; ')}`);
+    return sim;
+  });
+  const cellMs = timeInTurn(sims.map((sim) => ({ f: () => sim.run(), every: 1 })), { warmup: 4, rounds: 60 });
+
+  // The rigid φ > 0 twisting cells beside the plain-JavaScript loop of the
+  // same steps, in alternating rounds in this one process.
+  const rigidCells = CELLS.map((c, i) => ({ ...c, i })).filter((c) => c.model === 'rigid' && c.ctrl === 'twisting' && c.phi > 0);
+  const jsScenarios = rigidCells.map((c) => rigidScenario((k) => sims[c.i].get(k)));
+  const pairs = timeInTurn(
+    rigidCells.flatMap((c, j) => [
+      { f: () => sims[c.i].run(), every: 1 },
+      { f: () => runRigid(jsScenarios[j]), every: 1 },
+    ]),
+    { warmup: 10, rounds: 120 },
+  );
+
+  // The whole Fig. 6 sweep (48 sine runs) and the whole Table I.
+  const [fig6Ms] = timeInTurn([{ f: () => figure('fig6', 'v=2'), every: 1 }], { warmup: 1, rounds: 5 });
+
   const realTime = (m) => durS / (m * 1e-3);
+  console.log('Every Table I cell (3 s, 60° step), median of 60 rounds in turn:');
+  console.log();
+  console.log('| model | controller | φ | median ms | real-time factor | target |');
+  console.log('|---|---|---:|---:|---:|---|');
+  CELLS.forEach((c, i) => {
+    const m = quantile(cellMs[i], 0.5);
+    const target = c.model === 'two_mass' ? `≥ 3000×: ${realTime(m) >= 3000 ? 'yes' : 'no'}` : '';
+    console.log(`| ${c.model} | ${c.ctrl} | ${c.phi}° | ${fmt(m, 3)} | ${realTime(m).toFixed(0)}× | ${target} |`);
+  });
+  for (const model of ['two_mass', 'rigid']) {
+    const idx = CELLS.map((c, i) => [c, i]).filter(([c]) => c.model === model).map(([, i]) => i);
+    const total = idx.reduce((sum, i) => sum + quantile(cellMs[i], 0.5), 0);
+    const worst = Math.max(...idx.map((i) => quantile(cellMs[i], 0.5)));
+    console.log(`| ${model} | the 12 cells, mix | | ${fmt(total / idx.length, 3)} mean | ${realTime(total / idx.length).toFixed(0)}× (slowest ${realTime(worst).toFixed(0)}×) | |`);
+  }
+  console.log();
+  console.log('The rigid twisting cells at φ > 0 against the plain-JavaScript loop, alternating, 120 rounds:');
+  console.log();
+  console.log('| φ | wasm median ms | JS median ms | JS / wasm | target: wasm ≥ 2× faster |');
+  console.log('|---:|---:|---:|---:|---|');
+  rigidCells.forEach((c, j) => {
+    const w = quantile(pairs[2 * j], 0.5);
+    const p = quantile(pairs[2 * j + 1], 0.5);
+    console.log(`| ${c.phi}° | ${fmt(w, 3)} | ${fmt(p, 3)} | ${fmt(p / w, 2)} | ${p / w >= 2 ? 'yes' : 'no'} |`);
+  });
+  console.log();
+  console.log(`Fig. 6, the whole sweep (48 sine runs): median ${fmt(quantile(fig6Ms, 0.5), 1)} ms of 5 (target ≤ 300 ms: ${quantile(fig6Ms, 0.5) <= 300 ? 'yes' : 'no'})`);
+  console.log();
+  sims.forEach((sim) => sim.free());
+
   const rows = [
     ['`new Sim()` (default run, 3 s step)', construct, true, [['≥ 3000× real time', (m) => realTime(m) >= 3000]]],
     ['`sim.run()` (3 s step, re-run)', rerun, true, [

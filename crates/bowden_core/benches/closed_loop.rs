@@ -67,7 +67,12 @@ fn closed_loop(c: &mut Criterion) {
 }
 
 fn plant(c: &mut Criterion) {
-    let scenario = Scenario::default();
+    // Without sample-time jitter, so that every period has the fixed
+    // sub-step the replay integrates with.
+    let scenario = Scenario {
+        jitter_ms: 0.0,
+        ..Scenario::default()
+    };
     let steps = Steps::of(&scenario);
     let params = PlantParams::from_scenario(&scenario);
     // The torque held over period k is the one recorded in row k.
@@ -113,8 +118,27 @@ fn latency(c: &mut Criterion) {
     group.bench_function("stribeck_exp", |b| {
         b.iter(|| chain(|x| 1.0 + 1e-9 * libm::exp(-x * x)))
     });
+    // The plant's own e^{−y}, which the Stribeck fall now uses.
+    group.bench_function("exp_neg", |b| {
+        b.iter(|| chain(|x| 1.0 + 1e-9 * bowden_core::math::exp_neg(x * x)))
+    });
     group.bench_function("division", |b| b.iter(|| chain(|x| 1.0 + 1e-9 / x)));
     group.bench_function("mul_add", |b| b.iter(|| chain(|x| 1.0 + 1e-9 * x)));
+    group.finish();
+}
+
+/// Every Table I cell of the two-mass plant: the workload the page and the
+/// calibration run, where the default run (φ = 0, twisting) is one case.
+fn cells(c: &mut Criterion) {
+    let base = Scenario::default();
+    let mut group = c.benchmark_group("cell");
+    for (ctrl, key) in CONTROLLERS {
+        for phi in PAPER_PHIS_DEG {
+            let s = table1::scenario(&base, ctrl, phi);
+            group.throughput(Throughput::Elements(substeps(&s)));
+            group.bench_function(format!("{key}_{phi}"), |b| b.iter(|| run(black_box(&s))));
+        }
+    }
     group.finish();
 }
 
@@ -153,7 +177,7 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = closed_loop, plant, table_one, latency
+    targets = closed_loop, cells, plant, table_one, latency
 }
 
 /// What `criterion_main!` does, then the summary.
@@ -244,14 +268,54 @@ fn summary(dir: &Path, start: SystemTime) {
         println!("| `{id}` | {:.3} ms | {rtf} | {ns} | {verdict} |", t * 1e3);
     }
 
-    let mut links = ["sin_at_60deg", "stribeck_exp", "division", "mul_add"]
+    let cell_rows: Vec<(String, f64)> = CONTROLLERS
         .iter()
-        .filter_map(|name| {
-            let id = format!("latency/{name}");
-            let t = median_secs(dir, &id, start)?;
-            Some((id, t))
+        .flat_map(|(_, key)| {
+            PAPER_PHIS_DEG
+                .iter()
+                .map(move |phi| format!("cell/{key}_{phi}"))
         })
-        .peekable();
+        .filter_map(|id| Some((id.clone(), median_secs(dir, &id, start)?)))
+        .collect();
+    if !cell_rows.is_empty() {
+        println!();
+        println!("Every Table I cell of the two-mass plant ({run_secs} s step each):");
+        println!();
+        println!("| cell | median | real-time factor | target: met |");
+        println!("|---|---:|---:|---|");
+        for (id, t) in &cell_rows {
+            let rtf = run_secs / t;
+            println!(
+                "| `{id}` | {:.3} ms | {rtf:.0}× | ≥ 5000×: {} |",
+                t * 1e3,
+                yes(rtf >= 5000.0)
+            );
+        }
+        let mean = cell_rows.iter().map(|(_, t)| t).sum::<f64>() / cell_rows.len() as f64;
+        let slowest = cell_rows.iter().map(|(_, t)| *t).fold(0.0, f64::max);
+        println!(
+            "| the mix (mean of {}) | {:.3} ms | {:.0}× (slowest {:.0}×) | |",
+            cell_rows.len(),
+            mean * 1e3,
+            run_secs / mean,
+            run_secs / slowest
+        );
+    }
+
+    let mut links = [
+        "sin_at_60deg",
+        "stribeck_exp",
+        "exp_neg",
+        "division",
+        "mul_add",
+    ]
+    .iter()
+    .filter_map(|name| {
+        let id = format!("latency/{name}");
+        let t = median_secs(dir, &id, start)?;
+        Some((id, t))
+    })
+    .peekable();
     if links.peek().is_some() {
         println!();
         println!("| latency chain | ns per call (median) |");

@@ -60,3 +60,64 @@ pub fn deg_to_rad(deg: f64) -> f64 {
 pub fn rad_to_deg(rad: f64) -> f64 {
     rad / RAD_PER_DEG
 }
+
+/// e^{−y} for y ≥ 0, in plain `f64` arithmetic: the same bits natively and
+/// in wasm, within 2 ulp of `libm::exp(−y)` (a test checks it), and with a
+/// short dependency chain, which is what the plant's sub-step waits on
+/// (the Stribeck fall, e^{−(ω/ω_St)²}, at every sliding sub-step).
+///
+/// y = k ln 2 + r with |r| ≤ ln 2 / 2 (ln 2 split in two, as fdlibm does, so
+/// r is exact to a few ulp for every y that matters), e^{−r} by its Taylor
+/// series to the 12th power (truncation below 2 × 10⁻¹⁶), evaluated by
+/// Estrin's scheme, then scaled by 2^{−k} built from its exponent bits.
+/// Beyond 745.2 the result is below the smallest subnormal: 0.
+///
+/// ```
+/// use bowden_core::math::exp_neg;
+/// assert_eq!(exp_neg(0.0), 1.0);
+/// assert!((exp_neg(1.0) - libm::exp(-1.0)).abs() <= 2.0 * f64::EPSILON * libm::exp(-1.0));
+/// assert_eq!(exp_neg(800.0), 0.0);
+/// ```
+#[inline]
+pub fn exp_neg(y: f64) -> f64 {
+    use core::f64::consts::LOG2_E;
+    // fdlibm's split of ln 2: the high part has 32 trailing zero bits, so
+    // k·LN2_HI is exact for every k here.
+    const LN2_HI: f64 = 0.693_147_180_369_123_8;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    if y.is_nan() {
+        return y;
+    }
+    if y > 745.2 {
+        return 0.0;
+    }
+    // k = round(y / ln 2), 0…1075, by the 1.5·2⁵² shift: adding it leaves
+    // the rounded integer in the low bits of the sum, and subtracting it back
+    // gives k as a float, with no float–integer conversion on the chain.
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    let shifted = y * LOG2_E + SHIFT;
+    let kf = shifted - SHIFT;
+    let k = (shifted.to_bits() & 0x7ff) as i64;
+    let s = -((y - kf * LN2_HI) - kf * LN2_LO);
+    // e^{s} = 1 + (s + s² Q(s)), Q = Σ s^n / (n + 2)!, n = 0…10, by
+    // Estrin's scheme; the one rounding that counts is the final 1 + ….
+    let s2 = s * s;
+    let s4 = s2 * s2;
+    let s8 = s4 * s4;
+    let q01 = 0.5 + s * (1.0 / 6.0);
+    let q23 = 1.0 / 24.0 + s * (1.0 / 120.0);
+    let q45 = 1.0 / 720.0 + s * (1.0 / 5040.0);
+    let q67 = 1.0 / 40320.0 + s * (1.0 / 362_880.0);
+    let q89 = 1.0 / 3_628_800.0 + s * (1.0 / 39_916_800.0);
+    let q10 = 1.0 / 479_001_600.0;
+    let q = (q01 + s2 * q23) + s4 * (q45 + s2 * q67) + s8 * (q89 + s2 * q10);
+    let poly = 1.0 + (s + s2 * q);
+    // 2^{−k}: a normal number's exponent field for k ≤ 1022; beyond, two
+    // factors, so that the one rounding is the subnormal product's.
+    if k <= 1022 {
+        poly * f64::from_bits(((1023 - k) as u64) << 52)
+    } else {
+        poly * f64::from_bits(((1023 - 1000) as u64) << 52)
+            * f64::from_bits(((1023 - (k - 1000)) as u64) << 52)
+    }
+}

@@ -3,6 +3,7 @@
 
 use bowden_core::plant::friction::{
     capstan_in, capstan_out, disturbance_w, effective_inertia, friction_step, stribeck,
+    stribeck_cut,
 };
 use std::f64::consts::PI;
 
@@ -49,9 +50,35 @@ fn effective_inertia_and_disturbance_of_fig2() {
 
 #[test]
 fn stribeck_falls_from_breakaway_to_coulomb() {
-    assert_eq!(stribeck(1.0, 1.3, 0.02, 0.0), 1.3);
-    assert!((stribeck(1.0, 1.3, 0.02, 0.02) - (1.0 + 0.3 * (-1.0f64).exp())).abs() < 1e-12);
-    assert!((stribeck(1.0, 1.3, 0.02, 1.0) - 1.0).abs() < 1e-12);
+    // ω_St = 0.02 rad/s, given as 1/ω_St.
+    let (per, cut) = (1.0 / 0.02, stribeck_cut(1.3));
+    assert_eq!(stribeck(1.0, 1.3, per, cut, 0.0), 1.3);
+    assert!((stribeck(1.0, 1.3, per, cut, 0.02) - (1.0 + 0.3 * (-1.0f64).exp())).abs() < 1e-12);
+    assert!((stribeck(1.0, 1.3, per, cut, -0.04) - (1.0 + 0.3 * (-4.0f64).exp())).abs() < 1e-12);
+    assert!((stribeck(1.0, 1.3, per, cut, 1.0) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn past_the_cut_the_stribeck_hump_does_not_reach_the_last_bit() {
+    // The shortcut returns Tc exactly where computing the hump would have
+    // given Tc too: for a sweep of levels, ratios and speeds just past the
+    // cut, the full sum rounds to Tc.
+    for ratio in [1.05, 1.3, 1.453, 2.0, 3.0] {
+        let cut = stribeck_cut(ratio);
+        for i in 0..2000 {
+            let coulomb = 0.001 + f64::from(i) * 0.0013;
+            let breakaway = ratio * coulomb;
+            for dy in [0.0, 1e-9, 0.5, 10.0] {
+                let y = cut + dy;
+                let full = coulomb + (breakaway - coulomb) * bowden_core::math::exp_neg(y);
+                assert_eq!(
+                    full.to_bits(),
+                    coulomb.to_bits(),
+                    "ratio {ratio}, Tc {coulomb}, y {y}"
+                );
+            }
+        }
+    }
 }
 
 #[test]

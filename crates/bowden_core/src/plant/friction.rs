@@ -43,18 +43,59 @@ pub fn disturbance_w(f0_n: f64, mu: f64, phi_rad: f64, rm_m: f64, inertia_kgm2: 
 
 /// The breakaway-to-Coulomb friction level at speed `omega`, by a smooth
 /// Stribeck curve: `T = Tc + (Tbrk − Tc) e^{−(ω/ω_St)²}`.
-pub fn stribeck(coulomb_nm: f64, breakaway_nm: f64, stribeck_rad_s: f64, omega_rad_s: f64) -> f64 {
+///
+/// `per_stribeck_s_per_rad` is 1/ω_St, so that the sub-step multiplies
+/// instead of dividing; `cut` is [`stribeck_cut`] of the breakaway ratio:
+/// above it, e^{−x²} is too small to move Tc by half an ulp, and Tc itself
+/// is the exact result.
+///
+/// ```
+/// use bowden_core::plant::friction::{stribeck, stribeck_cut};
+/// let (per, cut) = (1.0 / 0.02, stribeck_cut(1.5));
+/// // At rest the level is the breakaway; far above ω_St it is Coulomb.
+/// assert_eq!(stribeck(1.0, 1.5, per, cut, 0.0), 1.5);
+/// assert_eq!(stribeck(1.0, 1.5, per, cut, 1.0), 1.0);
+/// ```
+#[inline]
+pub fn stribeck(
+    coulomb_nm: f64,
+    breakaway_nm: f64,
+    per_stribeck_s_per_rad: f64,
+    cut: f64,
+    omega_rad_s: f64,
+) -> f64 {
     // Two shortcuts that give the very same bits, and save the plant's most
-    // expensive call: no Stribeck hump at all, and speeds where e^{−x²}
-    // underflows to 0 (x² > 746).
+    // expensive call: no Stribeck hump at all, and speeds where the hump no
+    // longer reaches the last bit of Tc.
     if breakaway_nm == coulomb_nm {
         return coulomb_nm;
     }
-    let x = omega_rad_s / stribeck_rad_s;
-    if x * x > 746.0 {
+    let x = omega_rad_s * per_stribeck_s_per_rad;
+    if x * x > cut {
         return coulomb_nm;
     }
-    coulomb_nm + (breakaway_nm - coulomb_nm) * libm::exp(-x * x)
+    coulomb_nm + (breakaway_nm - coulomb_nm) * crate::math::exp_neg(x * x)
+}
+
+/// The x² beyond which the Stribeck hump cannot change Tc's bits, for
+/// breakaway = `stiction_ratio` · Tc.
+///
+/// With Δ = Tbrk − Tc = (ratio − 1) Tc, the hump Δ e^{−x²} is under half an
+/// ulp of Tc (more than Tc 2⁻⁵⁴) once x² > ln(ratio − 1) + 54 ln 2; Tc + the
+/// hump then rounds to Tc. The margin of 0.01 covers the rounding of Δ and
+/// of e^{−x²} (a few ulp) many times over. Never beyond 746, where e^{−x²}
+/// underflows anyway.
+///
+/// ```
+/// use bowden_core::plant::friction::stribeck_cut;
+/// assert!((stribeck_cut(1.5) - (0.5f64.ln() + 54.0 * 2f64.ln() + 0.01)).abs() < 1e-12);
+/// assert_eq!(stribeck_cut(f64::MAX), 746.0);
+/// ```
+pub fn stribeck_cut(stiction_ratio: f64) -> f64 {
+    if stiction_ratio <= 1.0 {
+        return 746.0;
+    }
+    (libm::log(stiction_ratio - 1.0) + 54.0 * core::f64::consts::LN_2 + 0.01).min(746.0)
 }
 
 /// The outcome of an implicit-Euler velocity step under set-valued

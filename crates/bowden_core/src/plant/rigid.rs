@@ -1,6 +1,6 @@
 //! The one-mass model (7)–(9), θs ≈ θm.
 
-use super::friction::{friction_step, stribeck};
+use super::friction::{friction_step_scaled, stribeck, stribeck_cut};
 use super::{Plant, PlantParams};
 
 /// The one-mass model (9):
@@ -18,6 +18,18 @@ pub struct Rigid {
     load_gain: f64,
     coulomb_nm: f64,
     viscous: f64,
+    /// The stiction level, N·m.
+    stick_nm: f64,
+    /// 1 / ω_St, s/rad.
+    per_stribeck: f64,
+    /// [`stribeck_cut`] of the stiction ratio.
+    stribeck_cut: f64,
+    /// The sub-step dt of `a` and `inv_d`, s.
+    dt: f64,
+    /// I / dt.
+    a: f64,
+    /// 1 / (I / dt + viscous).
+    inv_d: f64,
     theta: f64,
     omega: f64,
 }
@@ -31,26 +43,59 @@ impl Rigid {
             load_gain: params.rm_m / params.rs_m * gain,
             coulomb_nm: params.static_coulomb_nm(),
             viscous: params.viscous(),
+            stick_nm: params.stiction_ratio * params.static_coulomb_nm(),
+            per_stribeck: 1.0 / params.stribeck_rad_s,
+            stribeck_cut: stribeck_cut(params.stiction_ratio),
+            dt: f64::NAN,
+            a: 0.0,
+            inv_d: 0.0,
             params,
             theta: 0.0,
             omega: 0.0,
         }
     }
+
+    /// The sub-step's coefficients for `dt`, made when dt changes.
+    fn prepare(&mut self, dt: f64) {
+        if self.dt != dt {
+            self.dt = dt;
+            self.a = self.inertia / dt;
+            self.inv_d = 1.0 / (self.a + self.viscous);
+        }
+    }
+
+    #[inline(always)]
+    fn substep(&mut self, tau_nm: f64, dt_secs: f64) {
+        let q = self.a * self.omega + tau_nm - self.load_gain * self.params.load_torque(self.theta);
+        let stick = self.stick_nm;
+        self.omega = if libm::fabs(q) <= stick {
+            // It sticks: the Stribeck level cannot change the outcome.
+            0.0
+        } else {
+            let slide = stribeck(
+                self.coulomb_nm,
+                stick,
+                self.per_stribeck,
+                self.stribeck_cut,
+                self.omega,
+            );
+            friction_step_scaled(q, self.inv_d, stick, slide)
+        };
+        self.theta += dt_secs * self.omega;
+    }
 }
 
 impl Plant for Rigid {
     fn step(&mut self, tau_nm: f64, dt_secs: f64) {
-        let a = self.inertia / dt_secs;
-        let q = a * self.omega + tau_nm - self.load_gain * self.params.load_torque(self.theta);
-        let stick = self.params.stiction_ratio * self.coulomb_nm;
-        let slide = stribeck(
-            self.coulomb_nm,
-            stick,
-            self.params.stribeck_rad_s,
-            self.omega,
-        );
-        self.omega = friction_step(q, a + self.viscous, stick, slide);
-        self.theta += dt_secs * self.omega;
+        self.prepare(dt_secs);
+        self.substep(tau_nm, dt_secs);
+    }
+
+    fn step_many(&mut self, tau_nm: f64, dt_secs: f64, count: usize) {
+        self.prepare(dt_secs);
+        for _ in 0..count {
+            self.substep(tau_nm, dt_secs);
+        }
     }
 
     fn angle_rad(&self) -> f64 {

@@ -1,6 +1,6 @@
 //! Motor side and secondary side coupled by the two pretensioned cables.
 
-use super::friction::{friction_step, friction_step_scaled, stribeck};
+use super::friction::{friction_step, friction_step_scaled, stribeck, stribeck_cut};
 use super::{Plant, PlantParams};
 
 /// The two-mass model. With ρ = r_m/r_s and the cable stretch seen at the
@@ -41,6 +41,10 @@ pub struct TwoMass {
     coulomb_share: f64,
     /// The cable torque the pretension makes rub at rest, N·m.
     pre_floor_nm: f64,
+    /// 1 / ω_St, s/rad.
+    per_stribeck: f64,
+    /// [`stribeck_cut`] of the stiction ratio.
+    stribeck_cut: f64,
     theta_m: f64,
     omega_m: f64,
     theta_s: f64,
@@ -61,6 +65,8 @@ impl TwoMass {
             slack_nm: 2.0 * params.pretension_n * params.rs_m,
             coulomb_share: loss,
             pre_floor_nm: params.pre_friction * 2.0 * params.pretension_n * params.rs_m,
+            per_stribeck: 1.0 / params.stribeck_rad_s,
+            stribeck_cut: stribeck_cut(params.stiction_ratio),
             params,
             theta_m: 0.0,
             omega_m: 0.0,
@@ -206,7 +212,13 @@ impl TwoMass {
                 // sub-step, cannot change the outcome (`friction_step`).
                 0.0
             } else {
-                let slide = stribeck(coulomb, stick, self.params.stribeck_rad_s, self.omega_s);
+                let slide = stribeck(
+                    coulomb,
+                    stick,
+                    self.per_stribeck,
+                    self.stribeck_cut,
+                    self.omega_s,
+                );
                 friction_step_scaled(q, inv_d, stick, slide)
             }
         };
@@ -262,7 +274,13 @@ impl Plant for TwoMass {
         let d = b + self.viscous + c;
         let q = b * self.omega_s + spring + c * rho * omega_m - p.load_torque(self.theta_s);
         let (stick, coulomb) = self.friction_levels();
-        let slide = stribeck(coulomb, stick, p.stribeck_rad_s, self.omega_s);
+        let slide = stribeck(
+            coulomb,
+            stick,
+            self.per_stribeck,
+            self.stribeck_cut,
+            self.omega_s,
+        );
         let omega_s = friction_step(q, d, stick, slide);
         self.tau_c = spring + c * (rho * omega_m - omega_s);
         let tau = p.im_kgm2 * (omega_m - self.omega_m) / dt + rho * self.tau_c;

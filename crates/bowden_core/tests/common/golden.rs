@@ -2,19 +2,22 @@
 // of each model, each controller and each experiment, as links. A change
 // here is a change of the simulation's numbers: say why in the commit.
 //
-// The v=2 links run the calibrated defaults. The v=1 links keep the digests
-// they had before v=2 existed: a v=1 link is read on top of the version-1
-// defaults, so old links give their old numbers (docs/LINKS.md).
+// The v=2 links run the calibrated defaults. The v=1 links are read on top
+// of the version-1 defaults, so they keep their meaning (docs/LINKS.md): the
+// calibration left all their digests as they were. The plant's own e^{−y}
+// (within 2 ulp of libm's) and its 1/ω_St then moved the last bits of the
+// runs that slide near rest, and renewed two of the v=1 digests with three
+// of the v=2 ones; the Table I numbers did not move at four digits.
 
 /// (link, digest of `run(decode(link))`).
 pub const CASES: &[(&str, &str)] = &[
-    ("v=2", "ccc686939e24b31e"),
-    ("v=2&model=rigid", "0cc66b66623657e2"),
+    ("v=2", "900cd8b87a3f1537"),
+    ("v=2&model=rigid", "b39761e9deb16279"),
     ("v=2&model=double_integrator", "032983aa08f00b2f"),
     ("v=2&exp=sine&phi_deg=90&ctrl=pid", "7778d3f08d96fec0"),
     (
         "v=2&exp=sweep&phi_deg=360&obs=sto_implicit",
-        "ab1b389477ea29eb",
+        "f00be3e7a1dbf35a",
     ),
     ("v=2&ctrl=adaptive&phi_deg=180", "589acd306bc150c0"),
     ("v=1", "328dcb7f7ab533cc"),
@@ -23,11 +26,11 @@ pub const CASES: &[(&str, &str)] = &[
     ("v=1&exp=sine&phi_deg=90&ctrl=pid", "19f2275a8fbac82f"),
     (
         "v=1&exp=sweep&phi_deg=360&obs=sto_implicit",
-        "e1434706fcb9fa79",
+        "2b8526d0cb9ec5f7",
     ),
     (
         "v=1&ctrl=adaptive&phi_deg=180&noise_counts=3&seed=7&gain_units=rad",
-        "0b6564aaf076e681",
+        "ad79b2086b36a324",
     ),
 ];
 
