@@ -2,7 +2,8 @@
 // plots, the animated mechanism, and the URL as the state. JS moves numbers
 // from the core to the DOM; it computes none of them.
 
-import init, { figure, paperTable1, params, Sim, table1 } from '../pkg/bowden_wasm.js';
+import init, { checkBudget, fig6Points, figure, paperTable1, params, Sim } from '../pkg/bowden_wasm.js';
+import { Cancelled, ComputePool } from './compute-pool.js';
 import { buildControls } from './controls.js';
 import { formatMetric, toDegrees } from './format.js';
 import { Mechanism } from './mechanism.js';
@@ -19,6 +20,7 @@ const perf = { resim: [], frames: [] };
 window.__bowdenPerf = perf;
 
 let sim;
+let pool;
 let cols = null;
 let plots;
 let mechanism;
@@ -73,44 +75,46 @@ function currentIndex() {
   return Math.min(cols.t.length - 1, Math.max(0, Math.round(simTime / h)));
 }
 
-function makePlots() {
-  return {
-    theta: timePlot($('plot-theta'), 'angle (deg)', [
-      { label: 'θd', color: '--ref', dash: [6, 4], digits: 2, unit: '°' },
-      { label: 'θs', color: '--theta', width: 2, digits: 2, unit: '°' },
-      { label: 'θm', color: '--motor-line', digits: 2, unit: '°' },
-    ]),
-    velocity: timePlot($('plot-velocity'), 'velocity (deg/s)', [
-      { label: 'backward difference', color: '--bd', width: 1, digits: 1, unit: '°/s' },
-      { label: 'x̂2 observer', color: '--accent', width: 1.8, digits: 1, unit: '°/s' },
-      { label: 'θ̇s true', color: '--ref', dash: [4, 3], digits: 1, unit: '°/s' },
-    ]),
-    torque: timePlot(
-      $('plot-torque'),
-      'τa (N·m)',
-      [
-        { label: 'τa', color: '--torque', digits: 3, unit: ' N·m' },
-        { label: 'i', color: '--current', scale: 'right', digits: 3, unit: ' A' },
-      ],
-      { rightLabel: 'i (A)' },
-    ),
-    phase: phasePlot($('plot-phase'), 'e = θs − θd (deg)', 'ė (deg/s)', '--theta', currentIndex),
-    observer: phasePlot($('plot-observer'), 'e1 = θs − x̂1 (deg)', 'e2 = θ̇s − x̂2 (deg/s)', '--accent', currentIndex),
-    fig2: figurePlot($('plot-fig2'), 'φ (deg)', '|w| (rad/s²)', [
-      { label: 'μ = 0.05', color: '--series-1' },
-      { label: 'μ = 0.1', color: '--series-2' },
-      { label: 'μ = 0.15', color: '--series-3' },
-      { label: 'μ = 0.2', color: '--series-4' },
-    ]),
-    fig6: figurePlot(
-      $('plot-fig6'),
-      'f (Hz)',
-      'θs/θm (%)',
-      [0, 90, 180, 360].map((phi, i) => ({ label: `φ = ${phi}°`, color: `--series-${i + 1}`, points: true, digits: 1, unit: ' %' })),
-      { logX: true },
-    ),
-  };
-}
+/** Each plot's maker, so that the page can build them a task at a time. */
+const PLOT_MAKERS = {
+  theta: () => timePlot($('plot-theta'), 'angle (deg)', [
+    { label: 'θd', color: '--ref', dash: [6, 4], digits: 2, unit: '°' },
+    { label: 'θs', color: '--theta', width: 2, digits: 2, unit: '°' },
+    { label: 'θm', color: '--motor-line', digits: 2, unit: '°' },
+  ]),
+  velocity: () => timePlot($('plot-velocity'), 'velocity (deg/s)', [
+    { label: 'backward difference', color: '--bd', width: 1, digits: 1, unit: '°/s' },
+    { label: 'x̂2 observer', color: '--accent', width: 1.8, digits: 1, unit: '°/s' },
+    { label: 'θ̇s true', color: '--ref', dash: [4, 3], digits: 1, unit: '°/s' },
+  ]),
+  torque: () => timePlot(
+    $('plot-torque'),
+    'τa (N·m)',
+    [
+      { label: 'τa', color: '--torque', digits: 3, unit: ' N·m' },
+      { label: 'i', color: '--current', scale: 'right', digits: 3, unit: ' A' },
+    ],
+    { rightLabel: 'i (A)' },
+  ),
+  phase: () => phasePlot($('plot-phase'), 'e = θs − θd (deg)', 'ė (deg/s)', '--theta', currentIndex),
+  observer: () => phasePlot($('plot-observer'), 'e1 = θs − x̂1 (deg)', 'e2 = θ̇s − x̂2 (deg/s)', '--accent', currentIndex),
+  fig2: () => figurePlot($('plot-fig2'), 'φ (deg)', '|w| (rad/s²)', [
+    { label: 'μ = 0.05', color: '--series-1' },
+    { label: 'μ = 0.1', color: '--series-2' },
+    { label: 'μ = 0.15', color: '--series-3' },
+    { label: 'μ = 0.2', color: '--series-4' },
+  ]),
+  fig6: () => figurePlot(
+    $('plot-fig6'),
+    'f (Hz)',
+    'θs/θm (%)',
+    [0, 90, 180, 360].map((phi, i) => ({ label: `φ = ${phi}°`, color: `--series-${i + 1}`, points: true, digits: 1, unit: ' %' })),
+    { logX: true },
+  ),
+};
+
+/** Lets the browser run other tasks (input, paint) before going on. */
+const yieldTask = () => new Promise((resolve) => setTimeout(resolve, 0));
 
 function updatePlots() {
   const c = cols;
@@ -280,17 +284,36 @@ function loadFromUrl() {
   refreshControls?.();
 }
 
-function compare() {
+/** The compute pool's running batches show here, with one Cancel. */
+function showWork(text) {
+  $('work-status').textContent = text;
+  $('cancel-work').hidden = false;
+}
+
+/** Ends what showWork showed: with `err`'s message if it failed. */
+function endWork(text = '') {
+  $('work-status').textContent = text;
+  $('cancel-work').hidden = !pool.busy('compare') && !pool.busy('table1');
+}
+
+/** The message of a failed batch, or null if it was cancelled. */
+function failure(err) {
+  return err instanceof Cancelled ? null : String(err?.message ?? err);
+}
+
+async function compare() {
   const link = sim.link();
-  const runs = ['twisting', 'pid', 'adaptive'].map((ctrl) => {
-    const s = new Sim();
-    s.loadLink(link);
-    s.set('ctrl', ctrl);
-    s.run();
-    const out = { ctrl, t: s.column('t_s'), theta: toDegrees(s.column('theta_s_rad')), metrics: s.metrics(), digest: s.digest() };
-    s.free();
-    return out;
-  });
+  const ctrls = ['twisting', 'pid', 'adaptive'];
+  let runs;
+  try {
+    checkBudget('run', link);
+    showWork('Comparing: 0 of 3 runs…');
+    runs = await pool.run('compare', ctrls.map((ctrl) => ({ kind: 'compare-run', link, ctrl })), (done, n) => showWork(`Comparing: ${done} of ${n} runs…`));
+  } catch (err) {
+    endWork(failure(err) ?? 'Compare cancelled.');
+    return;
+  }
+  endWork('');
   const panel = $('compare-panel');
   panel.hidden = false;
   if (!plots.compare) {
@@ -301,7 +324,7 @@ function compare() {
       { label: 'adaptive (stand-in)', color: '--series-3', width: 2 },
     ]);
   }
-  plots.compare.setData([runs[0].t, cols.ref, ...runs.map((r) => r.theta)]);
+  plots.compare.setData([runs[0].t, cols.ref, ...runs.map((r) => toDegrees(r.theta))]);
   const rows = METRIC_ROWS.filter(([key]) => runs.some((r) => r.metrics[key] !== null)).map(([key, name]) => [
     name,
     ...runs.map((r) => formatMetric(key, r.metrics[key])),
@@ -312,30 +335,58 @@ function compare() {
   panel.scrollIntoView({ behavior: 'smooth', block: 'start' });
 }
 
-function reproduceTable1() {
-  const panel = $('table1-panel');
-  status.textContent = 'Running the 12 cells of Table I…';
+async function reproduceTable1() {
+  const link = sim.link();
   const start = performance.now();
-  const result = table1(sim.link());
+  let result;
+  try {
+    checkBudget('table1', link);
+    const jobs = [];
+    for (const ctrl of ['twisting', 'pid', 'adaptive']) {
+      for (const phi of [0, 90, 180, 360]) jobs.push({ kind: 'table1-cell', link, ctrl, phi });
+    }
+    showWork('Table I: 0 of 12 cells…');
+    const cells = await pool.run('table1', jobs, (done, n) => showWork(`Table I: ${done} of ${n} cells…`));
+    showWork('Table I: checking the trends…');
+    [result] = await pool.run('table1', [{ kind: 'table1-assemble', link, cells }]);
+  } catch (err) {
+    endWork(failure(err) ?? 'Table I cancelled.');
+    return;
+  }
+  endWork(`Table I: 12 runs in ${(performance.now() - start).toFixed(0)} ms, off the main thread.`);
+  const panel = $('table1-panel');
   showTable1($('table1-table'), $('table1-trends'), result, paperTable1());
   panel.hidden = false;
-  status.textContent = `Table I: 12 runs in ${(performance.now() - start).toFixed(0)} ms.`;
   panel.scrollIntoView({ behavior: 'smooth', block: 'start' });
 }
 
 let fig6Link = null;
 
-function computeFig6() {
+async function computeFig6() {
   const note = $('fig6-status');
-  note.textContent = 'Computing 48 sine runs…';
-  // Let the note paint before the work.
-  setTimeout(() => {
-    const start = performance.now();
-    fig6Link = sim.link();
-    const fig = figure('fig6', fig6Link);
-    plots.fig6.setData(fig.columns.map((c) => c.values));
-    note.textContent = `Computed in ${(performance.now() - start).toFixed(0)} ms for these settings.`;
-  }, 20);
+  const cancel = $('cancel-fig6');
+  const link = sim.link();
+  const start = performance.now();
+  const [freqs, phis] = fig6Points();
+  let ratios;
+  try {
+    checkBudget('fig6', link);
+    const jobs = phis.flatMap((phi) => freqs.map((freq) => ({ kind: 'ratio', link, phi, freq })));
+    note.textContent = `Computing: 0 of ${jobs.length} sine runs…`;
+    cancel.hidden = false;
+    ratios = await pool.run('fig6', jobs, (done, n) => {
+      note.textContent = `Computing: ${done} of ${n} sine runs…`;
+    });
+  } catch (err) {
+    cancel.hidden = true;
+    note.textContent = failure(err) ?? 'Cancelled; the curves shown are the earlier ones.';
+    return;
+  }
+  cancel.hidden = true;
+  fig6Link = link;
+  plots.fig6.setData([freqs, ...phis.map((_, i) => ratios.slice(i * freqs.length, (i + 1) * freqs.length))]);
+  note.textContent = `Computed in ${(performance.now() - start).toFixed(0)} ms for these settings, off the main thread.`;
+  markFig6();
 }
 
 /** Says when the Fig. 6 curves were computed for other settings. */
@@ -376,6 +427,11 @@ function wire() {
   $('compare').addEventListener('click', compare);
   $('reproduce').addEventListener('click', reproduceTable1);
   $('compute-fig6').addEventListener('click', computeFig6);
+  $('cancel-fig6').addEventListener('click', () => pool.cancel('fig6'));
+  $('cancel-work').addEventListener('click', () => {
+    pool.cancel('compare');
+    pool.cancel('table1');
+  });
   $('reset').addEventListener('click', () => {
     sim.loadLink('');
     showLinkErrors([]);
@@ -396,20 +452,29 @@ function wire() {
 
 async function main() {
   await init();
+  pool = new ComputePool();
   sim = new Sim();
   const table = params();
   mechanism = new Mechanism($('mechanism'));
-  plots = makePlots();
+  // A plot a task: building them all at once would hold the main thread
+  // for longer than an input may wait.
+  plots = {};
+  for (const [name, make] of Object.entries(PLOT_MAKERS)) {
+    plots[name] = make();
+    await yieldTask();
+  }
   plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
   refreshControls = buildControls($('controls'), table, { onChange, getValue: (key) => sim.get(key) });
+  await yieldTask();
   loadFromUrl();
   wire();
   simulate();
   performance.mark('bowden-first-plot');
   requestAnimationFrame(tick);
+  await yieldTask();
   setupRigPanel({ getLink: () => sim.link(), download });
   document.body.dataset.ready = 'true';
-  // The amplitude response costs a few hundred ms: once, after the first paint.
+  // The amplitude response: in the workers, once, after the first paint.
   setTimeout(computeFig6, 300);
 }
 

@@ -3,9 +3,11 @@
 //
 //   node tests/bench/page_bench.mjs [URL]   (serve the site first: cargo xtask serve)
 //
-// Measures: navigation to the first plot; re-simulation plus redraw over 100
-// slider changes at the default settings; the animation's frames while it
-// plays; all in one browser, side by side.
+// Measures: navigation to the first plot; the main thread's long tasks while
+// the page loads; re-simulation plus redraw over 100 slider changes at the
+// default settings; the animation's frames while it plays; Fig. 6 and Table I
+// computed in the page's worker pool, from the click to the redrawn result;
+// all in one browser, side by side.
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -26,11 +28,23 @@ const context = await chromium.launchPersistentContext(profile, {
 });
 try {
   const firstPlot = [];
+  const loadTasks = [];
   for (let i = 0; i < 5; i++) {
     const page = await context.newPage();
+    // Long tasks (over 50 ms, the browser's own definition) from navigation
+    // until the page is ready and its first Fig. 6 is in.
+    await page.addInitScript(() => {
+      window.__longTasks = [];
+      new PerformanceObserver((list) => {
+        for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+      }).observe({ type: 'longtask', buffered: true });
+    });
     await page.goto(url);
     await page.waitForSelector('body[data-ready="true"]');
     firstPlot.push(await page.evaluate(() => performance.getEntriesByName('bowden-first-plot')[0].startTime));
+    await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 60000 });
+    const tasks = await page.evaluate(() => [...window.__longTasks]);
+    loadTasks.push(tasks.length === 0 ? 0 : Math.max(...tasks));
     await page.close();
   }
 
@@ -79,16 +93,49 @@ try {
   );
   const frameWork = await page.evaluate(() => [...window.__bowdenPerf.frames]);
   const resim = await page.evaluate(() => [...window.__bowdenPerf.resim]);
+  await page.click('#play');
+
+  // Fig. 6 (48 sine runs) and Table I (12 step runs, 2 sine runs) in the
+  // worker pool, 5 times each: from the click to the redrawn result.
+  const pooled = await page.evaluate(async () => {
+    const until = (pred) =>
+      new Promise((resolve) => {
+        const poll = () => (pred() ? resolve() : setTimeout(poll, 1));
+        poll();
+      });
+    const fig6 = [];
+    const table1 = [];
+    for (let i = 0; i < 5; i++) {
+      const status = document.getElementById('fig6-status');
+      status.textContent = '';
+      const t0 = performance.now();
+      document.getElementById('compute-fig6').click();
+      await until(() => /Computed in/.test(status.textContent));
+      fig6.push(performance.now() - t0);
+    }
+    for (let i = 0; i < 5; i++) {
+      const panel = document.getElementById('table1-panel');
+      panel.hidden = true;
+      const t0 = performance.now();
+      document.getElementById('reproduce').click();
+      await until(() => !panel.hidden && panel.querySelector('tbody tr') !== null);
+      table1.push(performance.now() - t0);
+    }
+    return { fig6, table1 };
+  });
 
   const row = (name, xs, target) =>
     `| ${name} | ${xs.length} | ${quantile(xs, 0.5).toFixed(2)} | ${quantile(xs, 0.95).toFixed(2)} | ${Math.max(...xs).toFixed(2)} | ${target} |`;
   console.log('| measure (ms) | n | median | p95 | max | target |');
   console.log('|---|---:|---:|---:|---:|---|');
   console.log(row('navigation to first plot', firstPlot, '≤ 500'));
+  console.log(row('longest main-thread task while loading (0: none over 50)', loadTasks, '≤ 50'));
   console.log(row('slider change: re-simulation + redraw', changes, 'median ≤ 16, p95 ≤ 33'));
   console.log(row('  of which simulate() (run, plots, panels)', resim.slice(-100), ''));
   console.log(row('animation: work per frame', frameWork, ''));
   console.log(row('animation: interval between frames', intervals, 'p95 ≤ 16.7'));
+  console.log(row('Fig. 6 in the worker pool, click to redrawn plot', pooled.fig6, '≤ 300'));
+  console.log(row('Table I in the worker pool, click to table', pooled.table1, '≤ 100'));
 } finally {
   await context.close();
   rmSync(profile, { recursive: true, force: true });

@@ -255,3 +255,74 @@ test('a v=1 link opens the run it always did, and the address becomes the same r
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+/** The long tasks of the page's main thread, as a PerformanceObserver sees them. */
+async function openWatchingLongTasks(fragment = '') {
+  const page = await browser.context.newPage();
+  await page.setViewportSize({ width: 1440, height: 900 });
+  const errors = collectErrors(page);
+  await page.addInitScript(() => {
+    window.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, ms: e.duration });
+    }).observe({ type: 'longtask', buffered: true });
+  });
+  await goto(page, `${BASE_URL}${fragment}`);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+  return { page, errors };
+}
+
+test('Fig. 6, Table I and Compare run in the workers: the main thread has no long task after an edit, none near the old seconds on load', async () => {
+  const { page, errors } = await openWatchingLongTasks();
+  // Fig. 6 starts itself after the first paint, in the workers.
+  await page.waitForFunction(() => /off the main thread/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
+  const onLoad = await page.evaluate(() => window.__longTasks.map((t) => t.ms));
+  // The old page froze 2.3–2.5 s on Fig. 6; what is left on load is the
+  // first layout and the modules' evaluation (docs/BENCHMARKS.md).
+  assert.ok(onLoad.every((ms) => ms < 150), `long tasks on load: ${onLoad}`);
+  // An edit, then Table I, Compare and Fig. 6 again: no task over 50 ms.
+  await page.evaluate(() => { window.__longTasks = []; });
+  await page.fill('#param-phi_deg', '180');
+  await page.dispatchEvent('#param-phi_deg', 'change');
+  await page.click('#reproduce');
+  await page.locator('#table1-panel').waitFor({ state: 'visible' });
+  assert.match(await page.textContent('#work-status'), /Table I: 12 runs in \d+ ms, off the main thread/);
+  await page.click('#compare');
+  await page.locator('#compare-panel').waitFor({ state: 'visible' });
+  await page.click('#compute-fig6');
+  await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
+  const afterEdit = await page.evaluate(() => window.__longTasks.map((t) => t.ms));
+  assert.deepEqual(afterEdit.filter((ms) => ms > 50), [], `long tasks after the edit: ${afterEdit}`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('Fig. 6 shows its progress and can be cancelled, keeping the curves it had', async () => {
+  const { page, errors } = await open();
+  await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
+  await page.click('#compute-fig6');
+  await page.waitForFunction(() => /Computing: \d+ of 48 sine runs/.test(document.getElementById('fig6-status').textContent));
+  assert.equal(await page.isVisible('#cancel-fig6'), true);
+  await page.click('#cancel-fig6');
+  await page.waitForFunction(() => /Cancelled/.test(document.getElementById('fig6-status').textContent));
+  assert.equal(await page.isVisible('#cancel-fig6'), false);
+  // The page goes on: a new computation finishes.
+  await page.click('#compute-fig6');
+  await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a link too costly for Table I or Fig. 6 is refused at once with what makes it costly, and the page goes on', async () => {
+  const { page, errors } = await open('#v=2&plant_dt_ms=0.01&dur_s=60');
+  await page.waitForFunction(() => /over the 5e7/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
+  assert.match(await page.textContent('#fig6-status'), /`figure fig6` would integrate .* costly: `plant_dt_ms` = 0\.01 \(default 0\.1\); allowed: `plant_dt_ms` ≥ 0\.034/);
+  await page.click('#reproduce');
+  await page.waitForFunction(() => /`table1` would integrate/.test(document.getElementById('work-status').textContent));
+  assert.match(await page.textContent('#work-status'), /costly: `dur_s` = 60 \(default 3\), `plant_dt_ms` = 0\.01/);
+  assert.equal(await page.isVisible('#table1-panel'), false);
+  // The single run of the link itself is within its budget and was shown.
+  assert.equal(await page.locator('#plot-theta').getAttribute('data-points'), '12001');
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -105,9 +105,8 @@ fn bounds_of(key: &str, defaults: &[Bounded]) -> Result<Bounded, String> {
 }
 
 /// Runs the calibration on top of `base`.
-pub fn run(base: &Scenario, args: &FitArgs) -> Result<Calibration, String> {
-    let options = args.options()?;
-    calibrate(base, &options).map_err(|e| e.to_string())
+pub fn run(base: &Scenario, options: &CalibrationOptions) -> Result<Calibration, String> {
+    calibrate(base, options).map_err(|e| e.to_string())
 }
 
 /// The calibration as JSON: `params`, `training`, `held_out`, `infeasible`,

@@ -26,7 +26,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use bowden_core::figures::{figure, FIGURES};
-use bowden_core::{export, link, run, table1, Metrics, Scenario};
+use bowden_core::{budget, export, link, run, table1, Metrics, Scenario};
 use clap::{Parser, Subcommand, ValueEnum};
 
 #[derive(Parser)]
@@ -131,20 +131,26 @@ fn main() -> ExitCode {
     let output = match cli.command {
         Command::Rig(args) => return exit_code(serve_rig::serve(&args)),
         Command::Drive(args) => return exit_code(drive::drive(&args)),
-        Command::Run { scenario, format } => scenario.build().map(|s| run_output(&s, format)),
-        Command::Table1 { scenario, format } => scenario.build().map(|s| {
-            let t = table1::table1(&s);
-            match format {
-                TableFormat::Md => report::table1_report(&t),
-                TableFormat::Json => json(&t),
-            }
-        }),
+        Command::Run { scenario, format } => scenario
+            .build_for(budget::Command::Run)
+            .map(|s| run_output(&s, format)),
+        Command::Table1 { scenario, format } => {
+            scenario.build_for(budget::Command::Table1).map(|s| {
+                let t = table1::table1(&s);
+                match format {
+                    TableFormat::Md => report::table1_report(&t),
+                    TableFormat::Json => json(&t),
+                }
+            })
+        }
         Command::Calibrate {
             scenario,
             fit,
             format,
         } => scenario.build().and_then(|s| {
-            let c = calibrate::run(&s, &fit)?;
+            let options = fit.options()?;
+            budget::check(budget::Command::Calibrate(&options), &s).map_err(|e| e.to_string())?;
+            let c = calibrate::run(&s, &options)?;
             Ok(match format {
                 TableFormat::Md => calibrate::markdown(&c),
                 TableFormat::Json => json(&calibrate::json(&c)),
@@ -154,13 +160,15 @@ fn main() -> ExitCode {
             name,
             scenario,
             format,
-        } => scenario.build().and_then(|s| {
-            let fig = figure(&name, &s).ok_or_else(|| format!("unknown figure `{name}`"))?;
-            Ok(match format {
-                FigureFormat::Csv => fig.to_csv(),
-                FigureFormat::Json => json(&fig),
-            })
-        }),
+        } => scenario
+            .build_for(budget::Command::Figure(&name))
+            .and_then(|s| {
+                let fig = figure(&name, &s).ok_or_else(|| format!("unknown figure `{name}`"))?;
+                Ok(match format {
+                    FigureFormat::Csv => fig.to_csv(),
+                    FigureFormat::Json => json(&fig),
+                })
+            }),
         Command::Reproduce => Ok(report::reproduction()),
     };
     match output {
@@ -173,6 +181,13 @@ fn main() -> ExitCode {
 }
 
 impl ScenarioArgs {
+    /// The scenario, refused if `command` on it is over its budget.
+    fn build_for(&self, command: budget::Command<'_>) -> Result<Scenario, String> {
+        let s = self.build()?;
+        budget::check(command, &s).map_err(|e| e.to_string())?;
+        Ok(s)
+    }
+
     fn build(&self) -> Result<Scenario, String> {
         let mut scenario = match &self.link {
             Some(l) => link::decode(l).map_err(|e| format!("--link: {e}"))?,

@@ -218,10 +218,9 @@ pub const FIG6_FREQS_HZ: [f64; 12] = [
     0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0,
 ];
 
-/// The amplitude ratio θs/θm in % at one frequency: the motor's position
-/// loop drives a steady sine; amplitudes are half the peak-to-peak over the
-/// last full period.
-pub fn amplitude_ratio_pct(base: &Scenario, phi_deg: f64, freq_hz: f64) -> f64 {
+/// The run behind one amplitude ratio of Fig. 6: a steady sine of the
+/// motor's position loop, 4 periods (2 below 0.1 Hz), at least 1 s.
+pub fn amplitude_ratio_scenario(base: &Scenario, phi_deg: f64, freq_hz: f64) -> Scenario {
     let mut s = base.clone();
     s.exp = ExperimentKind::Sweep;
     s.phi_deg = phi_deg;
@@ -231,6 +230,14 @@ pub fn amplitude_ratio_pct(base: &Scenario, phi_deg: f64, freq_hz: f64) -> f64 {
     s.dur_s = (cycles / freq_hz).max(1.0);
     // A finer control period at high frequency keeps ≥ 20 samples a period.
     s.h_ms = s.h_ms.min(50.0 / freq_hz);
+    s
+}
+
+/// The amplitude ratio θs/θm in % at one frequency: the motor's position
+/// loop drives a steady sine; amplitudes are half the peak-to-peak over the
+/// last full period.
+pub fn amplitude_ratio_pct(base: &Scenario, phi_deg: f64, freq_hz: f64) -> f64 {
+    let s = amplitude_ratio_scenario(base, phi_deg, freq_hz);
     let traj = run(&s);
     let period = 1.0 / freq_hz;
     let t_end = traj.t_s.last().copied().unwrap_or(0.0);

@@ -33,6 +33,7 @@
 
 extern crate alloc;
 
+pub mod budget;
 pub mod calibrate;
 pub mod control_loop;
 pub mod controller;

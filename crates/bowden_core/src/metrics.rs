@@ -160,7 +160,7 @@ fn crossings(t: &[f64], x: &[f64], t_from: f64) -> Vec<(f64, bool)> {
 /// The metrics of one run, in the paper's units. Step-only and sine-only
 /// entries are `None` for other experiments.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Metrics {
     /// Steady-state error θs − θd over the last 10 % of a step run, deg.
     pub sse_deg: Option<f64>,

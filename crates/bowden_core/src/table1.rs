@@ -123,18 +123,46 @@ pub fn scenario(base: &Scenario, ctrl: ControllerKind, phi_deg: f64) -> Scenario
 /// Runs the 12 cells of Table I on top of `base` and checks the trends.
 pub fn table1(base: &Scenario) -> Table1 {
     let mut cells = Vec::with_capacity(12);
-    for (ctrl, key) in CONTROLLERS {
+    for (ctrl, _) in CONTROLLERS {
         for phi in PAPER_PHIS_DEG {
-            let s = scenario(base, ctrl, phi);
-            let traj = run(&s);
-            cells.push(Cell {
-                ctrl: key,
-                phi_deg: phi,
-                metrics: Metrics::of(&traj, &s),
-                digest: traj.digest_hex(),
-            });
+            cells.push(cell(base, ctrl, phi));
         }
     }
+    assemble(base, cells)
+}
+
+/// One cell of Table I: `ctrl` at `phi_deg` on top of `base`, run. A page
+/// runs the twelve in parallel workers, then [`assemble`]s them.
+pub fn cell(base: &Scenario, ctrl: ControllerKind, phi_deg: f64) -> Cell {
+    let s = scenario(base, ctrl, phi_deg);
+    let traj = run(&s);
+    Cell {
+        ctrl: CONTROLLERS
+            .iter()
+            .find(|(c, _)| *c == ctrl)
+            .map_or("twisting", |(_, key)| key),
+        phi_deg,
+        metrics: Metrics::of(&traj, &s),
+        digest: traj.digest_hex(),
+    }
+}
+
+/// Table I from its cells, in any order, with the trends checked (which
+/// runs Fig. 11's two sine cases on top of `base`). The cells are put in
+/// the table's order: by controller, then bending angle.
+pub fn assemble(base: &Scenario, mut cells: Vec<Cell>) -> Table1 {
+    let rank = |c: &Cell| {
+        let ctrl = CONTROLLERS
+            .iter()
+            .position(|(_, k)| *k == c.ctrl)
+            .unwrap_or(usize::MAX);
+        let phi = PAPER_PHIS_DEG
+            .iter()
+            .position(|p| *p == c.phi_deg)
+            .unwrap_or(usize::MAX);
+        (ctrl, phi)
+    };
+    cells.sort_by_key(rank);
     let trends = trends(&cells, base);
     Table1 { cells, trends }
 }

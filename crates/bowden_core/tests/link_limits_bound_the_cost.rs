@@ -126,3 +126,109 @@ fn the_longest_link_fits_the_cap() {
     assert!(long.len() <= bound, "{} > {bound}", long.len());
     assert_eq!(link::decode(&long), Ok(s));
 }
+
+mod whole_commands {
+    use bowden_core::budget::{check, steps, Command, MAX_CALIBRATION_STEPS, MAX_COMMAND_STEPS};
+    use bowden_core::calibrate::CalibrationOptions;
+    use bowden_core::link;
+
+    fn decode(l: &str) -> bowden_core::Scenario {
+        link::decode(l).expect("a valid link")
+    }
+
+    #[test]
+    fn every_command_at_the_defaults_is_within_its_budget() {
+        let s = decode("v=2");
+        let options = CalibrationOptions::default();
+        for command in [
+            Command::Run,
+            Command::Table1,
+            Command::Figure("fig2"),
+            Command::Figure("fig6"),
+            Command::Figure("fig11"),
+            Command::Calibrate(&options),
+        ] {
+            assert!(
+                check(command, &s).is_ok(),
+                "{command:?}: {}",
+                steps(command, &s)
+            );
+        }
+        assert!(steps(Command::Calibrate(&options), &s) <= MAX_CALIBRATION_STEPS);
+    }
+
+    #[test]
+    fn one_run_of_any_link_is_within_the_command_budget() {
+        // The table's ends: the longest, finest single run.
+        let s = decode("v=2&dur_s=60&h_ms=0.1&plant_dt_ms=0.01");
+        assert!(steps(Command::Run, &s) <= MAX_COMMAND_STEPS);
+        assert!(check(Command::Run, &s).is_ok());
+    }
+
+    #[test]
+    fn a_costly_table1_is_refused_naming_the_keys_and_a_fix() {
+        let s = decode("v=2&dur_s=60&plant_dt_ms=0.01");
+        let err = check(Command::Table1, &s).expect_err("14 runs of 6 × 10⁶ sub-steps");
+        assert_eq!(
+            err.to_string(),
+            "`table1` would integrate 8.42e7 plant sub-steps here, over the 5e7 it may take; \
+             costly: `dur_s` = 60 (default 3), `plant_dt_ms` = 0.01 (default 0.1); \
+             allowed: `plant_dt_ms` ≥ 0.017 at these settings, or a shorter run"
+        );
+        // The fix it names is enough.
+        let fixed = decode("v=2&dur_s=60&plant_dt_ms=0.017");
+        assert!(check(Command::Table1, &fixed).is_ok());
+    }
+
+    #[test]
+    fn fig6_sets_its_own_durations_so_only_the_steps_are_named() {
+        let s = decode("v=2&dur_s=60&plant_dt_ms=0.01");
+        let err = check(Command::Figure("fig6"), &s).expect_err("48 runs at 0.01 ms");
+        let text = err.to_string();
+        assert!(
+            text.contains("`plant_dt_ms` = 0.01 (default 0.1)"),
+            "{text}"
+        );
+        assert!(!text.contains("dur_s"), "{text}");
+        let coarser = err
+            .remedy
+            .split('≥')
+            .nth(1)
+            .and_then(|r| r.split_whitespace().next());
+        let fixed = decode(&format!(
+            "v=2&plant_dt_ms={}",
+            coarser.expect("a step to use")
+        ));
+        assert!(check(Command::Figure("fig6"), &fixed).is_ok());
+    }
+
+    #[test]
+    fn a_costly_calibration_is_refused_naming_its_samples() {
+        let s = decode("v=2&dur_s=30");
+        let options = CalibrationOptions::default();
+        let err = check(Command::Calibrate(&options), &s).expect_err("ten times the runs");
+        assert!(
+            err.to_string().contains("`dur_s` = 30 (default 3)"),
+            "{err}"
+        );
+        assert!(
+            err.to_string().contains("Halton points (--samples)"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn the_bound_covers_what_a_command_really_runs() {
+        // Table I's sub-steps, counted run by run, within the bound.
+        let s = decode("v=2&dur_s=1&h_ms=0.7&plant_dt_ms=0.03");
+        let mut real = 0.0;
+        for (ctrl, _) in bowden_core::table1::CONTROLLERS {
+            for phi in bowden_core::figures::PAPER_PHIS_DEG {
+                let cell = bowden_core::table1::scenario(&s, ctrl, phi);
+                let st = bowden_core::sim::Steps::of(&cell);
+                real += (st.periods * st.substeps) as f64;
+            }
+        }
+        assert!(real <= steps(Command::Table1, &s), "{real}");
+    }
+}

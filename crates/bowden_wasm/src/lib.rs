@@ -16,7 +16,9 @@ mod rig;
 pub use rig::{recording_columns, recording_csv, Recording, Rig, VirtualRig};
 
 use bowden_core::figures::figure as core_figure;
-use bowden_core::{export, gain_check, link, run, table1, Metrics, Scenario, Trajectory, PARAMS};
+use bowden_core::{
+    budget, export, gain_check, link, run, table1, Metrics, Scenario, Trajectory, PARAMS,
+};
 use js_sys::{Array, Float64Array};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -36,12 +38,119 @@ pub fn params() -> Result<JsValue, JsError> {
     to_js(PARAMS)
 }
 
-/// Table I on top of the scenario of `link` (strict: a bad link is an error):
-/// `{cells: [{ctrl, phi_deg, metrics, digest}], trends: [{claim, holds, detail}]}`.
+/// The scenario of `link` (strict: a bad link is an error), refused if
+/// `command` on it would be over its budget (`bowden_core::budget`).
+fn decode_for(link: &str, command: budget::Command<'_>) -> Result<Scenario, JsError> {
+    let base = link::decode(link).map_err(|e| JsError::new(&e.to_string()))?;
+    budget::check(command, &base).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(base)
+}
+
+/// Table I on top of the scenario of `link` (strict: a bad link, or one over
+/// the budget, is an error): `{cells: [{ctrl, phi_deg, metrics, digest}],
+/// trends: [{key, claim, holds, detail, reason}]}`.
 #[wasm_bindgen]
 pub fn table1(link: &str) -> Result<JsValue, JsError> {
-    let base = link::decode(link).map_err(|e| JsError::new(&e.to_string()))?;
+    let base = decode_for(link, budget::Command::Table1)?;
     to_js(&table1::table1(&base))
+}
+
+/// Whether `command` (`table1`, `fig6`, `fig11`, `run`) on the scenario of
+/// `link` is within its budget: the page asks before it hands the work to
+/// its workers, so that a costly link is refused at once.
+#[wasm_bindgen(js_name = checkBudget)]
+pub fn check_budget(command: &str, link: &str) -> Result<(), JsError> {
+    let command = match command {
+        "table1" => budget::Command::Table1,
+        "run" => budget::Command::Run,
+        "fig6" | "fig11" | "fig2" | "fig3" | "fig4" => budget::Command::Figure(command),
+        other => {
+            return Err(JsError::new(&format!(
+                "unknown command `{other}`; allowed: table1, run, fig2, fig3, fig4, fig6, fig11"
+            )))
+        }
+    };
+    decode_for(link, command).map(|_| ())
+}
+
+/// One cell of Table I, `ctrl` (`twisting`, `pid`, `adaptive`) at `phi_deg`
+/// on top of the scenario of `link`: `{ctrl, phi_deg, metrics, digest}`, as
+/// in [`table1`]. The page's workers run the twelve in parallel.
+#[wasm_bindgen(js_name = table1Cell)]
+pub fn table1_cell(link: &str, ctrl: &str, phi_deg: f64) -> Result<JsValue, JsError> {
+    let base = decode_for(link, budget::Command::Run)?;
+    let kind = controller(ctrl)?;
+    to_js(&table1::cell(&base, kind, phi_deg))
+}
+
+fn controller(key: &str) -> Result<bowden_core::ControllerKind, JsError> {
+    table1::CONTROLLERS
+        .iter()
+        .find(|(_, k)| *k == key)
+        .map(|(c, _)| *c)
+        .ok_or_else(|| {
+            JsError::new(&format!(
+                "unknown controller `{key}`; allowed: twisting, pid, adaptive"
+            ))
+        })
+}
+
+/// A cell as it comes back from a worker.
+#[derive(serde::Deserialize)]
+struct CellIn {
+    ctrl: String,
+    phi_deg: f64,
+    metrics: Metrics,
+    digest: String,
+}
+
+/// Table I from the cells of [`table1Cell`], in any order, with the trends
+/// checked on top of the scenario of `link`: what [`table1`] returns.
+#[wasm_bindgen(js_name = table1Assemble)]
+pub fn table1_assemble(link: &str, cells: JsValue) -> Result<JsValue, JsError> {
+    let base = decode_for(link, budget::Command::Table1)?;
+    let cells: Vec<CellIn> =
+        serde_wasm_bindgen::from_value(cells).map_err(|e| JsError::new(&e.to_string()))?;
+    let cells = cells
+        .into_iter()
+        .map(|c| {
+            let kind = controller(&c.ctrl)?;
+            let ctrl = table1::CONTROLLERS
+                .iter()
+                .find(|(k, _)| *k == kind)
+                .map_or("twisting", |(_, key)| key);
+            Ok(table1::Cell {
+                ctrl,
+                phi_deg: c.phi_deg,
+                metrics: c.metrics,
+                digest: c.digest,
+            })
+        })
+        .collect::<Result<Vec<_>, JsError>>()?;
+    to_js(&table1::assemble(&base, cells))
+}
+
+/// One amplitude ratio θs/θm of Fig. 6, in %, at `phi_deg` and `freq_hz`
+/// on top of the scenario of `link`: what [`figure`]`('fig6')` computes at
+/// each of its points. The page's workers run the 48 in parallel.
+#[wasm_bindgen(js_name = amplitudeRatio)]
+pub fn amplitude_ratio(link: &str, phi_deg: f64, freq_hz: f64) -> Result<f64, JsError> {
+    let base = link::decode(link).map_err(|e| JsError::new(&e.to_string()))?;
+    let one = bowden_core::figures::amplitude_ratio_scenario(&base, phi_deg, freq_hz);
+    budget::check(budget::Command::Run, &one).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(bowden_core::figures::amplitude_ratio_pct(
+        &base, phi_deg, freq_hz,
+    ))
+}
+
+/// Fig. 6's frequencies (Hz) and the paper's bending angles (deg), in the
+/// order of the figure's columns.
+#[wasm_bindgen(js_name = fig6Points)]
+pub fn fig6_points() -> Result<JsValue, JsError> {
+    to_js(&(
+        bowden_core::figures::FIG6_FREQS_HZ,
+        bowden_core::figures::PAPER_PHIS_DEG,
+    ))
 }
 
 /// The paper's Table I numbers, by controller:
@@ -55,7 +164,7 @@ pub fn paper_table1() -> Result<JsValue, JsError> {
 /// the scenario of `link`: `{name, title, columns: [{name, values}]}`.
 #[wasm_bindgen]
 pub fn figure(name: &str, link: &str) -> Result<JsValue, JsError> {
-    let base = link::decode(link).map_err(|e| JsError::new(&e.to_string()))?;
+    let base = decode_for(link, budget::Command::Figure(name))?;
     let fig = core_figure(name, &base).ok_or_else(|| {
         JsError::new(&format!(
             "unknown figure `{name}`; allowed: {}",

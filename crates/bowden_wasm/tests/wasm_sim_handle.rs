@@ -66,3 +66,24 @@ fn every_golden_link_gives_its_digest_through_the_handle() {
         assert_eq!(sim.digest(), *digest, "{l}");
     }
 }
+
+#[wasm_bindgen_test]
+fn a_command_over_its_budget_is_an_error_that_names_the_costly_keys() {
+    let message = |r: Result<wasm_bindgen::JsValue, wasm_bindgen::JsError>| {
+        let err: wasm_bindgen::JsValue = r.err().expect("refused").into();
+        js_sys::Error::from(err)
+            .message()
+            .as_string()
+            .unwrap_or_default()
+    };
+    let t = message(bowden_wasm::table1("v=2&dur_s=60&plant_dt_ms=0.01"));
+    assert!(
+        t.starts_with("`table1` would integrate 8.42e7 plant sub-steps"),
+        "{t}"
+    );
+    assert!(t.contains("`dur_s` = 60 (default 3)"), "{t}");
+    let f = message(bowden_wasm::figure("fig6", "v=2&plant_dt_ms=0.01"));
+    assert!(f.contains("allowed: `plant_dt_ms` ≥ 0.034"), "{f}");
+    // Within the budget, the same calls run.
+    assert!(bowden_wasm::figure("fig2", "v=2&plant_dt_ms=0.01").is_ok());
+}

@@ -1,0 +1,51 @@
+// A worker of the page's compute pool (compute-pool.js): it runs one job at
+// a time on the Rust core and posts back its result. It decides nothing:
+// each job is one call of bowden_wasm.
+
+import init, { amplitudeRatio, Sim, table1Assemble, table1Cell } from '../pkg/bowden_wasm.js';
+
+const ready = init();
+
+/** The job's result, or a throw with the core's message. */
+function perform(job) {
+  switch (job.kind) {
+    case 'table1-cell':
+      return table1Cell(job.link, job.ctrl, job.phi);
+    case 'table1-assemble':
+      return table1Assemble(job.link, job.cells);
+    case 'ratio':
+      return amplitudeRatio(job.link, job.phi, job.freq);
+    case 'compare-run': {
+      const s = new Sim();
+      try {
+        const errors = s.loadLink(job.link);
+        if (errors.length) throw new Error(errors.join('; '));
+        s.set('ctrl', job.ctrl);
+        s.run();
+        return {
+          ctrl: job.ctrl,
+          t: s.column('t_s'),
+          theta: s.column('theta_s_rad'),
+          metrics: s.metrics(),
+          digest: s.digest(),
+        };
+      } finally {
+        s.free();
+      }
+    }
+    default:
+      throw new Error(`unknown job \`${job.kind}\``);
+  }
+}
+
+self.addEventListener('message', async (event) => {
+  const { id, job } = event.data;
+  await ready;
+  try {
+    const result = perform(job);
+    const transfer = result && result.t ? [result.t.buffer, result.theta.buffer] : [];
+    self.postMessage({ id, result }, transfer);
+  } catch (err) {
+    self.postMessage({ id, error: String(err?.message ?? err) });
+  }
+});
