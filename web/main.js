@@ -4,6 +4,7 @@
 
 import init, { checkBudget, fig6Points, figure, paperTable1, params, Sim } from '../pkg/bowden_wasm.js';
 import { Cancelled, ComputePool } from './compute-pool.js';
+import { OnScreen } from './on-screen.js';
 import { buildControls } from './controls.js';
 import { formatMetric, toDegrees } from './format.js';
 import { Mechanism } from './mechanism.js';
@@ -23,6 +24,7 @@ let sim;
 let pool;
 let cols = null;
 let plots;
+let onScreen;
 let mechanism;
 let refreshControls;
 let playing = false;
@@ -116,19 +118,29 @@ const PLOT_MAKERS = {
 /** Lets the browser run other tasks (input, paint) before going on. */
 const yieldTask = () => new Promise((resolve) => setTimeout(resolve, 0));
 
+/** Gives plot `name` its data, drawn now if it is on screen, else when it is. */
+function setPlotData(name, data) {
+  onScreen.when(plots[name].root, 'data', () => plots[name].setData(data));
+}
+
+/** Redraws plot `name` (its marker moved), now or when it comes on screen. */
+function redrawPlot(name) {
+  onScreen.when(plots[name].root, 'redraw', () => plots[name].redraw(false, false));
+}
+
 function updatePlots() {
   const c = cols;
-  plots.theta.setData([c.t, c.ref, c.theta, c.thetaM]);
-  plots.velocity.setData([c.t, c.velBd, c.velHat, c.omega]);
-  plots.torque.setData([c.t, c.tau, c.current]);
-  plots.phase.setData([null, [c.err, c.errDot]]);
-  plots.observer.setData([null, [c.obsE1, c.obsE2]]);
+  setPlotData('theta', [c.t, c.ref, c.theta, c.thetaM]);
+  setPlotData('velocity', [c.t, c.velBd, c.velHat, c.omega]);
+  setPlotData('torque', [c.t, c.tau, c.current]);
+  setPlotData('phase', [null, [c.err, c.errDot]]);
+  setPlotData('observer', [null, [c.obsE1, c.obsE2]]);
   $('plot-theta').dataset.points = String(c.t.length);
 }
 
 function updateFig2() {
   const fig = figure('fig2', sim.link());
-  plots.fig2.setData(fig.columns.map((col) => col.values));
+  setPlotData('fig2', fig.columns.map((col) => col.values));
 }
 
 function updateCaption() {
@@ -221,10 +233,20 @@ function drawFrameNow() {
   });
   $('scrub').value = String(i);
   $('time-readout').textContent = `t = ${cols.t[i].toFixed(3)} s`;
-  const x = plots.theta.valToPos(cols.t[i], 'x');
-  if (Number.isFinite(x)) plots.theta.setCursor({ left: x, top: 10 });
-  plots.phase.redraw(false, false);
-  plots.observer.redraw(false, false);
+  onScreen.when(plots.theta.root, 'cursor', () => {
+    // Run later, when the plot scrolls in: moving the cursor must not move
+    // the animation back (followCursor).
+    const was = drawingFrame;
+    drawingFrame = true;
+    try {
+      const x = plots.theta.valToPos(cols.t[currentIndex()], 'x');
+      if (Number.isFinite(x)) plots.theta.setCursor({ left: x, top: 10 });
+    } finally {
+      drawingFrame = was;
+    }
+  });
+  redrawPlot('phase');
+  redrawPlot('observer');
 }
 
 function tick(now) {
@@ -384,7 +406,7 @@ async function computeFig6() {
   }
   cancel.hidden = true;
   fig6Link = link;
-  plots.fig6.setData([freqs, ...phis.map((_, i) => ratios.slice(i * freqs.length, (i + 1) * freqs.length))]);
+  setPlotData('fig6', [freqs, ...phis.map((_, i) => ratios.slice(i * freqs.length, (i + 1) * freqs.length))]);
   note.textContent = `Computed in ${(performance.now() - start).toFixed(0)} ms for these settings, off the main thread.`;
   markFig6();
 }
@@ -459,8 +481,10 @@ async function main() {
   // A plot a task: building them all at once would hold the main thread
   // for longer than an input may wait.
   plots = {};
+  onScreen = new OnScreen();
   for (const [name, make] of Object.entries(PLOT_MAKERS)) {
     plots[name] = make();
+    onScreen.watch(plots[name].root);
     await yieldTask();
   }
   plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];

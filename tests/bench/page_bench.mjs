@@ -67,6 +67,34 @@ try {
     }
     return out.slice(10);
   });
+  // Slider change to the next frame the browser paints, at the default 3 s
+  // run and at a 60 s run: 50 changes each, one frame apart.
+  const toFrame = async (duration) =>
+    page.evaluate(async (duration) => {
+      const set = (key, v) => {
+        const slider = document.querySelector(`[data-key="${key}"] input[type="range"]`);
+        slider.value = String(v);
+        slider.dispatchEvent(new Event('input', { bubbles: true }));
+      };
+      const box = document.querySelector('[data-key="dur_s"] input[type="number"]');
+      box.value = String(duration);
+      box.dispatchEvent(new Event('change', { bubbles: true }));
+      await new Promise((r) => setTimeout(r, 200));
+      const out = [];
+      for (let i = 0; i < 55; i++) {
+        const t0 = performance.now();
+        set('phi_deg', (i * 37) % 1000);
+        await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
+        out.push(performance.now() - t0);
+        await new Promise((r) => setTimeout(r, 20));
+      }
+      return out.slice(5);
+    }, duration);
+  const resim = await page.evaluate(() => window.__bowdenPerf.resim.slice(-100));
+  const frame3 = await toFrame(3);
+  const frame60 = await toFrame(60);
+  await toFrame(3);
+
   // Back to the default φ, then play for 5 s: the animation's own work per
   // frame, and the interval between frames.
   await page.evaluate(() => {
@@ -92,7 +120,6 @@ try {
       }),
   );
   const frameWork = await page.evaluate(() => [...window.__bowdenPerf.frames]);
-  const resim = await page.evaluate(() => [...window.__bowdenPerf.resim]);
   await page.click('#play');
 
   // Fig. 6 (48 sine runs) and Table I (12 step runs, 2 sine runs) in the
@@ -131,7 +158,9 @@ try {
   console.log(row('navigation to first plot', firstPlot, '≤ 500'));
   console.log(row('longest main-thread task while loading (0: none over 50)', loadTasks, '≤ 50'));
   console.log(row('slider change: re-simulation + redraw', changes, 'median ≤ 16, p95 ≤ 33'));
-  console.log(row('  of which simulate() (run, plots, panels)', resim.slice(-100), ''));
+  console.log(row('  of which simulate() (run, plots, panels)', resim, ''));
+  console.log(row('slider change to the next painted frame, 3 s run', frame3, 'p95 ≤ 33'));
+  console.log(row('slider change to the next painted frame, 60 s run', frame60, 'p95 ≤ 100'));
   console.log(row('animation: work per frame', frameWork, ''));
   console.log(row('animation: interval between frames', intervals, 'p95 ≤ 16.7'));
   console.log(row('Fig. 6 in the worker pool, click to redrawn plot', pooled.fig6, '≤ 300'));

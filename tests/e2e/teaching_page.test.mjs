@@ -66,6 +66,10 @@ async function seriesInk(page) {
     const out = {};
     for (const [id, names] of Object.entries(plots)) {
       const host = document.getElementById(id);
+      // A plot out of view is drawn when it comes into view, as a reader
+      // scrolling to it sees it.
+      host.scrollIntoView({ block: 'center' });
+      await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
       const canvas = host.querySelector('canvas');
       const colours = names.map(rgb);
       const { data, width } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
@@ -233,6 +237,43 @@ for (const viewport of [
   });
 }
 
+test('a plot below the fold, edited while out of view, shows the latest run when scrolled to', async () => {
+  // The observer's phase portrait (Fig. 10) is drawn only when it can be seen; what it then
+  // shows must be the run of the last edit, pixel for pixel as a page
+  // opened on that run's link draws it.
+  const pixels = (page) =>
+    page.evaluate(async () => {
+      const host = document.getElementById('plot-observer');
+      host.scrollIntoView({ block: 'center' });
+      await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+      return host.querySelector('canvas').toDataURL();
+    });
+  const edited = await open();
+  const inView = await edited.page.evaluate(() => {
+    const r = document.getElementById('plot-observer').getBoundingClientRect();
+    return r.top < innerHeight + 200;
+  });
+  assert.equal(inView, false, 'the observer portrait starts out of view at 1440×900');
+  for (const phi of ['90', '360']) {
+    await edited.page.fill('#param-phi_deg', phi);
+    await edited.page.dispatchEvent('#param-phi_deg', 'change');
+  }
+  const unseen = await edited.page.evaluate(() => document.querySelector('#plot-observer canvas').toDataURL());
+  const deferred = await pixels(edited.page);
+  // Out of view, the edits did not draw it: it changed only when it came in.
+  assert.notEqual(unseen, deferred, 'the portrait was drawn while out of view');
+  const fresh = await open('#v=2&phi_deg=360');
+  const direct = await pixels(fresh.page);
+  const first = await open();
+  const before = await pixels(first.page);
+  assert.equal(deferred, direct);
+  assert.notEqual(deferred, before, 'the φ = 360° portrait differs from the φ = 0° one');
+  for (const { page, errors } of [edited, fresh, first]) {
+    assert.deepEqual(errors, []);
+    await page.close();
+  }
+});
+
 test('a v=1 link opens the run it always did, and the address becomes the same run as a v=2 link', async () => {
   const old = '#v=1&phi_deg=90&ctrl=pid';
   const then = JSON.parse(cli(['run', '--link', old]));
@@ -316,9 +357,9 @@ test('Fig. 6 shows its progress and can be cancelled, keeping the curves it had'
 test('a link too costly for Table I or Fig. 6 is refused at once with what makes it costly, and the page goes on', async () => {
   const { page, errors } = await open('#v=2&plant_dt_ms=0.01&dur_s=60');
   await page.waitForFunction(() => /over the 5e7/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
-  assert.match(await page.textContent('#fig6-status'), /`figure fig6` would integrate .* costly: `plant_dt_ms` = 0\.01 \(default 0\.1\); allowed: `plant_dt_ms` ≥ 0\.034/);
+  assert.match(await page.textContent('#fig6-status'), /`figure fig6` would take the work of .* costly: `plant_dt_ms` = 0\.01 \(default 0\.1\); allowed: `plant_dt_ms` ≥ 0\.037/);
   await page.click('#reproduce');
-  await page.waitForFunction(() => /`table1` would integrate/.test(document.getElementById('work-status').textContent));
+  await page.waitForFunction(() => /`table1` would take the work of/.test(document.getElementById('work-status').textContent));
   assert.match(await page.textContent('#work-status'), /costly: `dur_s` = 60 \(default 3\), `plant_dt_ms` = 0\.01/);
   assert.equal(await page.isVisible('#table1-panel'), false);
   // The single run of the link itself is within its budget and was shown.

@@ -50,15 +50,15 @@ fn bad_input_exits_2_with_one_line_that_names_the_problem() {
         ),
         (
             &["table1", "--link", "v=2&dur_s=60&plant_dt_ms=0.01"][..],
-            "`table1` would integrate 8.42e7 plant sub-steps here, over the 5e7 it may take",
+            "`table1` would take the work of 8.62e7 plant sub-steps here (a control period counts as 12), over the 5e7 it may take",
         ),
         (
             &["figure", "fig6", "--link", "v=2&plant_dt_ms=0.01"][..],
-            "costly: `plant_dt_ms` = 0.01 (default 0.1); allowed: `plant_dt_ms` ≥ 0.034",
+            "costly: `plant_dt_ms` = 0.01 (default 0.1); allowed: `plant_dt_ms` ≥ 0.037",
         ),
         (
             &["calibrate", "--link", "v=2&dur_s=30"][..],
-            "`calibrate` would integrate",
+            "`calibrate` would take the work of",
         ),
         (
             &[

@@ -171,12 +171,13 @@ mod whole_commands {
         let err = check(Command::Table1, &s).expect_err("14 runs of 6 × 10⁶ sub-steps");
         assert_eq!(
             err.to_string(),
-            "`table1` would integrate 8.42e7 plant sub-steps here, over the 5e7 it may take; \
+            "`table1` would take the work of 8.62e7 plant sub-steps here (a control period \
+             counts as 12), over the 5e7 it may take; \
              costly: `dur_s` = 60 (default 3), `plant_dt_ms` = 0.01 (default 0.1); \
-             allowed: `plant_dt_ms` ≥ 0.017 at these settings, or a shorter run"
+             allowed: `plant_dt_ms` ≥ 0.018 at these settings, or a shorter run"
         );
         // The fix it names is enough.
-        let fixed = decode("v=2&dur_s=60&plant_dt_ms=0.017");
+        let fixed = decode("v=2&dur_s=60&plant_dt_ms=0.018");
         assert!(check(Command::Table1, &fixed).is_ok());
     }
 
@@ -215,6 +216,75 @@ mod whole_commands {
             err.to_string().contains("Halton points (--samples)"),
             "{err}"
         );
+    }
+
+    /// The values a refusal names (`key` ≥ x, or `key` ≥ x and `key` ≥ y),
+    /// applied to the link.
+    fn apply_remedy(link: &str, remedy: &str) -> Option<String> {
+        let mut out = link.to_string();
+        let phrase = remedy.split(" at these settings").next()?;
+        for part in phrase.split(" and ") {
+            let key = part.split('`').nth(1)?;
+            let value = part.split(['≥', '≤']).nth(1)?.split_whitespace().next()?;
+            value.parse::<f64>().ok()?;
+            let kept: Vec<&str> = out
+                .split('&')
+                .filter(|pair| !pair.starts_with(&format!("{key}=")))
+                .collect();
+            out = format!("{}&{key}={value}", kept.join("&"));
+        }
+        Some(out)
+    }
+
+    #[test]
+    fn every_refusal_names_a_value_that_brings_the_command_under() {
+        // Over a grid of costly settings, for every command: a refusal names
+        // one key and a value, and that value alone is enough.
+        let mut refused = 0;
+        for dur in ["3", "20", "60"] {
+            for h in ["0.1", "0.25", "1", "5"] {
+                for dt in ["0.01", "0.02", "0.05", "0.1"] {
+                    let l = format!("v=2&dur_s={dur}&h_ms={h}&plant_dt_ms={dt}");
+                    let s = decode(&l);
+                    for command in [
+                        Command::Run,
+                        Command::Table1,
+                        Command::Figure("fig6"),
+                        Command::Figure("fig11"),
+                    ] {
+                        let Err(err) = check(command, &s) else {
+                            continue;
+                        };
+                        refused += 1;
+                        let fixed = apply_remedy(&l, &err.remedy)
+                            .unwrap_or_else(|| panic!("{l}, {command:?}: no value in {err}"));
+                        let after = check(command, &decode(&fixed));
+                        assert!(
+                            after.is_ok(),
+                            "{l}, {command:?}: {err}; then {fixed}: {after:?}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(refused >= 40, "the grid holds {refused} refusals");
+    }
+
+    #[test]
+    fn a_short_control_period_counts_beyond_its_sub_steps() {
+        // At h = 0.1 ms and one sub-step a period, the controller, observer
+        // and recording are most of the work: Fig. 11's six 60 s runs are
+        // 3.6 × 10⁶ periods, refused though their sub-steps alone (7.2 × 10⁶)
+        // are well under.
+        let s = decode("v=2&dur_s=60&h_ms=0.1&plant_dt_ms=0.1");
+        let work = bowden_core::budget::cost(Command::Figure("fig11"), &s);
+        assert!(work.substeps < MAX_COMMAND_STEPS / 5.0, "{work:?}");
+        let err = check(Command::Figure("fig11"), &s).expect_err("3.6e6 periods");
+        assert!(
+            err.to_string().contains("`h_ms` = 0.1 (default 5)"),
+            "{err}"
+        );
+        assert!(err.remedy.starts_with("`h_ms` ≥"), "{err}");
     }
 
     #[test]

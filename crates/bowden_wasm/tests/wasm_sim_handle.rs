@@ -78,12 +78,12 @@ fn a_command_over_its_budget_is_an_error_that_names_the_costly_keys() {
     };
     let t = message(bowden_wasm::table1("v=2&dur_s=60&plant_dt_ms=0.01"));
     assert!(
-        t.starts_with("`table1` would integrate 8.42e7 plant sub-steps"),
+        t.starts_with("`table1` would take the work of 8.62e7 plant sub-steps"),
         "{t}"
     );
     assert!(t.contains("`dur_s` = 60 (default 3)"), "{t}");
     let f = message(bowden_wasm::figure("fig6", "v=2&plant_dt_ms=0.01"));
-    assert!(f.contains("allowed: `plant_dt_ms` ≥ 0.034"), "{f}");
+    assert!(f.contains("allowed: `plant_dt_ms` ≥ 0.037"), "{f}");
     // Within the budget, the same calls run.
     assert!(bowden_wasm::figure("fig2", "v=2&plant_dt_ms=0.01").is_ok());
 }
