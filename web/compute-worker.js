@@ -2,7 +2,7 @@
 // a time on the Rust core and posts back its result. It decides nothing:
 // each job is one call of bowden_wasm.
 
-import init, { amplitudeRatio, Sim, table1Assemble, table1Cell } from '../pkg/bowden_wasm.js';
+import init, { amplitudeRatio, calibrationDescend, calibrationFinish, calibrationSearch, Sim, table1Assemble, table1Cell } from '../pkg/bowden_wasm.js';
 
 const ready = init();
 
@@ -15,6 +15,12 @@ function perform(job) {
       return table1Assemble(job.link, job.cells);
     case 'ratio':
       return amplitudeRatio(job.link, job.phi, job.freq);
+    case 'calib-search':
+      return calibrationSearch(job.link, job.fit, job.samples, job.descents, job.from, job.to);
+    case 'calib-descend':
+      return calibrationDescend(job.link, job.fit, job.samples, job.descents, job.k);
+    case 'calib-finish':
+      return calibrationFinish(job.link, job.fit, job.samples, job.descents, job.fits);
     case 'compare-run': {
       const s = new Sim();
       try {
@@ -43,7 +49,7 @@ self.addEventListener('message', async (event) => {
   await ready;
   try {
     const result = perform(job);
-    const transfer = result && result.t ? [result.t.buffer, result.theta.buffer] : [];
+    const transfer = result instanceof Float64Array ? [result.buffer] : result && result.t ? [result.t.buffer, result.theta.buffer] : [];
     self.postMessage({ id, result }, transfer);
   } catch (err) {
     self.postMessage({ id, error: String(err?.message ?? err) });

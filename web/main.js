@@ -5,6 +5,7 @@
 import init, { checkBudget, fig6Points, figure, paperTable1, params, Sim } from '../pkg/bowden_wasm.js';
 import { Cancelled, ComputePool } from './compute-pool.js';
 import { OnScreen } from './on-screen.js';
+import { setupCalibration } from './calibration.js';
 import { buildControls } from './controls.js';
 import { formatMetric, toDegrees } from './format.js';
 import { Mechanism } from './mechanism.js';
@@ -497,6 +498,14 @@ async function main() {
   requestAnimationFrame(tick);
   await yieldTask();
   setupRigPanel({ getLink: () => sim.link(), download });
+  setupCalibration({
+    pool,
+    getLink: () => sim.link(),
+    get: (key) => sim.get(key),
+    open: (link) => {
+      location.hash = link;
+    },
+  });
   document.body.dataset.ready = 'true';
   // The amplitude response: in the workers, once, after the first paint.
   setTimeout(computeFig6, 300);

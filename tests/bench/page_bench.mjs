@@ -7,7 +7,7 @@
 // the page loads; re-simulation plus redraw over 100 slider changes at the
 // default settings; the animation's frames while it plays; Fig. 6 and Table I
 // computed in the page's worker pool, from the click to the redrawn result;
-// all in one browser, side by side.
+// the default calibration in the pool, once; all in one browser, side by side.
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -148,7 +148,14 @@ try {
       await until(() => !panel.hidden && panel.querySelector('tbody tr') !== null);
       table1.push(performance.now() - t0);
     }
-    return { fig6, table1 };
+    // The default calibration (1000 search points, 2 descents), once.
+    document.getElementById('calibrate').click();
+    const status = document.getElementById('calibrate-status');
+    const t0 = performance.now();
+    document.getElementById('calibrate-start').click();
+    await until(() => /Calibrated in/.test(status.textContent));
+    const calibration = [performance.now() - t0];
+    return { fig6, table1, calibration };
   });
 
   const row = (name, xs, target) =>
@@ -165,6 +172,7 @@ try {
   console.log(row('animation: interval between frames', intervals, 'p95 ≤ 16.7'));
   console.log(row('Fig. 6 in the worker pool, click to redrawn plot', pooled.fig6, '≤ 300'));
   console.log(row('Table I in the worker pool, click to table', pooled.table1, '≤ 100'));
+  console.log(row('the default calibration in the worker pool', pooled.calibration, '≤ 60,000 (natively)'));
 } finally {
   await context.close();
   rmSync(profile, { recursive: true, force: true });

@@ -367,3 +367,69 @@ test('a link too costly for Table I or Fig. 6 is refused at once with what makes
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('the page calibrates in its workers to the bytes the CLI prints, and opens the fitted values', async () => {
+  const { page, errors } = await open('#v=2&phi_deg=90');
+  await page.click('#calibrate');
+  await page.waitForSelector('#calibrate-panel:not([hidden])');
+  // Two of the thirteen parameters, a short search: seconds, not a minute.
+  for (const box of await page.locator('#calibrate-keys input').all()) {
+    const key = await box.getAttribute('value');
+    if (!['f0_n', 'pre_friction'].includes(key)) await box.uncheck();
+  }
+  await page.fill('#calibrate-samples', '6');
+  await page.fill('#calibrate-descents', '2');
+  await page.click('#calibrate-start');
+  await page.waitForFunction(() => /Calibrated in/.test(document.getElementById('calibrate-status').textContent), null, { timeout: 120000 });
+  const text = await page.textContent('#calibrate-json');
+  const cliText = cli(['calibrate', '--link', 'v=2&phi_deg=90', '--fit', 'f0_n,pre_friction', '--samples', '6', '--descents', '2', '--format', 'json']);
+  assert.equal(text, cliText);
+  const fitted = JSON.parse(cliText);
+  assert.equal(await page.textContent('#calibrate-digest'), fitted.digest);
+  assert.equal(await page.textContent('#calibrate-command'), "bowden calibrate --link 'v=2&phi_deg=90' --fit f0_n,pre_friction --samples 6 --descents 2 --format json");
+  assert.deepEqual(
+    await page.locator('#calibrate-params tbody tr').evaluateAll((rows) => rows.map((r) => [r.dataset.key, Number(r.querySelector('td').dataset.value)])),
+    Object.entries(fitted.params),
+  );
+  // Opening the result runs the fitted link: the same digest as the CLI's run of it.
+  await page.click('#calibrate-open');
+  await page.waitForFunction((l) => location.hash === `#${l}`, fitted.link);
+  const run = JSON.parse(cli(['run', '--link', fitted.link]));
+  await page.waitForFunction((d) => document.getElementById('digest').textContent === d, run.digest);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a calibration can be cancelled, and a bad or costly one is refused before any work', async () => {
+  const { page, errors } = await open('#v=2');
+  await page.click('#calibrate');
+  await page.click('#calibrate-start');
+  await page.waitForFunction(() => /Searching: [1-9]\d* of 1001/.test(document.getElementById('calibrate-status').textContent), null, { timeout: 60000 });
+  await page.click('#calibrate-cancel');
+  assert.equal(await page.textContent('#calibrate-status'), 'Calibration cancelled; nothing was changed.');
+  assert.equal(await page.isVisible('#calibrate-result'), false);
+  assert.equal(await page.isEnabled('#calibrate-start'), true);
+  assert.equal(new URL(page.url()).hash, '#v=2');
+  // A search size out of range names what is allowed.
+  await page.fill('#calibrate-samples', '-3');
+  await page.click('#calibrate-start');
+  assert.match(await page.textContent('#calibrate-status'), /Search points: -3 is not a whole number; allowed: 0 to 100000/);
+  // Over its budget: refused at once with what to lower.
+  await page.fill('#calibrate-samples', '1000');
+  await page.fill('#param-dur_s', '30');
+  await page.dispatchEvent('#param-dur_s', 'change');
+  await page.click('#calibrate-start');
+  assert.match(await page.textContent('#calibrate-status'), /`calibrate` would take the work of .* costly: `dur_s` = 30 \(default 3\); allowed: about \d+ Halton points/);
+  // The page goes on: the next calibration runs.
+  await page.fill('#calibrate-samples', '0');
+  await page.fill('#calibrate-descents', '1');
+  await page.fill('#param-dur_s', '0.5');
+  await page.dispatchEvent('#param-dur_s', 'change');
+  for (const box of await page.locator('#calibrate-keys input').all()) {
+    if ((await box.getAttribute('value')) !== 'f0_n') await box.uncheck();
+  }
+  await page.click('#calibrate-start');
+  await page.waitForFunction(() => /Calibrated in/.test(document.getElementById('calibrate-status').textContent), null, { timeout: 120000 });
+  assert.deepEqual(errors, []);
+  await page.close();
+});

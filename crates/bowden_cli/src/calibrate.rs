@@ -85,19 +85,18 @@ fn keys(fit: &[Bounded]) -> String {
         .join(", ")
 }
 
-/// The default bounds of `key`, or its whole range from the parameter table
-/// for a key the default fit does not list.
+/// The bounds of `key` (`bowden_core::calibrate::bounds_of`), or one line
+/// naming what is wrong with it.
 fn bounds_of(key: &str, defaults: &[Bounded]) -> Result<Bounded, String> {
-    if let Some(b) = defaults.iter().find(|b| b.key == key) {
-        return Ok(b.clone());
+    if let Some(b) = bowden_core::calibrate::bounds_of(key) {
+        return Ok(b);
     }
     match ParamSpec::find(key).map(|p| p.kind) {
-        Some(ParamKind::Number { min, max, .. }) => Ok(Bounded::linear(key, min, max)),
         Some(ParamKind::Choice { .. }) => Err(format!(
             "--fit: `{key}` is a choice, not a number; allowed: numeric keys such as {}",
             keys(defaults)
         )),
-        None => Err(format!(
+        _ => Err(format!(
             "--fit: unknown key `{key}`; allowed: numeric keys such as {}",
             keys(defaults)
         )),
@@ -109,53 +108,9 @@ pub fn run(base: &Scenario, options: &CalibrationOptions) -> Result<Calibration,
     calibrate(base, options).map_err(|e| e.to_string())
 }
 
-/// The calibration as JSON: `params`, `training`, `held_out`, `infeasible`,
-/// `trends`, and the fit's cost, digest and link.
+/// The calibration as JSON (the core's, which the page prints too).
 pub fn json(c: &Calibration) -> serde_json::Value {
-    let group = |role| {
-        c.observations
-            .iter()
-            .filter(|o| o.role == role)
-            .map(|o| {
-                serde_json::json!({
-                    "what": o.what,
-                    "paper": o.paper,
-                    "target": o.target,
-                    "sim": finite(o.sim),
-                    "residual": finite(o.residual),
-                    "note": o.note,
-                })
-            })
-            .collect::<Vec<_>>()
-    };
-    let params: serde_json::Map<String, serde_json::Value> = c
-        .params
-        .iter()
-        .map(|(k, v)| (k.clone(), serde_json::json!(v)))
-        .collect();
-    serde_json::json!({
-        "params": params,
-        "training": group(Role::Training),
-        "held_out": group(Role::HeldOut),
-        "infeasible": group(Role::Infeasible),
-        "trends": c.trends,
-        "cost": c.cost,
-        "solver_cost": c.fit.cost,
-        "start_cost": c.fit.start_cost,
-        "evaluations": c.fit.evaluations,
-        "termination": c.fit.termination,
-        "at_bound": c.params.iter().zip(&c.fit.at_bound).filter(|(_, b)| **b).map(|((k, _), _)| k).collect::<Vec<_>>(),
-        "digest": c.digest_hex(),
-        "link": link::encode(&c.scenario),
-    })
-}
-
-fn finite(v: f64) -> serde_json::Value {
-    if v.is_finite() {
-        serde_json::json!(v)
-    } else {
-        serde_json::Value::Null
-    }
+    bowden_core::calibrate::to_json(c)
 }
 
 /// The three roles of an observation, with their titles.

@@ -59,6 +59,36 @@ pub fn default_fit() -> Vec<Bounded> {
     ]
 }
 
+/// The bounds of `key` as `bowden calibrate --fit` and the page take it: its
+/// default bounds if [`default_fit`] lists it, else its whole range from
+/// the parameter table; `None` for a key that is not a numeric parameter.
+pub fn bounds_of(key: &str) -> Option<Bounded> {
+    if let Some(b) = default_fit().into_iter().find(|b| b.key == key) {
+        return Some(b);
+    }
+    match ParamSpec::find(key).map(|p| p.kind) {
+        Some(ParamKind::Number { min, max, .. }) => Some(Bounded::linear(key, min, max)),
+        _ => None,
+    }
+}
+
+/// The parameters to fit from a comma-separated list of keys (empty: the
+/// default fit), each with [`bounds_of`], checked by [`check_fit`].
+pub fn fit_of_keys(keys: &str) -> Result<Vec<Bounded>, CalibrationError> {
+    let fit = if keys.trim().is_empty() {
+        default_fit()
+    } else {
+        keys.split(',')
+            .map(|key| {
+                let key = key.trim();
+                bounds_of(key).ok_or_else(|| CalibrationError::UnknownKey { key: key.into() })
+            })
+            .collect::<Result<Vec<_>, _>>()?
+    };
+    check_fit(&fit)?;
+    Ok(fit)
+}
+
 /// How the paper's overshoot row is read.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OvershootReading {
@@ -754,35 +784,78 @@ fn cost(r: &[f64]) -> f64 {
     }
 }
 
-/// Fits `options.fit` to the training observations on top of `base`.
-///
-/// The cost is evaluated at the base's values and at `options.samples`
-/// Halton points over the bounds; Levenberg–Marquardt then descends from the
-/// `options.descents` best of them, and the lowest cost wins (the first of
-/// equals). Deterministic: the same base and options give the same bits
-/// everywhere.
-pub fn calibrate(
+/// The training cost at each start point `k` of `ks` (0 is the base
+/// scenario's values, k ≥ 1 the k-th Halton point): the search before the
+/// descents, which a page splits among its workers. Non-finite costs are
+/// infinite.
+pub fn search_costs(
     base: &Scenario,
     options: &CalibrationOptions,
-) -> Result<Calibration, CalibrationError> {
+    ks: core::ops::Range<usize>,
+) -> Vec<f64> {
+    let readings = options.readings;
+    ks.map(|k| {
+        let values = start_point(base, &options.fit, k);
+        cost(&training_residuals(
+            &with_values(base, &options.fit, &values),
+            readings,
+        ))
+    })
+    .collect()
+}
+
+/// The start points the solver descends from: the `options.descents` (at
+/// least one) of lowest cost among `costs` (`costs[k]` at start point `k`,
+/// all `options.samples + 1` of them), the first of equals first.
+pub fn best_starts(costs: &[f64], options: &CalibrationOptions) -> Vec<usize> {
+    let mut ranked: Vec<(f64, usize)> = costs.iter().copied().zip(0..).collect();
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    ranked
+        .iter()
+        .take(options.descents.max(1))
+        .map(|&(_, k)| k)
+        .collect()
+}
+
+/// Levenberg–Marquardt from start point `k`: one descent, independent of
+/// the others.
+pub fn descend(
+    base: &Scenario,
+    options: &CalibrationOptions,
+    k: usize,
+) -> Result<Fit, CalibrationError> {
     check_fit(&options.fit)?;
     let readings = options.readings;
     let residuals =
         |values: &[f64]| training_residuals(&with_values(base, &options.fit, values), readings);
-    let mut ranked: Vec<(f64, usize)> = (0..=options.samples)
-        .map(|k| (cost(&residuals(&start_point(base, &options.fit, k))), k))
-        .collect();
-    ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let start = start_point(base, &options.fit, k);
+    fit(&options.fit, &start, options.solver, residuals).map_err(CalibrationError::Fit)
+}
+
+/// The calibration from its descents, in the order of [`best_starts`]: the
+/// lowest cost wins (the first of equals), rounded to
+/// [`SIGNIFICANT_DIGITS`], with every observation and Table I's trends at
+/// the rounded values.
+pub fn finish(
+    base: &Scenario,
+    options: &CalibrationOptions,
+    fits: Vec<Fit>,
+) -> Result<Calibration, CalibrationError> {
+    check_fit(&options.fit)?;
+    let readings = options.readings;
     let mut best: Option<Fit> = None;
-    for &(_, k) in ranked.iter().take(options.descents.max(1)) {
-        let start = start_point(base, &options.fit, k);
-        let f =
-            fit(&options.fit, &start, options.solver, residuals).map_err(CalibrationError::Fit)?;
+    for f in fits {
         if best.as_ref().is_none_or(|b| f.cost < b.cost) {
             best = Some(f);
         }
     }
     let fit = best.ok_or(CalibrationError::Fit(FitError::NoParameters))?;
+    if fit.values.len() != options.fit.len() {
+        return Err(CalibrationError::Fit(FitError::StartLength {
+            params: options.fit.len(),
+            start: fit.values.len(),
+        }));
+    }
     let rounded: Vec<f64> = options
         .fit
         .iter()
@@ -802,5 +875,76 @@ pub fn calibrate(
         trends: table1::table1(&scenario).trends,
         fit,
         scenario,
+    })
+}
+
+/// Fits `options.fit` to the training observations on top of `base`.
+///
+/// The cost is evaluated at the base's values and at `options.samples`
+/// Halton points over the bounds ([`search_costs`]); Levenberg–Marquardt
+/// then descends from the `options.descents` best of them ([`best_starts`],
+/// [`descend`]), and the lowest cost wins ([`finish`]). Deterministic: the
+/// same base and options give the same bits everywhere, and the same when
+/// the stages run apart, in any order, as a page's workers run them.
+pub fn calibrate(
+    base: &Scenario,
+    options: &CalibrationOptions,
+) -> Result<Calibration, CalibrationError> {
+    check_fit(&options.fit)?;
+    let costs = search_costs(base, options, 0..options.samples + 1);
+    let fits = best_starts(&costs, options)
+        .into_iter()
+        .map(|k| descend(base, options, k))
+        .collect::<Result<Vec<_>, _>>()?;
+    finish(base, options, fits)
+}
+
+/// The calibration as JSON: `params`, `training`, `held_out`, `infeasible`,
+/// `trends`, and the fit's cost, digest and link. What `bowden calibrate
+/// --format json` prints and the page shows; a non-finite number is null.
+#[cfg(feature = "serde")]
+pub fn to_json(c: &Calibration) -> serde_json::Value {
+    let finite = |v: f64| {
+        if v.is_finite() {
+            serde_json::json!(v)
+        } else {
+            serde_json::Value::Null
+        }
+    };
+    let group = |role| {
+        c.observations
+            .iter()
+            .filter(|o| o.role == role)
+            .map(|o| {
+                serde_json::json!({
+                    "what": o.what,
+                    "paper": o.paper,
+                    "target": o.target,
+                    "sim": finite(o.sim),
+                    "residual": finite(o.residual),
+                    "note": o.note,
+                })
+            })
+            .collect::<Vec<_>>()
+    };
+    let params: serde_json::Map<String, serde_json::Value> = c
+        .params
+        .iter()
+        .map(|(k, v)| (k.clone(), serde_json::json!(v)))
+        .collect();
+    serde_json::json!({
+        "params": params,
+        "training": group(Role::Training),
+        "held_out": group(Role::HeldOut),
+        "infeasible": group(Role::Infeasible),
+        "trends": c.trends,
+        "cost": c.cost,
+        "solver_cost": c.fit.cost,
+        "start_cost": c.fit.start_cost,
+        "evaluations": c.fit.evaluations,
+        "termination": c.fit.termination,
+        "at_bound": c.params.iter().zip(&c.fit.at_bound).filter(|(_, b)| **b).map(|((k, _), _)| k).collect::<Vec<_>>(),
+        "digest": c.digest_hex(),
+        "link": crate::link::encode(&c.scenario),
     })
 }

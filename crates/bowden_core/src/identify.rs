@@ -260,7 +260,7 @@ impl Default for FitOptions {
 
 /// The result of a fit.
 #[derive(Clone, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Fit {
     /// The fitted values, in the order of the parameters.
     pub values: Vec<f64>,

@@ -84,3 +84,38 @@ fn a_small_calibration_gives_its_committed_digest() {
         c.fit.cost
     );
 }
+
+#[test]
+fn a_calibration_run_in_stages_gives_the_same_bits() {
+    // As the page's workers run it: the search in chunks, computed out of
+    // order and put back in place, each descent on its own, then the finish.
+    use bowden_core::calibrate::{best_starts, calibrate, descend, finish, search_costs};
+    let base = Scenario::defaults_of("1");
+    for descents in [1, 2] {
+        let options = bowden_core::calibrate::CalibrationOptions {
+            descents,
+            ..common::golden::small_calibration_options()
+        };
+        let mut costs = search_costs(&base, &options, 3..options.samples + 1);
+        let mut first = search_costs(&base, &options, 0..3);
+        first.append(&mut costs);
+        let starts = best_starts(&first, &options);
+        assert_eq!(starts.len(), descents);
+        let mut fits: Vec<_> = starts
+            .iter()
+            .rev()
+            .map(|&k| descend(&base, &options, k).expect("valid options"))
+            .collect();
+        fits.reverse();
+        let staged = finish(&base, &options, fits).expect("a fit");
+        let whole = calibrate(&base, &options).expect("a fit");
+        assert_eq!(
+            staged.digest_hex(),
+            whole.digest_hex(),
+            "descents = {descents}"
+        );
+        if descents == 1 {
+            assert_eq!(staged.digest_hex(), common::golden::SMALL_CALIBRATION);
+        }
+    }
+}

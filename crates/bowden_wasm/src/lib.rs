@@ -17,7 +17,7 @@ pub use rig::{recording_columns, recording_csv, Recording, Rig, VirtualRig};
 
 use bowden_core::figures::figure as core_figure;
 use bowden_core::{
-    budget, export, gain_check, link, run, table1, Metrics, Scenario, Trajectory, PARAMS,
+    budget, calibrate, export, gain_check, link, run, table1, Metrics, Scenario, Trajectory, PARAMS,
 };
 use js_sys::{Array, Float64Array};
 use serde::Serialize;
@@ -151,6 +151,157 @@ pub fn fig6_points() -> Result<JsValue, JsError> {
         bowden_core::figures::FIG6_FREQS_HZ,
         bowden_core::figures::PAPER_PHIS_DEG,
     ))
+}
+
+/// The calibration's options from the page: `fit`, comma-separated keys
+/// (empty: the default fit; bounds as `bowden calibrate --fit` gives them),
+/// and the search's `samples` and `descents`, as `bowden calibrate --fit …
+/// --samples … --descents …` takes them.
+fn calibration_options(
+    fit: &str,
+    samples: usize,
+    descents: usize,
+) -> Result<calibrate::CalibrationOptions, JsError> {
+    let fit = calibrate::fit_of_keys(fit).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(calibrate::CalibrationOptions {
+        fit,
+        samples,
+        descents,
+        ..calibrate::CalibrationOptions::default()
+    })
+}
+
+/// The scenario of `link` and the calibration's options, refused if the
+/// calibration would be over its budget.
+fn calibration_of(
+    link: &str,
+    fit: &str,
+    samples: usize,
+    descents: usize,
+) -> Result<(Scenario, calibrate::CalibrationOptions), JsError> {
+    let base = link::decode(link).map_err(|e| JsError::new(&e.to_string()))?;
+    let options = calibration_options(fit, samples, descents)?;
+    budget::check(budget::Command::Calibrate(&options), &base)
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    Ok((base, options))
+}
+
+/// A calibration's plan on top of the scenario of `link` (see
+/// [`calibration_options`] for `fit`, `samples` and `descents`), checked
+/// against its budget before any work: `{points, descents, fit: [{key, lo,
+/// hi}]}`, `points` being the search's start points (the base's own values
+/// and `samples` Halton points).
+#[wasm_bindgen(js_name = calibrationPlan)]
+pub fn calibration_plan(
+    link: &str,
+    fit: &str,
+    samples: usize,
+    descents: usize,
+) -> Result<JsValue, JsError> {
+    #[derive(Serialize)]
+    struct Bound<'a> {
+        key: &'a str,
+        lo: f64,
+        hi: f64,
+    }
+    #[derive(Serialize)]
+    struct Plan<'a> {
+        points: usize,
+        descents: usize,
+        fit: Vec<Bound<'a>>,
+    }
+    let (_, options) = calibration_of(link, fit, samples, descents)?;
+    to_js(&Plan {
+        points: options.samples + 1,
+        descents: options.descents.max(1),
+        fit: options
+            .fit
+            .iter()
+            .map(|b| Bound {
+                key: &b.key,
+                lo: b.lo,
+                hi: b.hi,
+            })
+            .collect(),
+    })
+}
+
+/// The training cost at the search's start points `from..to`: one of the
+/// chunks the page's workers share.
+#[wasm_bindgen(js_name = calibrationSearch)]
+pub fn calibration_search(
+    link: &str,
+    fit: &str,
+    samples: usize,
+    descents: usize,
+    from: usize,
+    to: usize,
+) -> Result<Float64Array, JsError> {
+    let (base, options) = calibration_of(link, fit, samples, descents)?;
+    let to = to.min(options.samples + 1);
+    let costs = calibrate::search_costs(&base, &options, from.min(to)..to);
+    Ok(Float64Array::from(costs.as_slice()))
+}
+
+/// The start points to descend from, given every start point's cost in
+/// order: the `descents` lowest, the first of equals first.
+#[wasm_bindgen(js_name = calibrationStarts)]
+pub fn calibration_starts(
+    fit: &str,
+    samples: usize,
+    descents: usize,
+    costs: &[f64],
+) -> Result<Vec<u32>, JsError> {
+    let options = calibration_options(fit, samples, descents)?;
+    if costs.len() != options.samples + 1 {
+        return Err(JsError::new(&format!(
+            "{} costs for {} start points",
+            costs.len(),
+            options.samples + 1
+        )));
+    }
+    Ok(calibrate::best_starts(costs, &options)
+        .into_iter()
+        .map(|k| k as u32)
+        .collect())
+}
+
+/// One Levenberg–Marquardt descent from start point `k`: the fit, to hand
+/// to [`calibration_finish`] with the others.
+#[wasm_bindgen(js_name = calibrationDescend)]
+pub fn calibration_descend(
+    link: &str,
+    fit: &str,
+    samples: usize,
+    descents: usize,
+    k: usize,
+) -> Result<JsValue, JsError> {
+    let (base, options) = calibration_of(link, fit, samples, descents)?;
+    let f = calibrate::descend(&base, &options, k).map_err(|e| JsError::new(&e.to_string()))?;
+    // Numbers cross as JS numbers, exactly: not through text.
+    f.serialize(&serde_wasm_bindgen::Serializer::new())
+        .map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// The calibration from its descents, in the order of
+/// [`calibration_starts`]: the JSON text `bowden calibrate --link … --fit
+/// … --samples … --descents … --format json` prints, byte for byte.
+#[wasm_bindgen(js_name = calibrationFinish)]
+pub fn calibration_finish(
+    link: &str,
+    fit: &str,
+    samples: usize,
+    descents: usize,
+    fits: JsValue,
+) -> Result<String, JsError> {
+    let (base, options) = calibration_of(link, fit, samples, descents)?;
+    let fits: Vec<bowden_core::identify::Fit> =
+        serde_wasm_bindgen::from_value(fits).map_err(|e| JsError::new(&e.to_string()))?;
+    let c = calibrate::finish(&base, &options, fits).map_err(|e| JsError::new(&e.to_string()))?;
+    let mut text = serde_json::to_string_pretty(&calibrate::to_json(&c))
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    text.push('\n');
+    Ok(text)
 }
 
 /// The paper's Table I numbers, by controller:

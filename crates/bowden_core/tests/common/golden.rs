@@ -78,9 +78,19 @@ pub const CAPSTAN_FIT: &str = "12d22fc17a3ddb40";
 /// natively and in wasm, so the calibration gives the same bits everywhere.
 #[allow(dead_code)]
 pub fn small_calibration() -> bowden_core::calibrate::Calibration {
-    use bowden_core::calibrate::{calibrate, CalibrationOptions};
+    bowden_core::calibrate::calibrate(
+        &bowden_core::Scenario::defaults_of("1"),
+        &small_calibration_options(),
+    )
+    .expect("valid options")
+}
+
+/// The options of [`small_calibration`].
+#[allow(dead_code)]
+pub fn small_calibration_options() -> bowden_core::calibrate::CalibrationOptions {
+    use bowden_core::calibrate::CalibrationOptions;
     use bowden_core::identify::{Bounded, FitOptions};
-    let options = CalibrationOptions {
+    CalibrationOptions {
         fit: vec![
             Bounded::log("k_cable_nm_per_rad", 100.0, 2000.0),
             Bounded::log("c_cable_nms_per_rad", 0.01, 2.0),
@@ -93,8 +103,7 @@ pub fn small_calibration() -> bowden_core::calibrate::Calibration {
             tol: 1e-10,
         },
         ..CalibrationOptions::default()
-    };
-    calibrate(&bowden_core::Scenario::defaults_of("1"), &options).expect("valid options")
+    }
 }
 
 /// The digest of [`small_calibration`].
