@@ -8,8 +8,7 @@
 // lateness instead of the next period being cut short, which would make two
 // wrong intervals out of one for a controller and observer that assume h.
 // After a stall of more than a period, the missed periods are skipped, never
-// run back to back, so the loop cannot outpace the motor's replies and its
-// watchdog counts real periods.
+// run back to back, so the loop cannot outpace the motor's replies.
 //
 // Waiting: a worker's timer wakes late by a varying amount (0.05 ms
 // typically, more on a loaded machine), and setTimeout truncates its delay

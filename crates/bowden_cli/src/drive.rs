@@ -65,6 +65,9 @@ pub struct DriveArgs {
     /// Velocity limit at the output, deg/s (default 1146, 20 rad/s).
     #[arg(long, value_name = "DEG_S")]
     velocity_limit_deg_s: Option<f64>,
+    /// The watchdog, ms: a command unanswered this long stops the run, whatever the control period (default 15).
+    #[arg(long, value_name = "MS")]
+    watchdog_ms: Option<f64>,
     /// Take the angle from a secondary-encoder node with this CAN id (e.g. 0x300) instead of the motor's encoder.
     #[arg(long, value_name = "ID", value_parser = parse_can_id)]
     secondary_encoder_id: Option<u16>,
@@ -102,6 +105,9 @@ fn rig_config(args: &DriveArgs, adapter: bowden_rig::AdapterKind) -> Result<RigC
     }
     if let Some(v) = args.velocity_limit_deg_s {
         config.velocity_limit_rad_s = bowden_core::math::deg_to_rad(v);
+    }
+    if let Some(ms) = args.watchdog_ms {
+        config.watchdog_ms = ms;
     }
     if let Some(id) = args.secondary_encoder_id {
         let id = bowden_rig::StandardId::new(id)
@@ -192,12 +198,15 @@ fn run(
     }
     let mut interrupted = false;
     loop {
-        let deadline = start + Duration::from_secs_f64(schedule.deadline_secs());
+        // Wake for the next period, or sooner for the watchdog when a
+        // period is longer than it (h_ms > watchdog_ms).
+        let tick_at = schedule.deadline_secs();
+        let watch_at = session.watchdog_deadline().filter(|w| *w < tick_at);
+        let deadline = start + Duration::from_secs_f64(watch_at.unwrap_or(tick_at).max(0.0));
         if let Some(wait) = deadline.checked_duration_since(Instant::now()) {
             std::thread::sleep(wait);
         }
         let now = secs(Instant::now());
-        schedule.arrived(now);
         let read = link
             .read_available()
             .map(|bytes| session.receive(bytes, now));
@@ -206,6 +215,19 @@ fn run(
             send(session, link).ok();
             return (Ending::PortFailed(e), interrupted);
         }
+        if watch_at.is_some() && now < tick_at {
+            session.watch(now);
+            if let Err(e) = send(session, link) {
+                session.disconnect(now);
+                send(session, link).ok();
+                return (Ending::PortFailed(e), interrupted);
+            }
+            if session.state() == SessionState::Idle {
+                return (Ending::Idle, interrupted);
+            }
+            continue;
+        }
+        schedule.arrived(now);
         if interrupt.is_set() && !interrupted {
             interrupted = true;
             eprintln!("bowden: interrupted: sending motor off");

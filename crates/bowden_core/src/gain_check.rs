@@ -6,7 +6,7 @@ use alloc::vec::Vec;
 
 use crate::plant::friction::effective_inertia;
 use crate::plant::PlantParams;
-use crate::scenario::{Lambda0Source, Scenario};
+use crate::scenario::{Lambda0Source, ObserverKind, Scenario};
 
 /// One inequality, evaluated.
 #[derive(Clone, Debug, PartialEq)]
@@ -170,9 +170,51 @@ pub fn check(s: &Scenario) -> GainCheck {
         f64::INFINITY
     };
     conditions.push(condition("(19)", "k4 > λ0(λ0 + k2)/k2", k4, k4_min, true));
+    if s.obs == ObserverKind::StoExplicit {
+        conditions.push(explicit_observer_stability(k2, k4, s.h_secs()));
+    }
     GainCheck {
         lambda0,
         lambda0_derived: derived,
         conditions,
+    }
+}
+
+/// The largest modulus of the poles of the explicit observer's linear part
+/// at period `h`: with y held, the output error e and the velocity error z
+/// step as `e' = (1 − h·k2) e − h z`, `z' = h·k4 e + z`, whose poles solve
+/// z² + (h·k2 − 2) z + (1 − h·k2 + h²·k4) = 0. Above 1 the scheme diverges
+/// whatever the sign and root terms do (they are bounded near e = 0 and
+/// small beside the linear terms far from it).
+pub fn explicit_observer_radius(k2: f64, k4: f64, h: f64) -> f64 {
+    let a1 = h * k2 - 2.0;
+    let a0 = 1.0 - h * k2 + h * h * k4;
+    let d = a1 * a1 - 4.0 * a0;
+    if d >= 0.0 {
+        let r = libm::sqrt(d);
+        libm::fmax(libm::fabs((-a1 + r) / 2.0), libm::fabs((-a1 - r) / 2.0))
+    } else {
+        libm::sqrt(a0)
+    }
+}
+
+/// The explicit scheme's own condition beside (19): its linear part's poles
+/// inside the unit circle at the control period. (19) is for the
+/// continuous observer; explicit Euler at 5 ms adds this one, and gains
+/// that pass (19) but fail it diverge (the page's gain check says so before
+/// the rig runs them).
+fn explicit_observer_stability(k2: f64, k4: f64, h: f64) -> Condition {
+    let rho = explicit_observer_radius(k2, k4, h);
+    let holds = rho < 1.0;
+    Condition {
+        equation: "(15)",
+        inequality: "explicit Euler at h: pole radius < 1",
+        holds,
+        detail: format!(
+            "{} < 1 at h = {} ms {}",
+            Short(rho),
+            Short(h * 1e3),
+            if holds { "holds" } else { "fails" }
+        ),
     }
 }

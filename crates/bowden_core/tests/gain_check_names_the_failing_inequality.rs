@@ -121,3 +121,69 @@ fn derived_lambda0_counts_the_calibrated_plants_whole_friction_at_rest() {
         "{bound}: the calibrated friction is far above Fig. 2's"
     );
 }
+
+#[test]
+fn the_explicit_observers_pole_radius_matches_its_closed_form() {
+    use bowden_core::gain_check::explicit_observer_radius;
+    // The paper's k2 = 60, k4 = 3400 at 5 ms: a1 = −1.7, a0 = 0.785, complex
+    // poles of modulus √0.785.
+    let rho = explicit_observer_radius(60.0, 3400.0, 0.005);
+    assert!((rho - 0.785f64.sqrt()).abs() < 1e-12, "{rho}");
+    // Real poles: k2 = 380 gives z² + 0.1 z − 0.815 = 0, roots (−0.1 ± √3.27)/2.
+    let rho = explicit_observer_radius(380.0, 3400.0, 0.005);
+    assert!((rho - (0.1 + 3.27f64.sqrt()) / 2.0).abs() < 1e-12, "{rho}");
+}
+
+#[test]
+fn gains_whose_explicit_observer_diverges_fail_the_gain_check_and_do_diverge() {
+    use bowden_core::observer::{
+        StoDiscretisation, SuperTwistingGains, SuperTwistingObserver, VelocityObserver,
+    };
+    let h = 0.005;
+    // On either side of the boundary (k2·h = 2 with the paper's k4), the
+    // linear observer alone (k1 = k3 = 0), from an output error of 1 unit.
+    for (k2, diverges) in [(380.0, false), (420.0, true)] {
+        let gains = SuperTwistingGains {
+            k1: 0.0,
+            k2,
+            k3: 0.0,
+            k4: 3400.0,
+            eps: 0.5,
+        };
+        let mut o = SuperTwistingObserver::new(gains, StoDiscretisation::Explicit, 0.0);
+        let mut v = 0.0;
+        for _ in 0..400 {
+            v = o.observe(1.0);
+            o.advance(0.0, h);
+        }
+        assert_eq!(
+            !v.is_finite() || v.abs() > 1e6,
+            diverges,
+            "k2 = {k2}: x̂2 = {v}"
+        );
+        let mut s = Scenario::default();
+        s.set("obs", "sto_explicit").unwrap();
+        s.set("k2", &k2.to_string()).unwrap();
+        let report = check(&s);
+        let c = report
+            .conditions
+            .iter()
+            .find(|c| c.equation == "(15)")
+            .expect("the explicit scheme's condition");
+        assert_eq!(c.holds, !diverges, "{}", c.detail);
+    }
+    // The gains: k2 = 20000 fails it, by far; the implicit scheme
+    // has no such condition.
+    let s = bowden_core::link::decode("v=1&k2=20000").unwrap();
+    let report = check(&s);
+    let c = report
+        .conditions
+        .iter()
+        .find(|c| c.equation == "(15)")
+        .unwrap();
+    assert!(!c.holds);
+    assert!(c.detail.starts_with("98.9"), "{}", c.detail);
+    let mut s = s;
+    s.set("obs", "sto_implicit").unwrap();
+    assert!(check(&s).conditions.iter().all(|c| c.equation != "(15)"));
+}

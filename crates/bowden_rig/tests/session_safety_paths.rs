@@ -191,7 +191,7 @@ fn three_silent_periods_trip_the_watchdog_while_running() {
         b.step();
         assert_eq!(
             b.session.stop_reason(),
-            Some(StopReason::Watchdog { periods: 3 })
+            Some(StopReason::Watchdog { ms: 15.0 })
         );
         assert_exit(&b.session, adapter, &b.written);
         assert_eq!(torques(adapter, &b.written).len(), 3);
@@ -206,7 +206,7 @@ fn the_watchdog_also_guards_arming() {
     for k in 1..=6 {
         s.tick(k as f64 * 0.005);
     }
-    assert_eq!(s.stop_reason(), Some(StopReason::Watchdog { periods: 3 }));
+    assert_eq!(s.stop_reason(), Some(StopReason::Watchdog { ms: 15.0 }));
     assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
 }
 
@@ -223,7 +223,7 @@ fn a_disconnected_rig_trips_the_watchdog() {
         }
         assert_eq!(
             b.session.stop_reason(),
-            Some(StopReason::Watchdog { periods: 3 })
+            Some(StopReason::Watchdog { ms: 15.0 })
         );
         // Nobody echoes: three motor-off frames, then the close.
         assert_exit(&b.session, adapter, &b.written);
@@ -383,8 +383,97 @@ fn a_silent_secondary_encoder_trips_its_watchdog() {
     }
     assert_eq!(
         s.stop_reason(),
-        Some(StopReason::SecondaryWatchdog { periods: 3 })
+        Some(StopReason::SecondaryWatchdog { ms: 15.0 })
     );
     s.receive_frame(&reply(LkReply::MotorOff), 0.03);
     assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}
+
+/// A session at `link`'s scenario, Armed and started at t = 0 with a motor
+/// that answered the arming and nothing after.
+fn started_silent(link: &str) -> bowden_rig::RigSession {
+    let scenario = bowden_core::link::decode(link).unwrap();
+    let mut s = bowden_rig::RigSession::new(&scenario, RigConfig::default()).unwrap();
+    s.connect(0.0).unwrap();
+    s.arm(0.0).unwrap();
+    s.receive_frame(&reply(LkReply::MotorRun), 0.0);
+    s.receive_frame(&reply(state2(0, 0)), 0.0);
+    assert_eq!(s.state(), SessionState::Armed);
+    s.start(0.0).unwrap();
+    s
+}
+
+#[test]
+fn the_watchdog_counts_time_at_10_khz() {
+    // At h = 0.1 ms three periods are 0.3 ms: the watchdog is 15 ms, 150
+    // periods, whatever h is.
+    let mut s = started_silent("v=2&h_ms=0.1");
+    let mut stopped_at = None;
+    for k in 1..=200 {
+        let now = f64::from(k) * 1e-4;
+        s.tick(now);
+        if s.state() != SessionState::Running {
+            stopped_at = Some(k);
+            break;
+        }
+    }
+    assert_eq!(stopped_at, Some(150));
+    assert_eq!(s.stop_reason(), Some(StopReason::Watchdog { ms: 15.0 }));
+    s.receive_frame(&reply(LkReply::MotorOff), 0.0151);
+    assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}
+
+#[test]
+fn the_watchdog_counts_time_at_20_hz_between_ticks() {
+    // At h = 50 ms a period is longer than the watchdog: the host watches
+    // at the deadline the session names, and the motor is off 15 ms after
+    // the unanswered command, not 50.
+    let mut s = started_silent("v=2&h_ms=50");
+    // The first command went out at t = 0 and the motor answers at 1 ms:
+    // nothing is awaited until the next command.
+    s.receive_frame(&reply(state2(0, 0)), 0.001);
+    assert_eq!(s.watchdog_deadline(), None);
+    s.tick(0.05);
+    assert_eq!(s.state(), SessionState::Running);
+    let deadline = s.watchdog_deadline().expect("a command is awaited");
+    assert!((deadline - 0.065).abs() < 1e-12, "{deadline}");
+    s.watch(0.0649);
+    assert_eq!(s.state(), SessionState::Running);
+    s.watch(deadline);
+    assert_eq!(s.stop_reason(), Some(StopReason::Watchdog { ms: 15.0 }));
+    assert_eq!(s.state(), SessionState::Stopping);
+    s.receive_frame(&reply(LkReply::MotorOff), 0.066);
+    assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}
+
+#[test]
+fn a_diverging_observer_faults_within_one_period_and_sends_no_command_from_it() {
+    // k2 = 20000 at h = 5 ms: the explicit observer's linear part has a
+    // pole far outside the unit circle. Before, its NaN became zero torque,
+    // period after period, and the arm ran to its angle limit.
+    for adapter in BOTH {
+        let scenario = bowden_core::link::decode("v=1&k2=20000").unwrap();
+        let mut b = bench(&scenario, adapter, RigConfig::default());
+        b.start();
+        run(&mut b, 400);
+        let reason = b.session.stop_reason();
+        let Some(StopReason::Diverged { vel_hat_rad_s, .. }) = reason else {
+            panic!("{reason:?}");
+        };
+        let limit = 10.0 * RigConfig::default().velocity_limit_rad_s;
+        assert!(
+            !vel_hat_rad_s.is_finite() || vel_hat_rad_s.abs() > limit,
+            "{vel_hat_rad_s}"
+        );
+        // Every recorded sample had a sane estimate and sent its command;
+        // the diverged period sent motor off instead.
+        let r = b.session.recording();
+        assert!(r
+            .vel_hat_rad_s
+            .iter()
+            .all(|v| v.is_finite() && v.abs() <= limit));
+        assert_eq!(torques(adapter, &b.written).len(), r.len());
+        assert!(r.len() < 50, "stopped after {} periods", r.len());
+        assert_exit(&b.session, adapter, &b.written);
+    }
 }

@@ -240,10 +240,24 @@ fn bad_configurations_name_the_problem() {
         ),
         (
             RigConfig {
-                watchdog_periods: 0,
+                watchdog_ms: 0.0,
                 ..RigConfig::default()
             },
-            "`watchdog_periods` must be at least 1",
+            "watchdog 0 ms is outside (0, 1000] ms",
+        ),
+        (
+            RigConfig {
+                watchdog_ms: f64::INFINITY,
+                ..RigConfig::default()
+            },
+            "watchdog inf ms is outside (0, 1000] ms",
+        ),
+        (
+            RigConfig {
+                state1_every: 0,
+                ..RigConfig::default()
+            },
+            "`state1_every` must be at least 1",
         ),
         (
             RigConfig {

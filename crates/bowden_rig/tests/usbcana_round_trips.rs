@@ -165,3 +165,58 @@ fn bad_packets_name_the_problem() {
         );
     }
 }
+
+#[test]
+fn a_frame_after_a_stray_fixed_start_decodes_when_its_last_byte_arrives() {
+    // `AA 55` (and `AA 55 04`, a status packet's first three bytes) claim
+    // 20 bytes; a whole data frame inside them is decoded at once, not when
+    // five more bytes come.
+    let frame = CanFrame::new(
+        StandardId::new(0x141).unwrap(),
+        &[0x9C, 1, 2, 3, 4, 5, 6, 7],
+    )
+    .unwrap();
+    let packet = encode_frame(&frame);
+    for stray in [
+        &[0xAA, 0x55][..],
+        &[0xAA, 0x55, 0x04],
+        &[0x00, 0xAA, 0x55, 0x12, 0x0C],
+    ] {
+        let mut bytes = stray.to_vec();
+        bytes.extend(&packet);
+        // Whole, and byte by byte: the frame comes out with its last byte.
+        let mut d = UsbCanADecoder::new();
+        let events = d.decode(&bytes);
+        assert_eq!(
+            events.last(),
+            Some(&Ok(UsbCanAMessage::Frame(frame))),
+            "{stray:02X?}"
+        );
+        assert_eq!(events.len(), 2, "{events:?}");
+        assert_eq!(events[0].as_ref().unwrap_err().bytes, stray.len());
+        let mut d = UsbCanADecoder::new();
+        for (i, b) in bytes.iter().enumerate() {
+            let out = d.decode(&[*b]);
+            let done = out.contains(&Ok(UsbCanAMessage::Frame(frame)));
+            assert_eq!(
+                done,
+                i + 1 == bytes.len(),
+                "{stray:02X?}: byte {i} of {}",
+                bytes.len()
+            );
+        }
+    }
+}
+
+#[test]
+fn status_and_settings_packets_still_decode_after_the_frame_check() {
+    let status = UsbCanAMessage::Status {
+        rx_errors: 0xAA,
+        tx_errors: 0xC8,
+    };
+    let settings = UsbCanAMessage::Settings(Settings::new(Bitrate::Mbps1));
+    let mut bytes = status.encode();
+    bytes.extend(settings.encode());
+    let mut d = UsbCanADecoder::new();
+    assert_eq!(d.decode(&bytes), vec![Ok(status), Ok(settings)]);
+}

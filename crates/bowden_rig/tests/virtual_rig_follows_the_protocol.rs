@@ -109,6 +109,26 @@ fn slcan_adapter_rules() {
 }
 
 #[test]
+fn slcan_refuses_a_mode_change_while_open_and_keeps_the_channel() {
+    let mut r = rig(AdapterKind::Slcan);
+    open(&mut r, AdapterKind::Slcan);
+    // L while open (normal): BEL, and the channel still transmits.
+    r.receive(b"L\r", 0.0);
+    assert_eq!(r.poll_output().unwrap(), b"\x07");
+    assert!(r.is_adapter_open());
+    let replies = ask(&mut r, AdapterKind::Slcan, LkCommand::ReadState2, 0.0);
+    assert_eq!(replies.len(), 1, "still normal mode: the motor answers");
+    // The same mode again is acknowledged, as python-can's open sequence needs.
+    r.receive(b"O\r", 0.0);
+    assert_eq!(r.poll_output().unwrap(), b"\r");
+    // Closed, then listen-only; O while listening is refused too.
+    r.receive(b"C\rL\rO\r", 0.0);
+    assert_eq!(r.poll_output().unwrap(), b"\r\r\x07");
+    r.receive(b"t14189C00000000000000\r", 0.0);
+    assert_eq!(r.poll_output().unwrap(), b"\x07", "still listen-only");
+}
+
+#[test]
 fn a_wrong_bitrate_loses_every_frame() {
     let mut r = rig(AdapterKind::Slcan);
     r.receive(b"S6\rO\r", 0.0);

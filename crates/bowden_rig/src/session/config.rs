@@ -9,6 +9,10 @@ use crate::frame::StandardId;
 use crate::lk::{MotorId, MotorModel};
 use crate::secondary_encoder::SecondaryEncoderFrame;
 
+/// The longest watchdog a session takes, ms: beyond a second the motor
+/// would run on a stale command for too long to call it a watchdog.
+pub const MAX_WATCHDOG_MS: f64 = 1000.0;
+
 /// Where the loop's angle measurement comes from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FeedbackSource {
@@ -71,8 +75,13 @@ pub struct RigConfig {
     /// The session stops when the motor reports an output speed beyond
     /// ±this, rad/s. The MG4005 tops out near 33 rad/s (316 rpm).
     pub velocity_limit_rad_s: f64,
-    /// The session stops after this many periods without a valid reply.
-    pub watchdog_periods: u32,
+    /// The session stops when a request has gone this long, ms, without a
+    /// valid reply (and, with a secondary encoder, without one of its
+    /// frames), whatever the control period: 15 ms is three periods at
+    /// 200 Hz, 150 at 10 kHz. Checked at every tick, and between ticks by
+    /// hosts that call [`RigSession::watch`](super::RigSession::watch) at
+    /// [`RigSession::watchdog_deadline`](super::RigSession::watchdog_deadline).
+    pub watchdog_ms: f64,
     /// Every this many periods, read state 1 (0x9A) for the error flags.
     pub state1_every: u32,
     /// How many motor-off frames to send before giving up on the echo.
@@ -91,7 +100,7 @@ impl Default for RigConfig {
             angle_min_rad: -PI,
             angle_max_rad: PI,
             velocity_limit_rad_s: 20.0,
-            watchdog_periods: 3,
+            watchdog_ms: 15.0,
             state1_every: 20,
             off_attempts: 3,
         }
@@ -130,8 +139,10 @@ impl RigConfig {
         if !positive(self.velocity_limit_rad_s) {
             return Err(ConfigError::VelocityLimit(self.velocity_limit_rad_s));
         }
+        if !(positive(self.watchdog_ms) && self.watchdog_ms <= MAX_WATCHDOG_MS) {
+            return Err(ConfigError::Watchdog(self.watchdog_ms));
+        }
         for (name, n) in [
-            ("watchdog_periods", self.watchdog_periods),
             ("state1_every", self.state1_every),
             ("off_attempts", self.off_attempts),
         ] {
@@ -174,6 +185,8 @@ pub enum ConfigError {
     },
     /// The velocity limit is not positive and finite.
     VelocityLimit(f64),
+    /// The watchdog is not in (0, 1000] ms.
+    Watchdog(f64),
     /// A count that must be at least 1 is 0.
     ZeroCount(&'static str),
     /// A secondary encoder with 0 counts per turn.
@@ -199,6 +212,10 @@ impl fmt::Display for ConfigError {
                 "angle limits [{min_rad}, {max_rad}] rad must satisfy min < 0 < max"
             ),
             Self::VelocityLimit(v) => write!(f, "velocity limit {v} rad/s must be positive"),
+            Self::Watchdog(ms) => write!(
+                f,
+                "watchdog {ms} ms is outside (0, {MAX_WATCHDOG_MS}] ms"
+            ),
             Self::ZeroCount(name) => write!(f, "`{name}` must be at least 1"),
             Self::SecondaryCounts => f.write_str("the secondary encoder needs counts_per_rev ≥ 1"),
             Self::SlcanBitrate(b) => write!(f, "SLCAN cannot select {b}"),

@@ -22,8 +22,12 @@
 //! - Soft angle limits (on the measured angle and on the motor's) and a
 //!   velocity limit, checked on every reply while armed or running: beyond
 //!   either, stop.
-//! - A watchdog: after `watchdog_periods` (3) periods with no valid reply,
-//!   stop. With a secondary encoder, the same for its frames.
+//! - A watchdog in time: a request unanswered for `watchdog_ms` (15 ms),
+//!   whatever the control period, stops. With a secondary encoder, the same
+//!   for its frames.
+//! - Divergence: a torque or velocity estimate that is not finite, or an
+//!   estimate beyond ten times the velocity limit, stops within the period,
+//!   before any command computed from it goes out.
 //! - Error flags: state 1 (0x9A) is read every `state1_every` (20) periods;
 //!   any flag set, or the motor reporting itself off, stops.
 //! - An SLCAN error reply (BEL) while the motor is armed stops.
@@ -38,7 +42,7 @@ mod feedback;
 mod recording;
 mod state;
 
-pub use config::{ConfigError, FeedbackSource, RigConfig};
+pub use config::{ConfigError, FeedbackSource, RigConfig, MAX_WATCHDOG_MS};
 pub use feedback::{Feedback, LinkStats};
 pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
 pub use state::{SessionError, SessionState, StopReason};
@@ -54,6 +58,11 @@ use crate::adapter::{HostAdapter, LinkEvent};
 use crate::frame::CanFrame;
 use crate::lk::{EncoderUnwrapper, LkCommand, LkReply, MotorState, State1, State2};
 use crate::secondary_encoder::SecondaryEncoderFrame;
+
+/// A velocity estimate beyond this many times the velocity limit is a
+/// diverged observer: the rig stops at the limit itself, so no real motion
+/// gets there.
+pub const DIVERGED_SPEED_FACTOR: f64 = 10.0;
 
 /// The latest motor reply, as received.
 #[derive(Clone, Copy, Debug)]
@@ -88,7 +97,7 @@ struct Run {
 /// for k in 1..=3 {
 ///     s.tick(k as f64 * 0.005);
 /// }
-/// assert_eq!(s.stop_reason(), Some(StopReason::Watchdog { periods: 3 }));
+/// assert_eq!(s.stop_reason(), Some(StopReason::Watchdog { ms: 15.0 }));
 /// assert_eq!(s.state(), SessionState::Stopping);
 /// for k in 4..=6 {
 ///     s.tick(k as f64 * 0.005);
@@ -115,8 +124,10 @@ pub struct RigSession {
     zero_motor_counts: i64,
     zero_secondary_counts: i64,
     run_echo_seen: bool,
-    silent_periods: u32,
-    secondary_silent_periods: u32,
+    /// When the oldest request not yet followed by a valid reply went out.
+    awaiting_since: Option<f64>,
+    /// The same for the secondary encoder's frames.
+    secondary_awaiting_since: Option<f64>,
     periods: u64,
     off_sent: u32,
     run: Option<Run>,
@@ -157,8 +168,8 @@ impl RigSession {
             zero_motor_counts: 0,
             zero_secondary_counts: 0,
             run_echo_seen: false,
-            silent_periods: 0,
-            secondary_silent_periods: 0,
+            awaiting_since: None,
+            secondary_awaiting_since: None,
             periods: 0,
             off_sent: 0,
             run: None,
@@ -250,14 +261,13 @@ impl RigSession {
 
     /// Connected → Arming: tells the motor to run (0x88) and reads state 2;
     /// Armed follows when both have answered.
-    pub fn arm(&mut self, _now_secs: f64) -> Result<(), SessionError> {
+    pub fn arm(&mut self, now_secs: f64) -> Result<(), SessionError> {
         self.expect(SessionState::Connected, "arm")?;
         self.reset_feedback();
         self.send(LkCommand::MotorRun);
         self.send(LkCommand::ReadState2);
-        self.silent_periods = 1;
-        self.secondary_silent_periods = 1;
         self.state = SessionState::Arming;
+        self.expect_reply(now_secs);
         Ok(())
     }
 
@@ -309,25 +319,25 @@ impl RigSession {
         match self.state {
             SessionState::Idle | SessionState::Connected => {}
             SessionState::Arming => {
-                if self.watchdog_expired() {
+                if self.watchdog_expired(now_secs) {
                     return;
                 }
                 if !self.run_echo_seen {
                     self.send(LkCommand::MotorRun);
                 }
                 self.send(LkCommand::ReadState2);
-                self.expect_reply();
+                self.expect_reply(now_secs);
             }
             SessionState::Armed => {
-                if self.watchdog_expired() {
+                if self.watchdog_expired(now_secs) {
                     return;
                 }
                 self.send(LkCommand::ReadState2);
                 self.poll_state1();
-                self.expect_reply();
+                self.expect_reply(now_secs);
             }
             SessionState::Running => {
-                if self.watchdog_expired() {
+                if self.watchdog_expired(now_secs) {
                     return;
                 }
                 self.control_period(now_secs);
@@ -340,6 +350,33 @@ impl RigSession {
                     self.off_sent += 1;
                 }
             }
+        }
+    }
+
+    /// When the watchdog would stop the session if nothing valid arrives
+    /// first, in the caller's time; `None` when nothing is awaited. A host
+    /// whose control period is longer than the watchdog calls [`watch`]
+    /// then, so that the watchdog acts in time, not at the next tick.
+    ///
+    /// [`watch`]: Self::watch
+    pub fn watchdog_deadline(&self) -> Option<f64> {
+        if !self.is_armed() {
+            return None;
+        }
+        let w = self.config.watchdog_ms * 1e-3;
+        [self.awaiting_since, self.secondary_awaiting_since]
+            .into_iter()
+            .flatten()
+            .map(|since| since + w)
+            .reduce(f64::min)
+    }
+
+    /// The watchdog alone, between ticks: stops (sending motor off) if a
+    /// request has gone unanswered for the watchdog's time. Sends nothing
+    /// otherwise.
+    pub fn watch(&mut self, now_secs: f64) {
+        if self.is_armed() {
+            self.watchdog_expired(now_secs);
         }
     }
 
@@ -401,14 +438,15 @@ impl RigSession {
             .extend_from_slice(&self.adapter.frame_bytes(&frame));
     }
 
-    /// A request went out this period; its reply resets the count.
-    fn expect_reply(&mut self) {
-        self.silent_periods = self.silent_periods.saturating_add(1);
+    /// A request went out at `now`: the watchdog runs from the oldest one
+    /// since the last valid reply.
+    fn expect_reply(&mut self, now_secs: f64) {
+        self.awaiting_since.get_or_insert(now_secs);
         if matches!(
             self.config.feedback,
             FeedbackSource::SecondaryEncoder { .. }
         ) {
-            self.secondary_silent_periods = self.secondary_silent_periods.saturating_add(1);
+            self.secondary_awaiting_since.get_or_insert(now_secs);
         }
     }
 
@@ -422,17 +460,18 @@ impl RigSession {
         self.periods += 1;
     }
 
-    /// Stops, and returns true, when a watchdog has run out.
-    fn watchdog_expired(&mut self) -> bool {
-        let periods = self.config.watchdog_periods;
-        // The count is of requests sent since the last valid reply: N of
-        // them, each given a whole period, went unanswered.
-        if self.silent_periods >= periods {
-            self.begin_stop(StopReason::Watchdog { periods });
+    /// Stops, and returns true, when a watchdog has run out: a request has
+    /// waited the watchdog's time for a valid reply.
+    fn watchdog_expired(&mut self, now_secs: f64) -> bool {
+        let ms = self.config.watchdog_ms;
+        // Within a nanosecond: periods of 5 ms add up to 15 ms only nearly.
+        let late = |since: Option<f64>| since.is_some_and(|t| now_secs - t >= ms * 1e-3 - 1e-9);
+        if late(self.awaiting_since) {
+            self.begin_stop(StopReason::Watchdog { ms });
             return true;
         }
-        if self.secondary_silent_periods >= periods {
-            self.begin_stop(StopReason::SecondaryWatchdog { periods });
+        if late(self.secondary_awaiting_since) {
+            self.begin_stop(StopReason::SecondaryWatchdog { ms });
             return true;
         }
         false
@@ -444,7 +483,7 @@ impl RigSession {
         let feedback = self.feedback();
         let (Some(run), Some(feedback)) = (self.run.as_mut(), feedback) else {
             self.begin_stop(StopReason::Watchdog {
-                periods: self.config.watchdog_periods,
+                ms: self.config.watchdog_ms,
             });
             return;
         };
@@ -455,16 +494,24 @@ impl RigSession {
         }
         let reference = run.experiment.reference(t_s);
         let out = run.control.step(feedback.theta_rad, reference);
+        // A diverged controller or observer faults within this period: no
+        // command from it goes out, motor off does.
+        let diverged = !out.tau_nm.is_finite()
+            || !out.vel_hat_rad_s.is_finite()
+            || out.vel_hat_rad_s.abs() > DIVERGED_SPEED_FACTOR * self.config.velocity_limit_rad_s;
+        if diverged {
+            self.begin_stop(StopReason::Diverged {
+                vel_hat_rad_s: out.vel_hat_rad_s,
+                tau_nm: out.tau_nm,
+            });
+            return;
+        }
         let limit = self.torque_limit_nm;
-        let tau_cmd_nm = if out.tau_nm.is_finite() {
-            out.tau_nm.clamp(-limit, limit)
-        } else {
-            0.0
-        };
+        let tau_cmd_nm = out.tau_nm.clamp(-limit, limit);
         let iq = self.config.motor.iq_control_for_torque(tau_cmd_nm);
         self.send(LkCommand::Torque(iq));
         self.poll_state1();
-        self.expect_reply();
+        self.expect_reply(now_secs);
         self.recording.push(RigSample {
             t_s,
             ref_rad: reference.pos_rad,
@@ -510,7 +557,7 @@ impl RigSession {
             }
             SessionState::Arming | SessionState::Armed | SessionState::Running => {}
         }
-        self.silent_periods = 0;
+        self.awaiting_since = None;
         match reply {
             LkReply::MotorRun => self.run_echo_seen = true,
             LkReply::State2(state) | LkReply::Torque(state) => {
@@ -543,7 +590,7 @@ impl RigSession {
             self.begin_stop(StopReason::SecondaryFault);
             return;
         }
-        self.secondary_silent_periods = 0;
+        self.secondary_awaiting_since = None;
         self.secondary_counts = Some(i64::from(reading.counts));
         self.check_limits();
         self.maybe_armed();
@@ -629,8 +676,8 @@ impl RigSession {
         self.zero_motor_counts = 0;
         self.zero_secondary_counts = 0;
         self.run_echo_seen = false;
-        self.silent_periods = 0;
-        self.secondary_silent_periods = 0;
+        self.awaiting_since = None;
+        self.secondary_awaiting_since = None;
         self.periods = 0;
         self.off_sent = 0;
     }

@@ -52,15 +52,24 @@ pub enum StopReason {
     Completed,
     /// `disconnect()` was called.
     Disconnected,
-    /// No valid motor reply for this many periods.
+    /// A request went unanswered for the watchdog's time.
     Watchdog {
-        /// The watchdog's length in periods.
-        periods: u32,
+        /// The watchdog, ms.
+        ms: f64,
     },
-    /// No secondary-encoder frame for this many periods.
+    /// No secondary-encoder frame for the watchdog's time.
     SecondaryWatchdog {
-        /// The watchdog's length in periods.
-        periods: u32,
+        /// The watchdog, ms.
+        ms: f64,
+    },
+    /// The controller or the observer diverged: a command or the velocity
+    /// estimate is not finite, or the estimate is far beyond any speed the
+    /// rig allows.
+    Diverged {
+        /// The velocity estimate, rad/s (NaN or infinite if that diverged).
+        vel_hat_rad_s: f64,
+        /// The torque the controller asked for, N·m.
+        tau_nm: f64,
     },
     /// The measured angle left the soft limits.
     AngleLimit {
@@ -97,12 +106,19 @@ impl fmt::Display for StopReason {
             Self::Requested => f.write_str("stopped on request"),
             Self::Completed => f.write_str("the experiment finished"),
             Self::Disconnected => f.write_str("disconnected"),
-            Self::Watchdog { periods } => {
-                write!(f, "watchdog: no valid motor reply for {periods} periods")
+            Self::Watchdog { ms } => {
+                write!(f, "watchdog: a request went {ms} ms without a valid motor reply")
             }
-            Self::SecondaryWatchdog { periods } => write!(
+            Self::SecondaryWatchdog { ms } => {
+                write!(f, "watchdog: no secondary-encoder frame for {ms} ms")
+            }
+            Self::Diverged {
+                vel_hat_rad_s,
+                tau_nm,
+            } => write!(
                 f,
-                "watchdog: no secondary-encoder frame for {periods} periods"
+                "the controller diverged (velocity estimate {:.1}°/s, torque asked {tau_nm:.3} N·m): check the gains (the gain check lists what fails)",
+                bowden_core::math::rad_to_deg(vel_hat_rad_s)
             ),
             Self::AngleLimit { theta_rad } => write!(
                 f,

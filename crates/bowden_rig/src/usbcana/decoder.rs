@@ -23,6 +23,11 @@ const MAX_SKIP: usize = 1024;
 /// (or every 1024 bytes), so the events do not depend on how the stream was
 /// chunked. At most one partial packet (< 20 bytes) is held between calls.
 ///
+/// A data frame is decoded when its last byte arrives, whatever came before
+/// it: a stray `AA 55` claims 20 bytes, so a 20-byte packet is taken only if
+/// its type code is known and no whole data frame starts inside it (a real
+/// status or settings packet holds counts, codes and zeros, not a frame).
+///
 /// ```
 /// use bowden_rig::usbcana::{Settings, UsbCanADecoder, UsbCanAMessage};
 /// use bowden_rig::Bitrate;
@@ -117,6 +122,14 @@ fn scan(b: &[u8]) -> Scan {
     if kind == FIXED {
         return scan_fixed(b);
     }
+    scan_frame(b)
+}
+
+/// Classifies `b` (starting `AA`, then a byte that is not `55`) as a data frame.
+fn scan_frame(b: &[u8]) -> Scan {
+    let Some(&kind) = b.get(1) else {
+        return Scan::Incomplete;
+    };
     if kind >> 6 != 0b11 {
         return Scan::Skip(UsbCanAError::BadType(kind));
     }
@@ -161,6 +174,25 @@ fn scan(b: &[u8]) -> Scan {
 }
 
 fn scan_fixed(b: &[u8]) -> Scan {
+    // Decided as early as the bytes allow: the type code, then a data frame
+    // that starts inside and ends within the 20 bytes.
+    if let Some(&code) = b.get(2) {
+        if code != SETTINGS_CODE && code != STATUS_CODE {
+            return Scan::Skip(UsbCanAError::UnknownFixed(code));
+        }
+    }
+    let inside = b.get(..FIXED_LEN).unwrap_or(b);
+    for j in 3..inside.len() {
+        if inside[j] != START {
+            continue;
+        }
+        let Some(rest) = inside.get(j..) else {
+            continue;
+        };
+        if let Scan::Packet(_, UsbCanAMessage::Frame(_)) = scan_frame(rest) {
+            return Scan::Skip(UsbCanAError::Interrupted);
+        }
+    }
     let Some(packet) = b.get(..FIXED_LEN) else {
         return Scan::Incomplete;
     };

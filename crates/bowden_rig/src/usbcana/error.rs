@@ -28,13 +28,18 @@ pub enum UsbCanAError {
     BadSettings(u8),
     /// A standard identifier beyond 0x7FF or an extended one beyond 29 bits.
     IdOutOfRange(u32),
+    /// A 20-byte packet's start with a whole data frame inside its 20 bytes:
+    /// a false start, or a packet cut short.
+    Interrupted,
 }
 
 impl UsbCanAError {
     /// The broad class of the problem.
     pub fn kind(&self) -> ErrorKind {
         match self {
-            Self::Unsynced | Self::BadType(_) | Self::BadTrailer(_) => ErrorKind::Syntax,
+            Self::Unsynced | Self::BadType(_) | Self::BadTrailer(_) | Self::Interrupted => {
+                ErrorKind::Syntax
+            }
             Self::BadDlc(_) => ErrorKind::Length,
             Self::BadChecksum { .. } => ErrorKind::Checksum,
             Self::UnknownFixed(_) => ErrorKind::Unsupported,
@@ -56,6 +61,9 @@ impl fmt::Display for UsbCanAError {
             Self::UnknownFixed(c) => write!(f, "unknown 20-byte packet type 0x{c:02X}"),
             Self::BadSettings(b) => write!(f, "settings byte 0x{b:02X} is not a known code"),
             Self::IdOutOfRange(id) => write!(f, "identifier 0x{id:X} is out of range"),
+            Self::Interrupted => {
+                f.write_str("a 20-byte packet's start is followed by a whole data frame")
+            }
         }
     }
 }

@@ -113,8 +113,10 @@ impl EmulatedAdapter {
     }
 
     /// One SLCAN line: Lawicel's rules, relaxed as the CANable firmware is
-    /// (a second `O` and a `C` while closed are acknowledged, so python-can's
-    /// open sequence works).
+    /// (a second `O` while open and a `C` while closed are acknowledged, so
+    /// python-can's open sequence works). A change of mode while open (`L`
+    /// after `O`, `O` after `L`) is refused with BEL, as the firmware does:
+    /// the channel stays as it was.
     fn slcan_command(&mut self, command: HostCommand, to_bus: &mut Vec<CanFrame>) -> AdapterEvent {
         let open = self.channel != Channel::Closed;
         match command {
@@ -128,8 +130,14 @@ impl EmulatedAdapter {
                 } else {
                     Mode::Silent
                 };
-                self.channel = Channel::Open(mode);
-                AdapterEvent::Ack
+                match self.channel {
+                    Channel::Closed => {
+                        self.channel = Channel::Open(mode);
+                        AdapterEvent::Ack
+                    }
+                    Channel::Open(current) if current == mode => AdapterEvent::Ack,
+                    Channel::Open(_) => AdapterEvent::Error,
+                }
             }
             HostCommand::Close => {
                 self.channel = Channel::Closed;
