@@ -213,6 +213,8 @@ export function setupRigPanel({ getLink, download }) {
       torqueLimitNm: Number($('rig-torque-limit').value),
       angleLimitDeg: Number($('rig-angle-limit').value),
       velocityLimitDegS: Number($('rig-velocity-limit').value),
+      watchdogMs: Number($('rig-watchdog').value),
+      skipInputTimeoutCheck: $('rig-skip-preflight').checked,
       ...($('rig-feedback').value === 'secondary'
         ? { secondaryEncoderId: Number(id), secondaryEncoderCpr: Number($('rig-secondary-cpr').value) }
         : {}),

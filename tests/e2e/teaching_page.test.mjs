@@ -241,12 +241,20 @@ test('a plot below the fold, edited while out of view, shows the latest run when
   // The observer's phase portrait (Fig. 10) is drawn only when it can be seen; what it then
   // shows must be the run of the last edit, pixel for pixel as a page
   // opened on that run's link draws it.
+  // Scrolls the portrait in and waits, up to 5 s, for its canvas to change,
+  // then for a few more frames: what a reader sees once it is drawn. A plot
+  // drawn while out of view does not change, and the wait runs out.
   const pixels = (page) =>
     page.evaluate(async () => {
       const host = document.getElementById('plot-observer');
+      const canvas = host.querySelector('canvas');
+      const frame = () => new Promise((r) => requestAnimationFrame(() => r()));
+      const before = canvas.toDataURL();
       host.scrollIntoView({ block: 'center' });
-      await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
-      return host.querySelector('canvas').toDataURL();
+      const end = performance.now() + 5000;
+      while (canvas.toDataURL() === before && performance.now() < end) await frame();
+      for (let i = 0; i < 3; i++) await frame();
+      return canvas.toDataURL();
     });
   const edited = await open();
   const inView = await edited.page.evaluate(() => {

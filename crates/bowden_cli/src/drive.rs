@@ -8,15 +8,21 @@
 //! the session answers. It runs until the session is Idle again: the
 //! experiment ended after `dur_s`, or a safety stop. Ctrl-C (or SIGTERM,
 //! SIGHUP) calls `stop()` and keeps ticking until the motor has been sent
-//! motor off (0x80) and the adapter closed. The recording goes to `--out`
-//! in every case, and one summary line to stdout.
+//! motor off (0x80) and the adapter closed. The recording goes to `--out` as
+//! the run goes, a row each period, so a process that is killed leaves
+//! every row up to the kill; one summary line goes to stdout.
+//!
+//! Arming first proves the motor's own input-signal timeout (the pre-flight
+//! of `bowden_rig::InputTimeoutCheck`): the only safety left when this
+//! process is killed or its machine dies. `--skip-input-timeout-check`
+//! arms without it.
 //!
 //! | exit | when |
 //! |---|---|
 //! | 0 | the experiment finished |
-//! | 1 | a safety stop (watchdog, limit, motor error, adapter error) or the port failed; the reason is printed |
+//! | 1 | a safety stop (watchdog, limit, motor error, adapter error, a motor without its input timeout) or the port failed; the reason is printed |
 //! | 2 | bad input: a bad link, `--set`, port or output path; nothing was sent |
-//! | 130 | Ctrl-C: the motor was sent motor off |
+//! | 130, 143, 129 | Ctrl-C, SIGTERM, SIGHUP (128 + the signal): the motor was sent motor off |
 
 use std::fs::File;
 use std::io::Write;
@@ -47,7 +53,7 @@ pub struct DriveArgs {
     motor_id: u8,
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Where to write the recording as CSV (written after a stop too).
+    /// Where to write the recording as CSV, a row each period as the run goes (so a killed process leaves its rows).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
     /// The experiment's length, s: the same as `--set dur_s=S`, applied last.
@@ -68,6 +74,12 @@ pub struct DriveArgs {
     /// The watchdog, ms: a command unanswered this long stops the run, whatever the control period (default 15).
     #[arg(long, value_name = "MS")]
     watchdog_ms: Option<f64>,
+    /// Arm without proving the motor's input-signal timeout first. Unsafe: if this process dies, the motor keeps its last torque.
+    #[arg(long)]
+    skip_input_timeout_check: bool,
+    /// The pre-flight's pause in commands, ms; longer than the timeout set in the motor (default 100).
+    #[arg(long, value_name = "MS", conflicts_with = "skip_input_timeout_check")]
+    input_timeout_pause_ms: Option<f64>,
     /// Take the angle from a secondary-encoder node with this CAN id (e.g. 0x300) instead of the motor's encoder.
     #[arg(long, value_name = "ID", value_parser = parse_can_id)]
     secondary_encoder_id: Option<u16>,
@@ -88,37 +100,25 @@ fn parse_can_id(text: &str) -> Result<u16, String> {
         .ok_or_else(|| format!("`{text}` is not a standard CAN id; allowed: 0 to 0x7FF"))
 }
 
-/// The rig's set-up from the flags; the session validates the limits.
+/// The rig's set-up from the flags, through the options the page uses too.
 fn rig_config(args: &DriveArgs, adapter: bowden_rig::AdapterKind) -> Result<RigConfig, String> {
-    let mut config = RigConfig {
+    let base = RigConfig {
         adapter,
         motor_id: motor_id(args.motor_id)?,
         ..RigConfig::default()
     };
-    if let Some(t) = args.torque_limit_nm {
-        config.torque_limit_nm = t;
+    bowden_rig::RigOptions {
+        torque_limit_nm: args.torque_limit_nm,
+        angle_limit_deg: args.angle_limit_deg,
+        velocity_limit_deg_s: args.velocity_limit_deg_s,
+        watchdog_ms: args.watchdog_ms,
+        secondary_encoder_id: args.secondary_encoder_id,
+        secondary_encoder_cpr: Some(args.secondary_encoder_cpr),
+        skip_input_timeout_check: args.skip_input_timeout_check,
+        input_timeout_pause_ms: args.input_timeout_pause_ms,
     }
-    if let Some(a) = args.angle_limit_deg {
-        let a = bowden_core::math::deg_to_rad(a);
-        config.angle_min_rad = -a;
-        config.angle_max_rad = a;
-    }
-    if let Some(v) = args.velocity_limit_deg_s {
-        config.velocity_limit_rad_s = bowden_core::math::deg_to_rad(v);
-    }
-    if let Some(ms) = args.watchdog_ms {
-        config.watchdog_ms = ms;
-    }
-    if let Some(id) = args.secondary_encoder_id {
-        let id = bowden_rig::StandardId::new(id)
-            .ok_or("--secondary-encoder-id: not a standard CAN id")?;
-        config.feedback = bowden_rig::FeedbackSource::SecondaryEncoder {
-            id,
-            counts_per_rev: args.secondary_encoder_cpr,
-        };
-    }
-    config.validate().map_err(|e| format!("rig limits: {e}"))?;
-    Ok(config)
+    .apply(base)
+    .map_err(|e| format!("rig limits: {e}"))
 }
 
 /// How the loop ended, beyond the session's own stop reason.
@@ -127,6 +127,50 @@ enum Ending {
     Idle,
     /// The port failed; the session was disconnected (motor off attempted).
     PortFailed(std::io::Error),
+}
+
+/// The CSV file, written a period at a time: every row is in the kernel's
+/// hands by the end of its period.
+struct CsvOut {
+    file: File,
+    rows: usize,
+    error: Option<std::io::Error>,
+}
+
+impl CsvOut {
+    fn create(path: &std::path::Path) -> std::io::Result<Self> {
+        let mut file = File::create(path)?;
+        writeln!(file, "{}", bowden_rig::session::CSV_HEADER)?;
+        Ok(Self {
+            file,
+            rows: 0,
+            error: None,
+        })
+    }
+
+    /// Appends the rows recorded since the last call. A write error is kept
+    /// for the end and stops the writing, not the run: the loop still owes
+    /// the motor its stop.
+    fn append(&mut self, recording: &bowden_rig::Recording) {
+        if self.error.is_some() {
+            return;
+        }
+        let n = recording.len();
+        if n < self.rows {
+            // A new run cleared the recording (drive runs one; be safe).
+            self.rows = 0;
+        }
+        if n == self.rows {
+            return;
+        }
+        match self
+            .file
+            .write_all(recording.csv_rows(self.rows).as_bytes())
+        {
+            Ok(()) => self.rows = n,
+            Err(e) => self.error = Some(e),
+        }
+    }
 }
 
 /// Runs the experiment; `Err` is bad input (exit 2), found before anything
@@ -144,22 +188,26 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
     let stop_bits = args.stop_bits.unwrap_or_else(|| default_stop_bits(adapter));
     let mut link = SerialLink::open(&args.port, adapter, stop_bits)?;
     let mut out =
-        File::create(&args.out).map_err(|e| format!("--out {}: {e}", args.out.display()))?;
+        CsvOut::create(&args.out).map_err(|e| format!("--out {}: {e}", args.out.display()))?;
     let interrupt = Interrupt::install()?;
 
     let start = Instant::now();
     let mut schedule = Schedule::new(scenario.h_secs());
-    let (ending, interrupted) = run(&mut session, &mut link, &mut schedule, &interrupt, start);
+    let ending = run(
+        &mut session,
+        &mut link,
+        &mut schedule,
+        &interrupt,
+        &mut out,
+        start,
+    );
     // The motor-off bytes are written; let them leave before exiting.
     link.drain().ok();
+    out.append(session.recording());
 
-    let csv = session.recording().to_csv();
-    let saved = out
-        .write_all(csv.as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", args.out.display()));
     println!("{}", summary(&session, &schedule, &ending));
-    if let Err(message) = saved {
-        eprintln!("bowden: {message}");
+    if let Some(e) = &out.error {
+        eprintln!("bowden: cannot write {}: {e}", args.out.display());
         return Ok(ExitCode::FAILURE);
     }
     Ok(match (&ending, session.stop_reason()) {
@@ -168,7 +216,9 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
             ExitCode::FAILURE
         }
         (Ending::Idle, Some(StopReason::Completed)) => ExitCode::SUCCESS,
-        (Ending::Idle, Some(StopReason::Requested)) if interrupted => ExitCode::from(130),
+        (Ending::Idle, Some(StopReason::Requested)) if interrupt.is_set() => {
+            ExitCode::from(interrupt.exit_code().unwrap_or(130))
+        }
         (Ending::Idle, reason) => {
             let reason = reason.map_or_else(|| "no reason given".to_string(), |r| r.to_string());
             eprintln!("bowden: safety stop: {reason}");
@@ -177,26 +227,36 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
     })
 }
 
-/// The 200 Hz loop, from connect to Idle. Returns how it ended and whether
-/// it was interrupted.
+/// The port failed: motor off, as far as the port still takes bytes.
+fn port_failed(
+    session: &mut RigSession,
+    link: &mut SerialLink,
+    now: f64,
+    e: std::io::Error,
+) -> Ending {
+    session.disconnect(now);
+    send(session, link).ok();
+    Ending::PortFailed(e)
+}
+
+/// The 200 Hz loop, from connect to Idle.
 fn run(
     session: &mut RigSession,
     link: &mut SerialLink,
     schedule: &mut Schedule,
     interrupt: &Interrupt,
+    out: &mut CsvOut,
     start: Instant,
-) -> (Ending, bool) {
+) -> Ending {
     let secs = |i: Instant| i.duration_since(start).as_secs_f64();
     let now = secs(Instant::now());
     // Both succeed from a new session (Idle, then Connected).
     session.connect(now).ok();
     session.arm(now).ok();
     if let Err(e) = send(session, link) {
-        session.disconnect(now);
-        send(session, link).ok();
-        return (Ending::PortFailed(e), false);
+        return port_failed(session, link, now, e);
     }
-    let mut interrupted = false;
+    let mut stopping = false;
     loop {
         // Wake for the next period, or sooner for the watchdog when a
         // period is longer than it (h_ms > watchdog_ms).
@@ -207,44 +267,34 @@ fn run(
             std::thread::sleep(wait);
         }
         let now = secs(Instant::now());
-        let read = link
+        if let Err(e) = link
             .read_available()
-            .map(|bytes| session.receive(bytes, now));
-        if let Err(e) = read {
-            session.disconnect(now);
-            send(session, link).ok();
-            return (Ending::PortFailed(e), interrupted);
+            .map(|bytes| session.receive(bytes, now))
+        {
+            return port_failed(session, link, now, e);
         }
-        if watch_at.is_some() && now < tick_at {
+        let woke_to_watch = watch_at.is_some() && now < tick_at;
+        if woke_to_watch {
             session.watch(now);
-            if let Err(e) = send(session, link) {
-                session.disconnect(now);
-                send(session, link).ok();
-                return (Ending::PortFailed(e), interrupted);
-            }
-            if session.state() == SessionState::Idle {
-                return (Ending::Idle, interrupted);
-            }
-            continue;
-        }
-        schedule.arrived(now);
-        if interrupt.is_set() && !interrupted {
-            interrupted = true;
-            eprintln!("bowden: interrupted: sending motor off");
-            session.stop(now);
-        } else if session.state() == SessionState::Armed {
-            // Starting sends the first torque command, this period's.
-            session.start(now).ok();
         } else {
-            session.tick(now);
+            schedule.arrived(now);
+            if interrupt.is_set() && !stopping {
+                stopping = true;
+                eprintln!("bowden: interrupted: sending motor off");
+                session.stop(now);
+            } else if session.state() == SessionState::Armed {
+                // Starting sends the first torque command, this period's.
+                session.start(now).ok();
+            } else {
+                session.tick(now);
+            }
         }
         if let Err(e) = send(session, link) {
-            session.disconnect(now);
-            send(session, link).ok();
-            return (Ending::PortFailed(e), interrupted);
+            return port_failed(session, link, now, e);
         }
+        out.append(session.recording());
         if session.state() == SessionState::Idle {
-            return (Ending::Idle, interrupted);
+            return Ending::Idle;
         }
     }
 }

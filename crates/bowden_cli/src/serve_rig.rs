@@ -28,6 +28,9 @@ pub struct RigArgs {
     /// The emulated motor's ID: it answers commands on 0x140 + N, replying on 0x180 + N (V2.36).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = motor_id_parser())]
     motor_id: u8,
+    /// The emulated motor's input-signal timeout, ms: with no command for this long while on, it drops the torque and sets errorState bit 7 (0: off, as a motor that was never configured).
+    #[arg(long, value_name = "MS", default_value_t = 50.0)]
+    input_timeout_ms: f64,
     #[command(flatten)]
     scenario: ScenarioArgs,
 }
@@ -38,9 +41,16 @@ pub fn serve(args: &RigArgs) -> Result<ExitCode, String> {
         return Err("`bowden rig` needs a transport: `--pty` (the only one so far)".into());
     }
     let scenario = args.scenario.build()?;
+    let timeout = args.input_timeout_ms;
+    if !(timeout.is_finite() && (0.0..=1000.0).contains(&timeout)) {
+        return Err(format!(
+            "--input-timeout-ms {timeout}: allowed: 0 (off) to 1000"
+        ));
+    }
     let config = VirtualRigConfig {
         adapter: args.adapter.kind(),
         motor_id: motor_id(args.motor_id)?,
+        input_timeout_ms: (timeout > 0.0).then_some(timeout),
         ..VirtualRigConfig::default()
     };
     platform::serve(

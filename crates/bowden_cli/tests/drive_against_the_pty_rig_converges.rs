@@ -1,8 +1,10 @@
 //! `bowden drive` against `bowden rig --pty`, two processes and a real
 //! pseudo-terminal between them: the default step to 60° converges through
-//! either adapter protocol, Ctrl-C mid-run exits 130 after the rig saw
-//! motor off, and the rig keeps serving when a client closes the port and
-//! another opens it.
+//! either adapter protocol, Ctrl-C, SIGTERM and SIGHUP mid-run exit 130,
+//! 143 and 129 after the rig saw motor off, a killed drive leaves its rows
+//! and a motor that stops by its own input timeout, a motor without one is
+//! refused at arming, and the rig keeps serving when a client closes the
+//! port and another opens it.
 //!
 //! The rig's stderr log (`bowden rig: <t> s: motor off`, see the CLI's
 //! `rig_log` module) is how a test sees what reached the motor.
@@ -29,8 +31,13 @@ struct Rig {
 
 impl Rig {
     fn spawn(adapter: &str) -> Self {
+        Self::spawn_with(adapter, &[])
+    }
+
+    fn spawn_with(adapter: &str, extra: &[&str]) -> Self {
         let mut child = Command::new(BOWDEN)
             .args(["rig", "--pty", "--adapter", adapter])
+            .args(extra)
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -269,4 +276,122 @@ fn a_torque_limit_above_the_motors_is_refused_before_anything_is_sent() {
         "nothing was sent: {:?}",
         rig.log()
     );
+}
+
+/// The data rows of a recording (the header is checked).
+fn rows(path: &Path) -> Vec<Vec<f64>> {
+    let csv = std::fs::read_to_string(path).expect("the recording exists");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some(CSV_HEADER));
+    lines
+        .map(|l| l.split(',').map(|f| f.parse().expect("a number")).collect())
+        .collect()
+}
+
+#[test]
+fn a_killed_drive_leaves_every_row_and_the_motors_own_timeout_stops_it() {
+    // SIGKILL: nothing of drive's runs after it, so no motor off. What is
+    // left is what it wrote as it went, and the motor's input timeout.
+    let rig = Rig::spawn("slcan");
+    let out = out_path("killed.csv");
+    let mut drive = drive_command(&rig, "slcan", &out, "v=2&dur_s=5")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("bowden drive starts");
+    rig.wait_for(": adapter open", Duration::from_secs(2));
+    // The pre-flight (about 0.12 s), then a second of the run.
+    std::thread::sleep(Duration::from_millis(1100));
+    let rows_before = rows(&out).len();
+    drive.kill().expect("SIGKILL sent");
+    let killed_at = Instant::now();
+    drive.wait().expect("drive is gone");
+    let log = rig.wait_for(": input timeout: torque dropped", Duration::from_secs(1));
+    let noticed = killed_at.elapsed();
+    assert!(
+        log.iter()
+            .any(|l| l.ends_with(": input timeout: torque dropped")),
+        "{log:?}"
+    );
+    assert!(noticed < Duration::from_millis(500), "{noticed:?}");
+    assert!(
+        !log.iter().any(|l| l.ends_with(": motor off")),
+        "nobody sent motor off: {log:?}"
+    );
+    // Every row written before the kill is there, 200 a second of the run.
+    let rows = rows(&out);
+    assert!(
+        rows.len() >= rows_before && rows_before >= 120,
+        "{rows_before} then {}",
+        rows.len()
+    );
+    let t_last = rows.last().map(|r| r[0]).unwrap_or_default();
+    assert!(t_last > 0.6 && t_last < 2.0, "last row at {t_last} s");
+    for pair in rows.windows(2) {
+        assert!(pair[1][0] > pair[0][0], "time increases: {pair:?}");
+    }
+}
+
+#[test]
+fn sigterm_and_sighup_stop_the_motor_and_exit_with_their_own_codes() {
+    for (signal, code) in [(Signal::SIGTERM, 143), (Signal::SIGHUP, 129)] {
+        let rig = Rig::spawn("slcan");
+        let out = out_path(&format!("signal_{code}.csv"));
+        let drive = drive_command(&rig, "slcan", &out, "v=2&dur_s=5")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("bowden drive starts");
+        rig.wait_for(": adapter open", Duration::from_secs(2));
+        std::thread::sleep(Duration::from_millis(500));
+        let pid = Pid::from_raw(i32::try_from(drive.id()).expect("pid fits"));
+        kill(pid, signal).expect("signal sent");
+        let done = drive.wait_with_output().expect("drive ends");
+        assert_eq!(
+            done.status.code(),
+            Some(code),
+            "{signal}: {}",
+            String::from_utf8_lossy(&done.stderr)
+        );
+        let log = rig.wait_for(": motor off", Duration::from_secs(1));
+        assert!(
+            log.iter().any(|l| l.ends_with(": motor off")),
+            "{signal}: {log:?}"
+        );
+    }
+}
+
+#[test]
+fn a_motor_without_its_input_timeout_is_refused_at_arming_unless_skipped() {
+    let rig = Rig::spawn_with("slcan", &["--input-timeout-ms", "0"]);
+    let out = out_path("no_timeout.csv");
+    let Output {
+        status,
+        stdout,
+        stderr,
+    } = drive_command(&rig, "slcan", &out, "v=2&dur_s=1")
+        .output()
+        .expect("bowden drive runs");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&stdout),
+        String::from_utf8_lossy(&stderr)
+    );
+    assert_eq!(status.code(), Some(1), "{text}");
+    assert!(text.contains("enable its input-signal timeout"), "{text}");
+    assert_eq!(rows(&out).len(), 0, "nothing ran");
+    let log = rig.wait_for(": motor off", Duration::from_secs(1));
+    assert!(log.iter().any(|l| l.ends_with(": motor off")), "{log:?}");
+    // At the user's explicit word it runs.
+    let done = drive_command(&rig, "slcan", &out, "v=2&dur_s=0.5")
+        .arg("--skip-input-timeout-check")
+        .output()
+        .expect("bowden drive runs");
+    assert_eq!(
+        done.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    assert!(rows(&out).len() > 90);
 }

@@ -47,10 +47,20 @@
 //! session.connect(0.0);
 //! session.arm(0.0).unwrap();
 //! pump(&mut session, &mut rig, 0.0);
+//! // Arming first proves the motor's own input-signal timeout: zero torque
+//! // for three periods, no command for 100 ms, then its flag is read.
+//! let mut now = 0.0;
+//! while session.state() == SessionState::Arming {
+//!     now += h;
+//!     session.tick(now);
+//!     pump(&mut session, &mut rig, now);
+//! }
 //! assert_eq!(session.state(), SessionState::Armed);
-//! session.start(0.0).unwrap();
+//! assert!((0.1..0.15).contains(&now));
+//! let t0 = now;
+//! session.start(t0).unwrap();
 //! for k in 1..=200 {
-//!     let now = k as f64 * h;
+//!     let now = t0 + k as f64 * h;
 //!     session.tick(now);
 //!     pump(&mut session, &mut rig, now);
 //! }
@@ -82,7 +92,7 @@ pub use error::{ErrorKind, Garbage};
 pub use frame::{CanFrame, ExtendedId, Id, StandardId};
 pub use lk::{EncoderUnwrapper, LkCommand, LkReply, MotorId, MotorModel};
 pub use session::{
-    ConfigError, Feedback, FeedbackSource, LinkStats, Recording, RigConfig, RigSample, RigSession,
-    SessionError, SessionState, StopReason,
+    ConfigError, Feedback, FeedbackSource, InputTimeoutCheck, LinkStats, OptionsError, Recording,
+    RigConfig, RigOptions, RigSample, RigSession, SessionError, SessionState, StopReason,
 };
 pub use virtual_rig::{VirtualRig, VirtualRigConfig};

@@ -14,7 +14,12 @@ fn half_second_run() -> Bench {
     let mut scenario = Scenario::default();
     scenario.set("dur_s", "0.5").unwrap();
     let mut b = Bench::with_adapter(&scenario, AdapterKind::Slcan);
-    b.start();
+    b.arm();
+    // What arming wrote (the pre-flight's zero-torque hold among it) is not
+    // the run's.
+    b.take_written();
+    b.session.start(b.now).unwrap();
+    b.pump();
     for _ in 0..200 {
         b.step();
     }

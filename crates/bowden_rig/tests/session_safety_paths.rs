@@ -330,6 +330,11 @@ fn secondary_config() -> (RigConfig, VirtualRigConfig) {
 #[test]
 fn a_secondary_encoder_fault_stops() {
     let (config, _) = secondary_config();
+    // The replies are fed by hand: no input-timeout pre-flight.
+    let config = RigConfig {
+        input_timeout_check: bowden_rig::InputTimeoutCheck::Skipped,
+        ..config
+    };
     let FeedbackSource::SecondaryEncoder { id, .. } = config.feedback else {
         unreachable!()
     };
@@ -360,6 +365,11 @@ fn a_secondary_encoder_fault_stops() {
 #[test]
 fn a_silent_secondary_encoder_trips_its_watchdog() {
     let (config, _) = secondary_config();
+    // The replies are fed by hand: no input-timeout pre-flight.
+    let config = RigConfig {
+        input_timeout_check: bowden_rig::InputTimeoutCheck::Skipped,
+        ..config
+    };
     let FeedbackSource::SecondaryEncoder { id, .. } = config.feedback else {
         unreachable!()
     };
@@ -393,7 +403,11 @@ fn a_silent_secondary_encoder_trips_its_watchdog() {
 /// that answered the arming and nothing after.
 fn started_silent(link: &str) -> bowden_rig::RigSession {
     let scenario = bowden_core::link::decode(link).unwrap();
-    let mut s = bowden_rig::RigSession::new(&scenario, RigConfig::default()).unwrap();
+    let config = RigConfig {
+        input_timeout_check: bowden_rig::InputTimeoutCheck::Skipped,
+        ..RigConfig::default()
+    };
+    let mut s = bowden_rig::RigSession::new(&scenario, config).unwrap();
     s.connect(0.0).unwrap();
     s.arm(0.0).unwrap();
     s.receive_frame(&reply(LkReply::MotorRun), 0.0);

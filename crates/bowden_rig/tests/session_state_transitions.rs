@@ -7,16 +7,19 @@ use bowden_core::Scenario;
 use bowden_rig::lk::{LkCommand, LkReply, MotorId, ReplyIdBase};
 use bowden_rig::usbcana::Settings;
 use bowden_rig::{
-    AdapterKind, Bitrate, ConfigError, FeedbackSource, RigConfig, RigSession, SessionError,
-    SessionState, StopReason,
+    AdapterKind, Bitrate, ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig, RigSession,
+    SessionError, SessionState, StopReason, VirtualRigConfig,
 };
-use common::{armed, assert_exit, command_bytes, reply, state2, wrote, Bench, Wrote};
+use common::{armed, assert_exit, command_bytes, reply, state1_ok, state2, wrote, Bench, Wrote};
 
 const BOTH: [AdapterKind; 2] = [AdapterKind::Slcan, AdapterKind::UsbCanA];
 
+/// The replies are fed by hand here: arming without the input-timeout
+/// pre-flight, which has its own tests below.
 fn config(adapter: AdapterKind) -> RigConfig {
     RigConfig {
         adapter,
+        input_timeout_check: InputTimeoutCheck::Skipped,
         ..RigConfig::default()
     }
 }
@@ -185,7 +188,8 @@ fn after_idle_a_session_connects_again() {
 
 #[test]
 fn replies_from_other_motors_are_ignored() {
-    let mut s = RigSession::new(&Scenario::default(), RigConfig::default()).unwrap();
+    // Hand-fed: see `config`.
+    let mut s = RigSession::new(&Scenario::default(), config(AdapterKind::Slcan)).unwrap();
     s.connect(0.0).unwrap();
     s.arm(0.0).unwrap();
     let other = MotorId::new(2).unwrap();
@@ -291,4 +295,179 @@ fn bad_configurations_name_the_problem() {
         ..RigConfig::default()
     };
     assert!(RigSession::new(&s, usb).is_ok());
+}
+
+/// What the pre-flight writes when it starts and when it has its proof:
+/// clear the flags, run, read state 2.
+const CLEAR_RUN_READ: [LkCommand; 3] = [
+    LkCommand::ClearErrors,
+    LkCommand::MotorRun,
+    LkCommand::ReadState2,
+];
+
+/// A session armed with the pre-flight, answered by hand up to the state-1
+/// question: returns it and the time the question went out.
+fn preflight_to_the_question(adapter: AdapterKind) -> (RigSession, f64) {
+    let config = RigConfig {
+        adapter,
+        ..RigConfig::default()
+    };
+    assert_eq!(
+        config.input_timeout_check,
+        InputTimeoutCheck::Required { pause_ms: 100.0 }
+    );
+    let mut s = RigSession::new(&Scenario::default(), config).unwrap();
+    s.connect(0.0).unwrap();
+    s.poll_output();
+    s.arm(0.0).unwrap();
+    // Clear the flags first, then run, then read state 2.
+    assert_eq!(
+        wrote(adapter, &s.poll_output().unwrap()),
+        CLEAR_RUN_READ.map(Wrote::Command)
+    );
+    s.receive_frame(&reply(LkReply::ErrorsCleared(state1_ok())), 0.001);
+    s.receive_frame(&reply(LkReply::MotorRun), 0.001);
+    s.receive_frame(&reply(state2(100, 0)), 0.001);
+    // Three periods of zero torque, each answered.
+    let mut t = 0.0;
+    for _ in 0..bowden_rig::session::PREFLIGHT_HOLD_PERIODS {
+        t += 0.005;
+        s.tick(t);
+        let w = wrote(adapter, &s.poll_output().unwrap());
+        assert_eq!(w.len(), 1, "{w:?}");
+        let Wrote::Command(LkCommand::Torque(iq)) = w[0] else {
+            panic!("{w:?}");
+        };
+        assert_eq!(iq.get(), 0);
+        s.receive_frame(
+            &reply(LkReply::Torque(bowden_rig::lk::State2 {
+                temperature_c: 30,
+                iq_raw: 0,
+                speed_dps: 0,
+                encoder: 100,
+            })),
+            t + 0.001,
+        );
+        assert_eq!(s.state(), SessionState::Arming);
+    }
+    // Then nothing at all for 100 ms: the watchdog has nothing to wait on.
+    t += 0.005;
+    s.tick(t);
+    let pause_from = t;
+    assert_eq!(s.poll_output(), None);
+    while t < pause_from + 0.1 - 0.005 + 1e-9 {
+        t += 0.005;
+        s.tick(t);
+        if t < pause_from + 0.1 - 1e-9 {
+            assert_eq!(s.poll_output(), None, "at {t}");
+        }
+        assert_eq!(s.state(), SessionState::Arming);
+    }
+    let w = wrote(adapter, &s.poll_output().unwrap());
+    assert_eq!(w, vec![Wrote::Command(LkCommand::ReadState1)]);
+    (s, t)
+}
+
+#[test]
+fn arming_proves_the_motors_input_timeout_before_it_arms() {
+    for adapter in BOTH {
+        let (mut s, t) = preflight_to_the_question(adapter);
+        let timed_out = bowden_rig::lk::State1 {
+            errors: bowden_rig::lk::ErrorFlags::INPUT_TIMEOUT,
+            ..state1_ok()
+        };
+        s.receive_frame(&reply(LkReply::State1(timed_out)), t + 0.001);
+        // Proven: the flag is cleared, the motor runs again, and arming
+        // ends on fresh replies.
+        assert_eq!(
+            wrote(adapter, &s.poll_output().unwrap()),
+            CLEAR_RUN_READ.map(Wrote::Command)
+        );
+        assert_eq!(s.state(), SessionState::Arming);
+        s.receive_frame(&reply(LkReply::ErrorsCleared(state1_ok())), t + 0.002);
+        s.receive_frame(&reply(LkReply::MotorRun), t + 0.002);
+        s.receive_frame(&reply(state2(100, 0)), t + 0.002);
+        assert_eq!(s.state(), SessionState::Armed);
+    }
+}
+
+#[test]
+fn arming_is_refused_when_the_motor_keeps_running_through_the_pause() {
+    for adapter in BOTH {
+        let (mut s, t) = preflight_to_the_question(adapter);
+        s.receive_frame(&reply(LkReply::State1(state1_ok())), t + 0.001);
+        assert_eq!(
+            s.stop_reason(),
+            Some(StopReason::NoInputTimeout { pause_ms: 100.0 })
+        );
+        assert!(s.stop_reason().unwrap().is_fault());
+        assert!(s
+            .stop_reason()
+            .unwrap()
+            .to_string()
+            .contains("enable its input-signal timeout"));
+        s.receive_frame(&reply(LkReply::MotorOff), t + 0.002);
+        assert_exit(&s, adapter, &s.clone().poll_output().unwrap());
+    }
+}
+
+#[test]
+fn the_virtual_motors_timeout_passes_the_pre_flight_and_a_motor_without_one_is_refused() {
+    for adapter in BOTH {
+        for (timeout, skip, armed) in [
+            (Some(50.0), false, true),
+            (None, false, false),
+            (None, true, true),
+        ] {
+            let check = if skip {
+                InputTimeoutCheck::Skipped
+            } else {
+                InputTimeoutCheck::DEFAULT
+            };
+            let mut b = Bench::new(
+                &Scenario::default(),
+                RigConfig {
+                    adapter,
+                    input_timeout_check: check,
+                    ..RigConfig::default()
+                },
+                VirtualRigConfig {
+                    adapter,
+                    input_timeout_ms: timeout,
+                    ..VirtualRigConfig::default()
+                },
+            );
+            b.session.connect(0.0).unwrap();
+            b.session.arm(0.0).unwrap();
+            b.pump();
+            for _ in 0..60 {
+                if b.session.state() != SessionState::Arming {
+                    break;
+                }
+                b.step();
+            }
+            if armed {
+                assert_eq!(
+                    b.session.state(),
+                    SessionState::Armed,
+                    "{timeout:?} {skip}: {:?}",
+                    b.session.stop_reason()
+                );
+                assert!(
+                    b.rig.errors().is_empty(),
+                    "the pre-flight clears what it raised"
+                );
+            } else {
+                assert_eq!(
+                    b.session.stop_reason(),
+                    Some(StopReason::NoInputTimeout { pause_ms: 100.0 })
+                );
+                for _ in 0..5 {
+                    b.step();
+                }
+                assert_eq!(b.session.state(), SessionState::Idle);
+                assert!(!b.rig.is_motor_on());
+            }
+        }
+    }
 }

@@ -171,6 +171,38 @@ fn usbcana_answers_only_with_frames_and_status() {
 }
 
 #[test]
+fn the_motors_input_timeout_drops_the_torque_and_latches_bit_7_until_cleared() {
+    for adapter in [AdapterKind::Slcan, AdapterKind::UsbCanA] {
+        let mut r = rig(adapter);
+        open(&mut r, adapter);
+        ask(&mut r, adapter, torque(100), 1.0);
+        assert!(r.torque_nm() > 0.9);
+        // Commands keep coming every 40 ms: under the 50 ms timeout.
+        for k in 1..=5 {
+            ask(&mut r, adapter, torque(100), 1.0 + 0.04 * f64::from(k));
+        }
+        assert!(r.errors().is_empty());
+        assert!(r.torque_nm() > 0.9);
+        // The host dies: 50 ms after its last command the torque is gone.
+        r.advance(1.2 + 0.049);
+        assert!(r.torque_nm() > 0.9);
+        r.advance(1.2 + 0.0502);
+        assert_eq!(r.torque_nm(), 0.0);
+        assert!(r.errors().contains(ErrorFlags::INPUT_TIMEOUT));
+        // Commands alone do not bring it back; 0x9B does.
+        ask(&mut r, adapter, torque(100), 1.3);
+        assert_eq!(r.torque_nm(), 0.0);
+        let replies = ask(&mut r, adapter, LkCommand::ReadState1, 1.3);
+        assert!(
+            matches!(replies[..], [LkReply::State1(s)] if s.errors == ErrorFlags::INPUT_TIMEOUT)
+        );
+        ask(&mut r, adapter, LkCommand::ClearErrors, 1.31);
+        ask(&mut r, adapter, torque(100), 1.32);
+        assert!(r.torque_nm() > 0.9);
+    }
+}
+
+#[test]
 fn torque_acts_only_while_the_motor_is_on() {
     for adapter in [AdapterKind::Slcan, AdapterKind::UsbCanA] {
         let mut r = rig(adapter);

@@ -41,50 +41,45 @@ fn column_from(col: Option<&[f64]>, name: &str, from: usize) -> Result<Float64Ar
 
 /// The set-up the page chooses for a session, as a plain JS object:
 /// `{adapter, motorId, torqueLimitNm?, angleLimitDeg?, velocityLimitDegS?,
-/// secondaryEncoderId?, secondaryEncoderCpr?}`. Missing limits keep the
-/// rig's defaults; the session validates them.
+/// watchdogMs?, secondaryEncoderId?, secondaryEncoderCpr?,
+/// skipInputTimeoutCheck?, inputTimeoutPauseMs?}`. Missing options keep the
+/// rig's defaults; `bowden_rig::RigOptions` applies and validates them, as
+/// for `bowden drive`'s flags.
 #[derive(serde::Deserialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
-struct RigOptions {
+struct PageRigOptions {
     adapter: String,
     motor_id: u8,
     torque_limit_nm: Option<f64>,
     angle_limit_deg: Option<f64>,
     velocity_limit_deg_s: Option<f64>,
+    watchdog_ms: Option<f64>,
     secondary_encoder_id: Option<u16>,
     secondary_encoder_cpr: Option<u32>,
+    #[serde(default)]
+    skip_input_timeout_check: bool,
+    input_timeout_pause_ms: Option<f64>,
 }
 
-impl RigOptions {
+impl PageRigOptions {
     fn config(&self) -> Result<RigConfig, JsError> {
-        let mut c = RigConfig {
+        let base = RigConfig {
             adapter: adapter(&self.adapter)?,
             motor_id: motor_id(self.motor_id)?,
             ..RigConfig::default()
         };
-        if let Some(t) = self.torque_limit_nm {
-            c.torque_limit_nm = t;
+        bowden_rig::RigOptions {
+            torque_limit_nm: self.torque_limit_nm,
+            angle_limit_deg: self.angle_limit_deg,
+            velocity_limit_deg_s: self.velocity_limit_deg_s,
+            watchdog_ms: self.watchdog_ms,
+            secondary_encoder_id: self.secondary_encoder_id,
+            secondary_encoder_cpr: self.secondary_encoder_cpr,
+            skip_input_timeout_check: self.skip_input_timeout_check,
+            input_timeout_pause_ms: self.input_timeout_pause_ms,
         }
-        if let Some(a) = self.angle_limit_deg {
-            let a = bowden_core::math::deg_to_rad(a);
-            c.angle_min_rad = -a;
-            c.angle_max_rad = a;
-        }
-        if let Some(v) = self.velocity_limit_deg_s {
-            c.velocity_limit_rad_s = bowden_core::math::deg_to_rad(v);
-        }
-        if let Some(id) = self.secondary_encoder_id {
-            let id = bowden_rig::StandardId::new(id).ok_or_else(|| {
-                JsError::new(&format!(
-                    "secondary encoder id {id:#x} is not a standard CAN id; allowed: 0 to 0x7FF"
-                ))
-            })?;
-            c.feedback = bowden_rig::FeedbackSource::SecondaryEncoder {
-                id,
-                counts_per_rev: self.secondary_encoder_cpr.unwrap_or(8192),
-            };
-        }
-        Ok(c)
+        .apply(base)
+        .map_err(|e| JsError::new(&e.to_string()))
     }
 }
 
@@ -121,7 +116,7 @@ impl Rig {
     #[wasm_bindgen(js_name = withOptions)]
     pub fn with_options(link: &str, options: JsValue) -> Result<Rig, JsError> {
         let scenario = scenario(link)?;
-        let options: RigOptions = serde_wasm_bindgen::from_value(options)
+        let options: PageRigOptions = serde_wasm_bindgen::from_value(options)
             .map_err(|e| JsError::new(&format!("rig options: {e}")))?;
         let session = RigSession::new(&scenario, options.config()?)
             .map_err(|e| JsError::new(&e.to_string()))?;

@@ -30,7 +30,9 @@ fn rig_and_virtual_rig_step_to_sixty_degrees_in_wasm() {
             pump(&mut rig, &mut device, t);
         }
         rig.arm(t).unwrap();
-        for _ in 0..20 {
+        // Through the input-timeout pre-flight: 3 periods of zero torque,
+        // a 100 ms pause, the flag read and cleared.
+        for _ in 0..40 {
             t += 0.005;
             pump(&mut rig, &mut device, t);
         }
@@ -65,7 +67,7 @@ fn a_motor_that_stops_replying_ends_the_run_on_a_fault() {
     let mut t = 0.0;
     rig.connect(t).unwrap();
     rig.arm(t).unwrap();
-    for _ in 0..20 {
+    for _ in 0..40 {
         t += 0.005;
         pump(&mut rig, &mut device, t);
     }

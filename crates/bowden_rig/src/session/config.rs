@@ -86,6 +86,40 @@ pub struct RigConfig {
     pub state1_every: u32,
     /// How many motor-off frames to send before giving up on the echo.
     pub off_attempts: u32,
+    /// The pre-flight of arming that proves the motor stops by itself when
+    /// its host dies (its input-signal timeout, errorState bit 7).
+    pub input_timeout_check: InputTimeoutCheck,
+}
+
+/// Whether arming first proves that the motor's own input-signal timeout is
+/// on: the only safety that survives the host itself dying (a killed
+/// process, a crashed browser, a pulled cable), since nothing then sends
+/// motor off.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum InputTimeoutCheck {
+    /// Arming clears the flags, holds zero torque for a few periods, sends
+    /// nothing for `pause_ms`, and reads state 1: the input-timeout flag
+    /// must be set (it is then cleared). `pause_ms` must be longer than the
+    /// timeout set in the motor. Without the flag, arming is refused.
+    Required {
+        /// The pause in commands, ms.
+        pause_ms: f64,
+    },
+    /// Arm without it, at the user's explicit word: a dying host then
+    /// leaves the motor on its last command.
+    Skipped,
+}
+
+impl InputTimeoutCheck {
+    /// The default: required, with a 100 ms pause (twice the 50 ms timeout
+    /// docs/HARDWARE.md asks for).
+    pub const DEFAULT: Self = Self::Required { pause_ms: 100.0 };
+}
+
+impl Default for InputTimeoutCheck {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 impl Default for RigConfig {
@@ -103,6 +137,7 @@ impl Default for RigConfig {
             watchdog_ms: 15.0,
             state1_every: 20,
             off_attempts: 3,
+            input_timeout_check: InputTimeoutCheck::DEFAULT,
         }
     }
 }
@@ -138,6 +173,11 @@ impl RigConfig {
         }
         if !positive(self.velocity_limit_rad_s) {
             return Err(ConfigError::VelocityLimit(self.velocity_limit_rad_s));
+        }
+        if let InputTimeoutCheck::Required { pause_ms } = self.input_timeout_check {
+            if !(positive(pause_ms) && pause_ms <= MAX_WATCHDOG_MS) {
+                return Err(ConfigError::InputTimeoutPause(pause_ms));
+            }
         }
         if !(positive(self.watchdog_ms) && self.watchdog_ms <= MAX_WATCHDOG_MS) {
             return Err(ConfigError::Watchdog(self.watchdog_ms));
@@ -187,6 +227,8 @@ pub enum ConfigError {
     VelocityLimit(f64),
     /// The watchdog is not in (0, 1000] ms.
     Watchdog(f64),
+    /// The input-timeout pre-flight's pause is not in (0, 1000] ms.
+    InputTimeoutPause(f64),
     /// A count that must be at least 1 is 0.
     ZeroCount(&'static str),
     /// A secondary encoder with 0 counts per turn.
@@ -216,6 +258,10 @@ impl fmt::Display for ConfigError {
                 f,
                 "watchdog {ms} ms is outside (0, {MAX_WATCHDOG_MS}] ms"
             ),
+            Self::InputTimeoutPause(ms) => write!(
+                f,
+                "input-timeout check pause {ms} ms is outside (0, {MAX_WATCHDOG_MS}] ms"
+            ),
             Self::ZeroCount(name) => write!(f, "`{name}` must be at least 1"),
             Self::SecondaryCounts => f.write_str("the secondary encoder needs counts_per_rev ≥ 1"),
             Self::SlcanBitrate(b) => write!(f, "SLCAN cannot select {b}"),
@@ -223,5 +269,91 @@ impl fmt::Display for ConfigError {
                 "the sweep runs on the motor's position loop; the rig session drives torque (step or sine)",
             ),
         }
+    }
+}
+
+/// The limits and options a user sets on top of [`RigConfig::default`], in
+/// the units the user thinks in: what `bowden drive`'s flags and the page's
+/// rig controls hand over. One conversion for both.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RigOptions {
+    /// Torque limit, N·m.
+    pub torque_limit_nm: Option<f64>,
+    /// Soft angle limit, ± degrees from the angle at arming.
+    pub angle_limit_deg: Option<f64>,
+    /// Velocity limit at the output, deg/s.
+    pub velocity_limit_deg_s: Option<f64>,
+    /// The watchdog, ms.
+    pub watchdog_ms: Option<f64>,
+    /// A secondary-encoder node's standard CAN id, for the angle.
+    pub secondary_encoder_id: Option<u16>,
+    /// Its counts per output turn (default 8192, the AMT102's).
+    pub secondary_encoder_cpr: Option<u32>,
+    /// Arm without the input-timeout pre-flight.
+    pub skip_input_timeout_check: bool,
+    /// The pre-flight's pause, ms.
+    pub input_timeout_pause_ms: Option<f64>,
+}
+
+/// Why options could not become a configuration: one line naming the option
+/// and what is allowed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OptionsError {
+    /// The secondary encoder's id is not a standard CAN id.
+    SecondaryId(u16),
+    /// The pause was given with the check skipped.
+    PauseWithoutCheck,
+    /// The configuration they make is invalid.
+    Config(ConfigError),
+}
+
+impl fmt::Display for OptionsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::SecondaryId(id) => write!(
+                f,
+                "secondary encoder id {id:#x} is not a standard CAN id; allowed: 0 to 0x7FF"
+            ),
+            Self::PauseWithoutCheck => f.write_str(
+                "an input-timeout pause was given with the check skipped; allowed: one or the other",
+            ),
+            Self::Config(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl RigOptions {
+    /// `base` with these options applied, validated.
+    pub fn apply(&self, base: RigConfig) -> Result<RigConfig, OptionsError> {
+        let mut c = base;
+        if let Some(t) = self.torque_limit_nm {
+            c.torque_limit_nm = t;
+        }
+        if let Some(a) = self.angle_limit_deg {
+            let a = bowden_core::math::deg_to_rad(a);
+            c.angle_min_rad = -a;
+            c.angle_max_rad = a;
+        }
+        if let Some(v) = self.velocity_limit_deg_s {
+            c.velocity_limit_rad_s = bowden_core::math::deg_to_rad(v);
+        }
+        if let Some(ms) = self.watchdog_ms {
+            c.watchdog_ms = ms;
+        }
+        if let Some(id) = self.secondary_encoder_id {
+            let id = StandardId::new(id).ok_or(OptionsError::SecondaryId(id))?;
+            c.feedback = FeedbackSource::SecondaryEncoder {
+                id,
+                counts_per_rev: self.secondary_encoder_cpr.unwrap_or(8192),
+            };
+        }
+        c.input_timeout_check = match (self.skip_input_timeout_check, self.input_timeout_pause_ms) {
+            (true, Some(_)) => return Err(OptionsError::PauseWithoutCheck),
+            (true, None) => InputTimeoutCheck::Skipped,
+            (false, Some(pause_ms)) => InputTimeoutCheck::Required { pause_ms },
+            (false, None) => c.input_timeout_check,
+        };
+        c.validate().map_err(OptionsError::Config)?;
+        Ok(c)
     }
 }

@@ -42,7 +42,10 @@ mod feedback;
 mod recording;
 mod state;
 
-pub use config::{ConfigError, FeedbackSource, RigConfig, MAX_WATCHDOG_MS};
+pub use config::{
+    ConfigError, FeedbackSource, InputTimeoutCheck, OptionsError, RigConfig, RigOptions,
+    MAX_WATCHDOG_MS,
+};
 pub use feedback::{Feedback, LinkStats};
 pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
 pub use state::{SessionError, SessionState, StopReason};
@@ -56,13 +59,43 @@ use bowden_core::{ExperimentKind, Scenario};
 
 use crate::adapter::{HostAdapter, LinkEvent};
 use crate::frame::CanFrame;
-use crate::lk::{EncoderUnwrapper, LkCommand, LkReply, MotorState, State1, State2};
+use crate::lk::{
+    EncoderUnwrapper, ErrorFlags, IqControl, LkCommand, LkReply, MotorState, State1, State2,
+};
 use crate::secondary_encoder::SecondaryEncoderFrame;
 
 /// A velocity estimate beyond this many times the velocity limit is a
 /// diverged observer: the rig stops at the limit itself, so no real motion
 /// gets there.
 pub const DIVERGED_SPEED_FACTOR: f64 = 10.0;
+
+/// Zero-torque commands the input-timeout pre-flight sends before its pause.
+pub const PREFLIGHT_HOLD_PERIODS: u32 = 3;
+
+/// Where arming is (see [`InputTimeoutCheck`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Preflight {
+    /// Flags cleared (0x9B) and run (0x88) sent: waiting for the clear, the
+    /// run echo and a state 2.
+    Clearing {
+        /// The clear has been answered with no flag left.
+        cleared: bool,
+    },
+    /// Holding zero torque (0xA1, iq 0) for this many more periods.
+    Holding {
+        /// Periods left.
+        left: u32,
+    },
+    /// Sending nothing until then, so that the motor's timeout runs out.
+    Pausing {
+        /// The caller's time the pause ends.
+        until: f64,
+    },
+    /// State 1 (0x9A) asked: its input-timeout flag decides.
+    Reading,
+    /// Proven, or skipped: run echo and state 2, then Armed.
+    Ready,
+}
 
 /// The latest motor reply, as received.
 #[derive(Clone, Copy, Debug)]
@@ -91,8 +124,10 @@ struct Run {
 /// assert_eq!(s.poll_output().unwrap(), b"C\rS8\rO\r");
 /// s.arm(0.0).unwrap();
 /// assert_eq!(s.state(), SessionState::Arming);
-/// assert!(s.poll_output().unwrap().starts_with(b"t14188800000000000000\r"));
-/// // Nobody answers: after three unanswered periods the watchdog stops it,
+/// // The input-timeout pre-flight clears the flags (0x9B), then run (0x88).
+/// let out = s.poll_output().unwrap();
+/// assert!(out.starts_with(b"t14189B00000000000000\rt14188800000000000000\r"));
+/// // Nobody answers: 15 ms after the first request the watchdog stops it,
 /// // sending motor off until it gives up on the echo and closes.
 /// for k in 1..=3 {
 ///     s.tick(k as f64 * 0.005);
@@ -134,6 +169,7 @@ pub struct RigSession {
     recording: Recording,
     stats: LinkStats,
     last_state1: Option<State1>,
+    preflight: Preflight,
 }
 
 impl RigSession {
@@ -176,6 +212,7 @@ impl RigSession {
             recording: Recording::default(),
             stats: LinkStats::default(),
             last_state1: None,
+            preflight: Preflight::Ready,
         })
     }
 
@@ -261,9 +298,23 @@ impl RigSession {
 
     /// Connected → Arming: tells the motor to run (0x88) and reads state 2;
     /// Armed follows when both have answered.
+    ///
+    /// With [`InputTimeoutCheck::Required`] (the default) arming first
+    /// proves the motor's own input-signal timeout: it clears the flags,
+    /// holds zero torque for [`PREFLIGHT_HOLD_PERIODS`], sends nothing for
+    /// the pause, reads state 1, and goes on only if the input-timeout flag
+    /// is set (then cleared); otherwise it stops with
+    /// [`StopReason::NoInputTimeout`].
     pub fn arm(&mut self, now_secs: f64) -> Result<(), SessionError> {
         self.expect(SessionState::Connected, "arm")?;
         self.reset_feedback();
+        match self.config.input_timeout_check {
+            InputTimeoutCheck::Skipped => self.preflight = Preflight::Ready,
+            InputTimeoutCheck::Required { .. } => {
+                self.send(LkCommand::ClearErrors);
+                self.preflight = Preflight::Clearing { cleared: false };
+            }
+        }
         self.send(LkCommand::MotorRun);
         self.send(LkCommand::ReadState2);
         self.state = SessionState::Arming;
@@ -322,11 +373,7 @@ impl RigSession {
                 if self.watchdog_expired(now_secs) {
                     return;
                 }
-                if !self.run_echo_seen {
-                    self.send(LkCommand::MotorRun);
-                }
-                self.send(LkCommand::ReadState2);
-                self.expect_reply(now_secs);
+                self.arming_period(now_secs);
             }
             SessionState::Armed => {
                 if self.watchdog_expired(now_secs) {
@@ -546,7 +593,117 @@ impl RigSession {
         }
     }
 
+    /// One period of arming: the pre-flight's step, or the run echo and
+    /// state 2 it waits for.
+    fn arming_period(&mut self, now_secs: f64) {
+        match self.preflight {
+            Preflight::Clearing { cleared } => {
+                if cleared && self.run_echo_seen && self.motor.is_some() {
+                    self.preflight = Preflight::Holding {
+                        left: PREFLIGHT_HOLD_PERIODS,
+                    };
+                    self.arming_period(now_secs);
+                    return;
+                }
+                if !cleared {
+                    self.send(LkCommand::ClearErrors);
+                }
+                if !self.run_echo_seen {
+                    self.send(LkCommand::MotorRun);
+                }
+                self.send(LkCommand::ReadState2);
+                self.expect_reply(now_secs);
+            }
+            Preflight::Holding { left } => {
+                if left == 0 {
+                    let pause_ms = match self.config.input_timeout_check {
+                        InputTimeoutCheck::Required { pause_ms } => pause_ms,
+                        InputTimeoutCheck::Skipped => 0.0,
+                    };
+                    self.preflight = Preflight::Pausing {
+                        until: now_secs + pause_ms * 1e-3,
+                    };
+                    return;
+                }
+                self.send(LkCommand::Torque(IqControl::default()));
+                self.expect_reply(now_secs);
+                self.preflight = Preflight::Holding { left: left - 1 };
+            }
+            Preflight::Pausing { until } => {
+                if now_secs >= until - 1e-9 {
+                    self.send(LkCommand::ReadState1);
+                    self.expect_reply(now_secs);
+                    self.preflight = Preflight::Reading;
+                }
+            }
+            // The watchdog runs on the question.
+            Preflight::Reading => {}
+            Preflight::Ready => {
+                if !self.run_echo_seen {
+                    self.send(LkCommand::MotorRun);
+                }
+                self.send(LkCommand::ReadState2);
+                self.expect_reply(now_secs);
+            }
+        }
+    }
+
+    /// A state 1 (or the answer to a clear) while arming, where the
+    /// pre-flight reads it: true when it was taken.
+    fn preflight_reply(&mut self, reply: LkReply, now_secs: f64) -> bool {
+        match (self.preflight, reply) {
+            (Preflight::Clearing { .. }, LkReply::ErrorsCleared(s)) => {
+                self.last_state1 = Some(s);
+                if s.errors.is_empty() {
+                    self.preflight = Preflight::Clearing { cleared: true };
+                } else {
+                    // A flag that does not clear is an active fault.
+                    self.begin_stop(StopReason::MotorError(s.errors));
+                }
+                true
+            }
+            (Preflight::Reading, LkReply::State1(s)) => {
+                self.last_state1 = Some(s);
+                let others = ErrorFlags(s.errors.0 & !ErrorFlags::INPUT_TIMEOUT.0);
+                if !others.is_empty() {
+                    self.begin_stop(StopReason::MotorError(others));
+                } else if !s.errors.contains(ErrorFlags::INPUT_TIMEOUT) {
+                    let pause_ms = match self.config.input_timeout_check {
+                        InputTimeoutCheck::Required { pause_ms } => pause_ms,
+                        InputTimeoutCheck::Skipped => 0.0,
+                    };
+                    self.begin_stop(StopReason::NoInputTimeout { pause_ms });
+                } else {
+                    // Proven: clear it, run again, and arm on fresh replies.
+                    self.preflight = Preflight::Ready;
+                    self.run_echo_seen = false;
+                    self.motor = None;
+                    self.send(LkCommand::ClearErrors);
+                    self.send(LkCommand::MotorRun);
+                    self.send(LkCommand::ReadState2);
+                    self.expect_reply(now_secs);
+                }
+                true
+            }
+            // The clear after the proof: it must leave no flag.
+            (Preflight::Ready, LkReply::ErrorsCleared(s)) => {
+                self.last_state1 = Some(s);
+                if !s.errors.is_empty() {
+                    self.begin_stop(StopReason::MotorError(s.errors));
+                }
+                true
+            }
+            _ => false,
+        }
+    }
+
     fn on_reply(&mut self, reply: LkReply, now_secs: f64) {
+        if self.state == SessionState::Arming {
+            self.awaiting_since = None;
+            if self.preflight_reply(reply, now_secs) {
+                return;
+            }
+        }
         match self.state {
             SessionState::Idle | SessionState::Connected => return,
             SessionState::Stopping => {
@@ -599,7 +756,10 @@ impl RigSession {
     /// Arming → Armed once the run echo and the feedback are in; the angle
     /// there becomes zero.
     fn maybe_armed(&mut self) {
-        if self.state != SessionState::Arming || !self.run_echo_seen {
+        if self.state != SessionState::Arming
+            || self.preflight != Preflight::Ready
+            || !self.run_echo_seen
+        {
             return;
         }
         let Some(motor) = self.motor else { return };

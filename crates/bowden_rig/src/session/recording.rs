@@ -114,7 +114,16 @@ impl Recording {
         let mut out = String::with_capacity(96 * (self.len() + 1));
         out.push_str(CSV_HEADER);
         out.push('\n');
-        for i in 0..self.len() {
+        out.push_str(&self.csv_rows(0));
+        out
+    }
+
+    /// The CSV rows of the samples from `from` on, without the header: what
+    /// a host appends to its file as the run goes, so that a host that dies
+    /// leaves every row it wrote.
+    pub fn csv_rows(&self, from: usize) -> String {
+        let mut out = String::with_capacity(96 * self.len().saturating_sub(from));
+        for i in from..self.len() {
             let Some(s) = self.sample(i) else { break };
             // Writing to a String cannot fail.
             writeln!(

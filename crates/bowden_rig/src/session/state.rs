@@ -18,7 +18,9 @@ pub enum SessionState {
     Idle,
     /// The adapter is open; the motor has not been told to run.
     Connected,
-    /// Run (0x88) sent; waiting for its echo and a state-2 reply.
+    /// Run (0x88) sent; waiting for its echo and a state-2 reply, after the
+    /// input-timeout pre-flight (see
+    /// [`InputTimeoutCheck`](super::InputTimeoutCheck)).
     Arming,
     /// The motor runs with no torque command; state 2 (0x9C) is read every
     /// period to keep the feedback fresh.
@@ -91,6 +93,13 @@ pub enum StopReason {
     AdapterError,
     /// The adapter refused to set the bitrate or to open.
     AdapterRefusedOpen,
+    /// Arming's pre-flight: the motor did not flag an input-signal timeout
+    /// when commands paused, so it would keep its last command if the host
+    /// died. Arming is refused.
+    NoInputTimeout {
+        /// The pause, ms.
+        pause_ms: f64,
+    },
 }
 
 impl StopReason {
@@ -135,6 +144,10 @@ impl fmt::Display for StopReason {
             Self::SecondaryFault => f.write_str("the secondary encoder reported a fault"),
             Self::AdapterError => f.write_str("the adapter answered with an error"),
             Self::AdapterRefusedOpen => f.write_str("the adapter refused to open the channel"),
+            Self::NoInputTimeout { pause_ms } => write!(
+                f,
+                "pre-flight: the motor did not flag an input-signal timeout in a {pause_ms} ms pause of commands, so it would keep its last torque if this host died; enable its input-signal timeout (shorter than {pause_ms} ms) in the motor's configuration (docs/HARDWARE.md), or arm without the check"
+            ),
         }
     }
 }

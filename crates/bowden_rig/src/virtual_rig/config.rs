@@ -53,6 +53,11 @@ pub struct VirtualRigConfig {
     pub ambient_c: f64,
     /// Bus voltage, V. The MG4005 runs at 24 V nominal.
     pub bus_voltage_v: f64,
+    /// The motor's input-signal timeout, ms (errorState bit 7): on, and no
+    /// command for this long, it drops the torque to zero and latches the
+    /// flag. `None`: off, as a motor fresh from the factory may be. On at
+    /// 50 ms by default, as docs/HARDWARE.md asks of a real one.
+    pub input_timeout_ms: Option<f64>,
 }
 
 impl Default for VirtualRigConfig {
@@ -69,6 +74,7 @@ impl Default for VirtualRigConfig {
             secondary: None,
             ambient_c: 30.0,
             bus_voltage_v: 24.0,
+            input_timeout_ms: Some(50.0),
         }
     }
 }

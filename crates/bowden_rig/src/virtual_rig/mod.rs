@@ -16,6 +16,11 @@
 //! still replies); 0x9A/0x9B report the flags and 0x9B clears them. The
 //! current loop is taken as ideal: the torque follows iqControl at once.
 //!
+//! The motor's input-signal timeout (errorState bit 7) is on at 50 ms by
+//! default ([`VirtualRigConfig::input_timeout_ms`]): with no command for
+//! that long while on, it drops the torque and latches the flag, so a host
+//! that dies mid-run leaves a motor that stops by itself.
+//!
 //! Faults to inject: [`VirtualRig::drop_replies`],
 //! [`VirtualRig::inject_garbage`], [`VirtualRig::raise_errors`] and
 //! [`VirtualRig::disconnect`]. A disconnected rig takes and sends nothing,
@@ -40,7 +45,6 @@ use crate::lk::ErrorFlags;
 use crate::secondary_encoder::{SecondaryEncoderFrame, SecondaryFlags};
 use adapter::EmulatedAdapter;
 use motor::{EmulatedMotor, Rotor};
-use thermal::Thermal;
 
 /// The longest stretch one call integrates, s. A longer jump of the clock
 /// (a suspended tab) is skipped, not integrated, to bound the cost of a call.
@@ -79,15 +83,7 @@ impl VirtualRig {
             dt_secs: if dt.is_finite() && dt > 0.0 { dt } else { 1e-4 },
             steps: 0,
             adapter: EmulatedAdapter::new(config.adapter, config.slcan_flavor, config.bus_bitrate),
-            motor: EmulatedMotor::new(
-                config.motor_id,
-                config.reply_id_base,
-                config.motor,
-                config.starts_on,
-                config.encoder_offset_counts,
-                config.bus_voltage_v,
-                Thermal::new(config.ambient_c),
-            ),
+            motor: EmulatedMotor::new(&config),
             secondary_sequence: 0,
             out: Vec::new(),
             connected: true,
@@ -113,6 +109,7 @@ impl VirtualRig {
             self.steps = target - max_steps;
         }
         while self.steps < target {
+            self.motor.check_input(self.steps as f64 * self.dt_secs);
             self.plant.step(self.motor.torque_nm(), self.dt_secs);
             self.motor
                 .thermal
@@ -237,7 +234,7 @@ impl VirtualRig {
             angle_rad: self.plant.motor_angle_rad() * self.config.motor.gear_ratio,
             omega_out_rad_s: self.plant.motor_velocity_rad_s(),
         };
-        let Some(reply) = self.motor.handle(frame, rotor) else {
+        let Some(reply) = self.motor.handle(frame, rotor, now_secs) else {
             return;
         };
         self.adapter.deliver(&reply, now_secs, &mut self.out);

@@ -35,30 +35,34 @@ pub(super) struct EmulatedMotor {
     bus_voltage_v: f64,
     pub(super) drop_replies: u32,
     pub(super) thermal: Thermal,
+    /// The input-signal timeout set in the motor, s; `None`: off.
+    input_timeout_secs: Option<f64>,
+    /// When the last command to this motor arrived, s; `None` before the
+    /// first: a signal can only be lost once it was there.
+    last_command_secs: Option<f64>,
 }
 
 impl EmulatedMotor {
-    pub(super) fn new(
-        id: MotorId,
-        reply_base: ReplyIdBase,
-        model: MotorModel,
-        on: bool,
-        encoder_offset_counts: u16,
-        bus_voltage_v: f64,
-        thermal: Thermal,
-    ) -> Self {
+    /// The motor of `config`, at its ambient temperature.
+    pub(super) fn new(config: &super::VirtualRigConfig) -> Self {
+        let input_timeout_secs = config
+            .input_timeout_ms
+            .filter(|ms| ms.is_finite() && *ms > 0.0)
+            .map(|ms| ms * 1e-3);
         Self {
-            id,
-            reply_base,
-            model,
-            on,
+            id: config.motor_id,
+            reply_base: config.reply_id_base,
+            model: config.motor,
+            on: config.starts_on,
             iq: IqControl::default(),
             errors: ErrorFlags::NONE,
             turn_base_rad: 0.0,
-            encoder_offset_counts,
-            bus_voltage_v,
+            encoder_offset_counts: config.encoder_offset_counts,
+            bus_voltage_v: config.bus_voltage_v,
             drop_replies: 0,
-            thermal,
+            input_timeout_secs,
+            last_command_secs: None,
+            thermal: Thermal::new(config.ambient_c),
         }
     }
 
@@ -97,13 +101,21 @@ impl EmulatedMotor {
 
     /// Acts on a frame from the bus; returns the reply, if the frame was a
     /// command to this motor and the reply is not being dropped.
-    pub(super) fn handle(&mut self, frame: &CanFrame, rotor: Rotor) -> Option<CanFrame> {
+    pub(super) fn handle(
+        &mut self,
+        frame: &CanFrame,
+        rotor: Rotor,
+        now_secs: f64,
+    ) -> Option<CanFrame> {
         let Ok((id, command)) = LkCommand::from_frame(frame) else {
             return None;
         };
         if id != self.id {
             return None;
         }
+        // Any command to this motor is an input signal.
+        self.check_input(now_secs);
+        self.last_command_secs = Some(now_secs);
         let reply = match command {
             LkCommand::MotorOff => {
                 self.on = false;
@@ -145,6 +157,18 @@ impl EmulatedMotor {
             return None;
         }
         Some(reply.to_frame(self.id, self.reply_base))
+    }
+
+    /// The input-signal timeout at time `t_secs`: on, and no command for
+    /// longer than the timeout since the last one, the motor latches
+    /// errorState bit 7 and drives no torque until 0x9B clears it (V2.36 §1,
+    /// 输入信号丢失超时).
+    pub(super) fn check_input(&mut self, t_secs: f64) {
+        if let (Some(timeout), Some(last)) = (self.input_timeout_secs, self.last_command_secs) {
+            if self.on && t_secs - last > timeout {
+                self.errors = self.errors.union(ErrorFlags::INPUT_TIMEOUT);
+            }
+        }
     }
 
     fn temperature_c(&self) -> i8 {

@@ -71,17 +71,30 @@ impl Bench {
         self.pump();
     }
 
-    /// Connect, arm and wait until Armed.
+    /// Connect, arm and wait until Armed: through the input-timeout
+    /// pre-flight (a pause of 100 ms) when the config asks for it.
     pub fn arm(&mut self) {
         self.session.connect(self.now).unwrap();
         self.session.arm(self.now).unwrap();
         self.pump();
-        assert_eq!(self.session.state(), SessionState::Armed);
+        for _ in 0..100 {
+            if self.session.state() != SessionState::Arming {
+                break;
+            }
+            self.step();
+        }
+        assert_eq!(
+            self.session.state(),
+            SessionState::Armed,
+            "{:?}",
+            self.session.stop_reason()
+        );
     }
 
-    /// Connect, arm and start.
+    /// Connect, arm and start; `written` then holds the run's bytes only.
     pub fn start(&mut self) {
         self.arm();
+        self.take_written();
         self.session.start(self.now).unwrap();
         self.pump();
         assert_eq!(self.session.state(), SessionState::Running);
@@ -212,6 +225,11 @@ pub fn assert_exit(session: &RigSession, adapter: AdapterKind, bytes: &[u8]) {
 /// A session armed by hand: connected, run echoed, one state-2 reply at
 /// encoder `encoder`.
 pub fn armed(scenario: &Scenario, config: RigConfig, encoder: u16) -> RigSession {
+    // The replies are fed by hand: no input-timeout pre-flight.
+    let config = RigConfig {
+        input_timeout_check: bowden_rig::InputTimeoutCheck::Skipped,
+        ..config
+    };
     let mut s = RigSession::new(scenario, config).unwrap();
     s.connect(0.0).unwrap();
     s.arm(0.0).unwrap();
