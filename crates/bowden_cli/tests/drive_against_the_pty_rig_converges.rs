@@ -76,6 +76,19 @@ impl Rig {
         }
     }
 
+    /// Waits up to `timeout` until `n` log lines end in `event`; returns
+    /// how many there are then.
+    fn wait_for_count(&self, event: &str, n: usize, timeout: Duration) -> usize {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let count = self.log().iter().filter(|l| l.ends_with(event)).count();
+            if count >= n || Instant::now() > deadline {
+                return count;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
     /// SIGTERM, then the exit status (it must go within a second).
     fn stop(&mut self) -> ExitStatus {
         let pid = Pid::from_raw(i32::try_from(self.child.id()).expect("pid fits"));
@@ -306,13 +319,13 @@ fn a_killed_drive_leaves_every_row_and_the_motors_own_timeout_stops_it() {
     drive.kill().expect("SIGKILL sent");
     let killed_at = Instant::now();
     drive.wait().expect("drive is gone");
-    let log = rig.wait_for(": input timeout: torque dropped", Duration::from_secs(1));
+    // The first timeout is the pre-flight's own (then cleared); the second
+    // is the kill's.
+    let timed_out = ": input timeout: torque dropped";
+    let count = rig.wait_for_count(timed_out, 2, Duration::from_secs(1));
     let noticed = killed_at.elapsed();
-    assert!(
-        log.iter()
-            .any(|l| l.ends_with(": input timeout: torque dropped")),
-        "{log:?}"
-    );
+    let log = rig.log();
+    assert_eq!(count, 2, "{log:?}");
     assert!(noticed < Duration::from_millis(500), "{noticed:?}");
     assert!(
         !log.iter().any(|l| l.ends_with(": motor off")),
@@ -394,4 +407,41 @@ fn a_motor_without_its_input_timeout_is_refused_at_arming_unless_skipped() {
         String::from_utf8_lossy(&done.stderr)
     );
     assert!(rows(&out).len() > 90);
+}
+
+#[test]
+fn a_stalled_drive_leaves_the_motor_to_its_own_timeout_and_then_stops_on_the_flag() {
+    // SIGSTOP for 300 ms: before, a whole stall of open loop at the last
+    // torque. The motor's timeout drops the torque after 50 ms; when drive
+    // resumes, its next state-1 read finds the flag and it stops.
+    let rig = Rig::spawn("slcan");
+    let out = out_path("stalled.csv");
+    let drive = drive_command(&rig, "slcan", &out, "v=2&dur_s=5")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("bowden drive starts");
+    rig.wait_for(": adapter open", Duration::from_secs(2));
+    std::thread::sleep(Duration::from_millis(700));
+    let pid = Pid::from_raw(i32::try_from(drive.id()).expect("pid fits"));
+    let timed_out = ": input timeout: torque dropped";
+    assert_eq!(
+        rig.wait_for_count(timed_out, 1, Duration::ZERO),
+        1,
+        "the pre-flight's"
+    );
+    kill(pid, Signal::SIGSTOP).expect("SIGSTOP sent");
+    let stopped_at = Instant::now();
+    let count = rig.wait_for_count(timed_out, 2, Duration::from_millis(300));
+    let noticed = stopped_at.elapsed();
+    std::thread::sleep(Duration::from_millis(300).saturating_sub(noticed));
+    kill(pid, Signal::SIGCONT).expect("SIGCONT sent");
+    assert_eq!(count, 2, "{:?}", rig.log());
+    assert!(noticed < Duration::from_millis(250), "{noticed:?}");
+    let done = drive.wait_with_output().expect("drive ends");
+    let summary = String::from_utf8_lossy(&done.stdout);
+    assert_eq!(done.status.code(), Some(1), "{summary}");
+    assert!(summary.contains("motor error"), "{summary}");
+    let log = rig.wait_for(": motor off", Duration::from_secs(1));
+    assert!(log.iter().any(|l| l.ends_with(": motor off")), "{log:?}");
 }
