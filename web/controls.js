@@ -34,18 +34,65 @@ function unitSuffix(spec) {
  */
 export function buildControls(host, table, { onChange, getValue }) {
   const refreshers = [];
+  // Progressive disclosure: a row shows when its parameter matters for the
+  // choices made now (the table's `matters_when`), or when the user asks
+  // for all of them. A change of a choice re-decides.
+  let showAll = false;
+  const rows = new Map();
+  const matters = (spec) => spec.matters_when.every(([key, values]) => values.includes(getValue(key)));
+  const disclose = () => {
+    let hidden = 0;
+    for (const [spec, row] of rows) {
+      const shown = showAll || matters(spec);
+      row.hidden = !shown;
+      if (!shown) hidden += 1;
+    }
+    for (const group of host.querySelectorAll('details.group')) {
+      group.hidden = ![...group.querySelectorAll('.param')].some((r) => !r.hidden);
+    }
+    toggle.checked = showAll;
+    toggleNote.textContent = hidden === 0 ? '' : ` (${hidden} that do not matter now are hidden)`;
+  };
+  const toggleRow = el('p', { class: 'disclose' });
+  const toggleLabel = el('label');
+  const toggle = el('input', { type: 'checkbox', id: 'show-all-params' });
+  const toggleNote = el('span', { class: 'hint', id: 'show-all-note' });
+  toggleLabel.append(toggle, ' All parameters');
+  toggleRow.append(toggleLabel, toggleNote);
+  host.append(toggleRow);
+  toggle.addEventListener('change', () => {
+    showAll = toggle.checked;
+    disclose();
+  });
+  const changed = (key, text) => {
+    const message = onChange(key, text);
+    disclose();
+    return message;
+  };
   for (const [group, title, open] of GROUPS) {
     const specs = table.filter((p) => p.group === group);
     if (specs.length === 0) continue;
     const details = el('details', { class: 'group', 'data-group': group });
     if (open) details.open = true;
     details.append(el('summary', {}, title));
-    for (const spec of specs) details.append(control(spec, onChange, getValue, refreshers));
+    for (const spec of specs) {
+      const row = control(spec, changed, getValue, refreshers);
+      rows.set(spec, row);
+      details.append(row);
+    }
     host.append(details);
   }
   const leftover = table.filter((p) => !GROUPS.some(([g]) => g === p.group));
-  for (const spec of leftover) host.append(control(spec, onChange, getValue, refreshers));
-  return () => refreshers.forEach((r) => r());
+  for (const spec of leftover) {
+    const row = control(spec, changed, getValue, refreshers);
+    rows.set(spec, row);
+    host.append(row);
+  }
+  disclose();
+  return () => {
+    refreshers.forEach((r) => r());
+    disclose();
+  };
 }
 
 function control(spec, onChange, getValue, refreshers) {

@@ -483,6 +483,7 @@ async function main() {
   // for longer than an input may wait.
   plots = {};
   onScreen = new OnScreen();
+  window.addEventListener('beforeprint', () => onScreen.flush());
   for (const [name, make] of Object.entries(PLOT_MAKERS)) {
     plots[name] = make();
     onScreen.watch(plots[name].root);

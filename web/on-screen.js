@@ -46,4 +46,11 @@ export class OnScreen {
     if (!jobs) this.waiting.set(el, (jobs = new Map()));
     jobs.set(kind, job);
   }
+
+  /** Runs every waiting job now (before printing: paper has no viewport). */
+  flush() {
+    const waiting = [...this.waiting.values()];
+    this.waiting.clear();
+    for (const jobs of waiting) for (const job of jobs.values()) job();
+  }
 }

@@ -282,6 +282,98 @@ test('a plot below the fold, edited while out of view, shows the latest run when
   }
 });
 
+test('only the parameters that matter now are shown, with a switch for all of them', async () => {
+  const { page, errors } = await open();
+  const visible = (key) => page.locator(`[data-key="${key}"]`).isVisible();
+  // A step with the twisting law and an observer: its gains, not PID's,
+  // not the sine's or the sweep's.
+  assert.equal(await visible('l1'), true);
+  assert.equal(await visible('kp'), false);
+  assert.equal(await visible('ad_lambda'), false);
+  assert.equal(await visible('ref_deg'), true);
+  assert.equal(await visible('amp_deg'), false);
+  assert.equal(await visible('k2'), true);
+  // Fewer stops for the keyboard before the controller menu than the 37 of
+  // a page that showed everything.
+  const before = await page.evaluate(() => {
+    const all = [...document.querySelectorAll('button, input, select, summary, a[href]')].filter((e) => e.offsetParent !== null && !e.disabled);
+    return all.indexOf(document.getElementById('param-ctrl'));
+  });
+  assert.ok(before > 0 && before < 30, `${before} stops before the controller menu`);
+  // PID chosen: its gains appear, the twisting law's go.
+  await page.selectOption('#param-ctrl', 'pid');
+  assert.equal(await visible('kp'), true);
+  assert.equal(await visible('l1'), false);
+  // The switch shows all, and says how many it hid.
+  assert.match(await page.textContent('#show-all-note'), /\((\d+) that do not matter now are hidden\)/);
+  await page.check('#show-all-params');
+  assert.equal(await visible('l1'), true);
+  assert.equal(await visible('ad_lambda'), false, 'in its closed group');
+  assert.equal(await page.locator('[data-group="adaptive"]').isVisible(), true);
+  assert.equal(await page.textContent('#show-all-note'), '');
+  // A link keeps every value, shown or not.
+  await page.uncheck('#show-all-params');
+  await page.waitForFunction(() => location.hash.includes('ctrl=pid'));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+const LAYOUT_SIZES = [
+  { width: 390, height: 844 },
+  { width: 768, height: 1024 },
+  { width: 1024, height: 768 },
+  { width: 1366, height: 768 },
+  { width: 1920, height: 1080 },
+];
+
+for (const viewport of LAYOUT_SIZES) {
+  test(`no card overlaps another at ${viewport.width}×${viewport.height}, wherever the page is scrolled`, async () => {
+    const { page, errors } = await open('', viewport);
+    const found = await page.evaluate(async () => {
+      const cards = [...document.querySelectorAll('main .controls, main .stage > .card, main .plots > .card, main .side > .card')];
+      const frame = () => new Promise((r) => requestAnimationFrame(() => r()));
+      const overlaps = [];
+      const end = document.documentElement.scrollHeight - innerHeight;
+      for (const y of [0, end / 3, (2 * end) / 3, end]) {
+        scrollTo(0, y);
+        await frame();
+        await frame();
+        const boxes = cards.map((c) => [c.id || c.className + ':' + (c.querySelector('h2, h3')?.textContent ?? ''), c.getBoundingClientRect()]);
+        for (let i = 0; i < boxes.length; i++) {
+          for (let j = i + 1; j < boxes.length; j++) {
+            const [na, a] = boxes[i];
+            const [nb, b] = boxes[j];
+            const w = Math.min(a.right, b.right) - Math.max(a.left, b.left);
+            const h = Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top);
+            if (w > 1 && h > 1) overlaps.push(`${na} × ${nb} at scroll ${Math.round(y)}`);
+          }
+        }
+      }
+      scrollTo(0, 0);
+      await frame();
+      const top = (sel) => document.querySelector(sel).getBoundingClientRect().top;
+      return {
+        overlaps,
+        overflow: document.documentElement.scrollWidth - innerWidth,
+        mech: top('.mech-card'),
+        controls: top('main .controls'),
+        side: top('main .side'),
+      };
+    });
+    assert.deepEqual(found.overlaps, []);
+    assert.ok(found.overflow <= 0, `horizontal overflow of ${found.overflow} px`);
+    if (viewport.width < 900) {
+      // A phone or a portrait tablet: the mechanism first, the parameters last.
+      assert.ok(found.mech < found.side && found.side < found.controls, JSON.stringify(found));
+    }
+    // Every button of the page is reachable: Reproduce Table I takes a real click.
+    await page.click('#reproduce');
+    await page.waitForSelector('#table1-panel:not([hidden])', { timeout: 20000 });
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+}
+
 test('a v=1 link opens the run it always did, and the address becomes the same run as a v=2 link', async () => {
   const old = '#v=1&phi_deg=90&ctrl=pid';
   const then = JSON.parse(cli(['run', '--link', old]));

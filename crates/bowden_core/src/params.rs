@@ -50,6 +50,10 @@ pub struct ParamSpec {
     pub equation: &'static str,
     /// One or two sentences: what it is and what it usually is.
     pub doc: &'static str,
+    /// When the parameter has an effect: every `(key, values)` pair holds,
+    /// the choice `key` set to one of `values`. Empty: always. The page
+    /// shows only the parameters that matter now, with a switch for all.
+    pub matters_when: &'static [(&'static str, &'static [&'static str])],
 }
 
 impl ParamSpec {
@@ -92,6 +96,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "Sec. V",
         doc: "step: a step to θd (Table I, Figs. 7–10). sine: tracking θd = A sin(2πft) (Fig. 11). sweep: the motor follows a logarithmic chirp under its own position loop and θs is compared with θm (Fig. 6).",
+        matters_when: &[],
     },
     ParamSpec {
         key: "dur_s",
@@ -101,6 +106,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(3.0, 0.05, 60.0, 0.05),
         equation: "",
         doc: "Simulated time. At most 60 s, so that no link can hang the page or the CLI.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "ref_deg",
@@ -110,6 +116,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(60.0, -720.0, 720.0, 1.0),
         equation: "Sec. V-C",
         doc: "Target angle of the step. The paper steps the secondary joint to 60°.",
+        matters_when: &[("exp", &["step"])],
     },
     ParamSpec {
         key: "amp_deg",
@@ -119,6 +126,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(30.0, 0.0, 360.0, 1.0),
         equation: "Sec. V-C",
         doc: "Amplitude A of the sine and sweep references. Fig. 11 does not state it; 30° is an assumption.",
+        matters_when: &[("exp", &["sine"])],
     },
     ParamSpec {
         key: "freq_hz",
@@ -128,6 +136,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(1.0, 0.01, 10.0, 0.01),
         equation: "Sec. V-C",
         doc: "Frequency f of the sine reference. Fig. 11 uses 1 Hz.",
+        matters_when: &[("exp", &["sine"])],
     },
     ParamSpec {
         key: "sweep_f0_hz",
@@ -137,6 +146,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.5, 0.01, 10.0, 0.01),
         equation: "Sec. V-B",
         doc: "First frequency of the sweep chirp.",
+        matters_when: &[("exp", &["sweep"])],
     },
     ParamSpec {
         key: "sweep_f1_hz",
@@ -146,6 +156,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(10.0, 0.01, 20.0, 0.01),
         equation: "Sec. V-B",
         doc: "Last frequency of the sweep chirp. Fig. 6 spans 0.01–10 Hz.",
+        matters_when: &[("exp", &["sweep"])],
     },
     ParamSpec {
         key: "sweep_amp_deg",
@@ -155,6 +166,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(2.0, 0.0, 90.0, 0.1),
         equation: "Sec. V-B",
         doc: "Amplitude of the motor's chirp in the sweep. Kept small so that the position loop stays within the torque limit up to 10 Hz; Fig. 6 does not state it.",
+        matters_when: &[("exp", &["sweep"])],
     },
     ParamSpec {
         key: "model",
@@ -167,6 +179,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "Sec. II",
         doc: "two_mass: motor and secondary pulleys coupled by the pretensioned cables, with capstan, viscous and Stribeck friction. rigid: the one-mass model (7)–(9). double_integrator: the nominal model (10), the system of Figs. 3 and 4.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "phi_deg",
@@ -176,6 +189,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.0, 0.0, 720.0, 1.0),
         equation: "(1)",
         doc: "Total bending angle of the sheath, as the plant has it. Friction grows with it through the capstan law e^{μφ}. The paper tests 0°, 90°, 180° and 360°.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "mu",
@@ -185,6 +199,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.1, 0.0, 1.0, 0.005),
         equation: "(1)",
         doc: "Kinetic friction coefficient between cable and sheath, as the plant has it. The paper identifies 0.1.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "f0_n",
@@ -194,6 +209,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(5.035, 0.0, 50.0, 0.1),
         equation: "(1)",
         doc: "The normal force present at zero input tension, which the pretension springs generate (Sec. II-B). Fig. 2 uses 1 N. Fitted by `bowden calibrate` (docs/REPRODUCTION.md); the fit's bounds are 0–30 N: the springs' force cannot exceed the cables' own pretension, 2 × 30 N.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "load_kg",
@@ -203,6 +219,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.0, 0.0, 2.0, 0.01),
         equation: "(3)",
         doc: "Mass on the load arm: τd = m g ℓ sin θs. Fig. 11 uses 0, 0.25 and 0.5 kg.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "arm_m",
@@ -212,6 +229,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.12, 0.01, 1.0, 0.01),
         equation: "Sec. V-A",
         doc: "Length of the load arm. The paper: 0.12 m.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "rm_m",
@@ -221,6 +239,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.032, 0.005, 0.2, 0.001),
         equation: "(2)",
         doc: "The paper: 3.2 × 10⁻² m.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "rs_m",
@@ -230,6 +249,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.032, 0.005, 0.2, 0.001),
         equation: "(3)",
         doc: "The paper: 3.2 × 10⁻² m.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "im_kgm2",
@@ -239,6 +259,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(4.7e-5, 1.0e-6, 0.01, 1.0e-6),
         equation: "(2)",
         doc: "Inertia of the main joint. The paper: 4.7 × 10⁻⁵ kg·m².",
+        matters_when: &[],
     },
     ParamSpec {
         key: "rotor_kgm2",
@@ -248,6 +269,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.001651, 0.0, 0.005, 0.00001),
         equation: "(2)",
         doc: "The motor's rotor seen through its gear, N² J_rotor, added to the main joint of the plant only: the paper's I_m (and so the controller's model (8)) leaves it out. Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0–0.002 kg·m²: the MG4005's datasheet rotor, 140 g·cm² through 10:1, is 0.0014 kg·m², and the gear adds a little.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "is_kgm2",
@@ -257,6 +279,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.013, 0.0001, 1.0, 0.0001),
         equation: "(3)",
         doc: "Inertia of the secondary joint with its arm. The paper: 1.3 × 10⁻² kg·m².",
+        matters_when: &[],
     },
     ParamSpec {
         key: "k_cable_nm_per_rad",
@@ -266,6 +289,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(1018.0, 10.0, 20000.0, 10.0),
         equation: "Sec. V-B",
         doc: "Torsional stiffness of the two pretensioned cables between the pulleys (two_mass): it sets Fig. 6's rise at 10 Hz. Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 100–2000 N·m/rad: two 1 m steel wires of 1.2 mm on 32 mm pulleys give 2 E A r² / L ≈ 460 N·m/rad solid, less stranded or through a compressed sheath, more if the sheaths are short where they bend.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "c_cable_nms_per_rad",
@@ -275,6 +299,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.1962, 0.0, 10.0, 0.01),
         equation: "Sec. V-B",
         doc: "Damping of the cable stretch (two_mass). Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0.01–2 N·m·s/rad: from a lightly damped steel wire to one whose polymer liner damps the 30–40 Hz cable mode critically.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "pretension_n",
@@ -284,6 +309,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(30.0, 0.0, 200.0, 1.0),
         equation: "Sec. II-B",
         doc: "Pretension of each cable by the compression springs (two_mass). It generates F0 and keeps both cables taut: beyond a cable torque of 2 T_pre r_s one cable goes slack and the stiffness halves. An assumption at the top of the usual 10–30 N, so that the ±2° sweep keeps both cables taut to 10 Hz.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "pre_friction",
@@ -293,6 +319,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.49, 0.0, 1.0, 0.01),
         equation: "(1)",
         doc: "Share of the two cables' pretension 2 T_pre that rubs in the sheath (two_mass, rigid). A pair of antagonistic cables rubs with the sum of their tensions, so the sheath takes (1 − e^{−μφ}) max(share · 2 T_pre r_s, |τc|). 0: only the transmitted tension rubs. Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0–1: 1 is the ideal capstan with both cables at full pretension through the whole bend.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "backlash_deg",
@@ -302,6 +329,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.06758, 0.0, 5.0, 0.01),
         equation: "",
         doc: "Total dead zone between the motor and the cables (two_mass). Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0–0.35°: the MG4005 datasheet gives about 10 arcmin (0.17°), and the cable terminations add some.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "coulomb0_nm",
@@ -311,6 +339,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.07964, 0.0, 0.5, 0.001),
         equation: "(2)",
         doc: "Coulomb friction that does not depend on the bending (two_mass, rigid): the secondary's bearing and the cables where the sheath is straight. Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0–0.1 N·m: a few percent of the motor's 2.5 N·m.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "visc0_nms_per_rad",
@@ -320,6 +349,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.003927, 0.0, 1.0, 0.001),
         equation: "(2)",
         doc: "b0 in f(φ, θ̇) = (b0 + b1 φ/2π) θ̇. Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0.0001–0.05 N·m·s/rad, on a log scale: from a dry bearing to a greased liner that takes 1 N·m at 20 rad/s.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "visc1_nms_per_rad",
@@ -329,6 +359,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.0001144, 0.0, 1.0, 0.001),
         equation: "(2)",
         doc: "b1 in f(φ, θ̇) = (b0 + b1 φ/2π) θ̇: the viscous term grows with the bending, the paper's finding. Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0.0001–0.2 N·m·s/rad per turn, on a log scale.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "stiction_ratio",
@@ -338,6 +369,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(1.453, 1.0, 3.0, 0.05),
         equation: "",
         doc: "Breakaway friction as a multiple of the Coulomb level (two_mass, rigid). Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 1–1.5: static over kinetic friction of steel on a polymer liner.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "stribeck_rad_s",
@@ -347,6 +379,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.002608, 0.001, 1.0, 0.001),
         equation: "",
         doc: "Speed over which the friction falls from breakaway to Coulomb (two_mass, rigid). Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0.002–0.2 rad/s, on a log scale: 0.06–6 mm/s of cable at the 32 mm pulley, the range reported for lubricated steel on polymers.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "phi_ref_src",
@@ -359,6 +392,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "(11)",
         doc: "Where the feedback linearisation (11) takes its bending angle from. given: φ_ref, whatever the sheath does, as on an exosuit without a bending sensor. true: the plant's own φ, as when the bend is set by hand and entered, which is how the paper's Table I runs read (it names φ_ref only for Fig. 11, where it is 90° at both bends).",
+        matters_when: &[],
     },
     ParamSpec {
         key: "phi_ref_deg",
@@ -368,6 +402,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.0, 0.0, 720.0, 1.0),
         equation: "(11)",
         doc: "The bending angle the feedback linearisation (11) assumes when phi_ref_src = given. It is not measured on a real exosuit; the gap to the true φ is the paper's point. Fig. 11 uses 90°.",
+        matters_when: &[("phi_ref_src", &["given"])],
     },
     ParamSpec {
         key: "mu_ref",
@@ -377,6 +412,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.1, 0.0, 1.0, 0.005),
         equation: "(11)",
         doc: "The friction coefficient the feedback linearisation (11) assumes. The paper: 0.1.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "ctrl",
@@ -389,6 +425,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "Sec. III",
         doc: "twisting: the modified twisting law (13)/(18) with feedback linearisation (11). pid: PID on the torque. adaptive: a Slotine–Li adaptive friction compensator, a documented stand-in for the paper's unidentified reference [9].",
+        matters_when: &[],
     },
     ParamSpec {
         key: "l1",
@@ -398,6 +435,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(4.0, 0.0, 1000.0, 0.1),
         equation: "(13)",
         doc: "Velocity gain of the twisting law. The paper: 4 (6 in Fig. 11). Theorem 1 asks λ1 > λ0.",
+        matters_when: &[("ctrl", &["twisting"])],
     },
     ParamSpec {
         key: "l2",
@@ -407,6 +445,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(40.0, 0.0, 10000.0, 1.0),
         equation: "(13)",
         doc: "Position gain of the twisting law. The paper: 40.",
+        matters_when: &[("ctrl", &["twisting"])],
     },
     ParamSpec {
         key: "alpha",
@@ -416,6 +455,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.5, 0.01, 0.99, 0.01),
         equation: "(13), (16)",
         doc: "Homogeneity exponent in (0, 1): the law is continuous and finite-time. (16) asks α = 1 − ε. The paper: 0.5.",
+        matters_when: &[("ctrl", &["twisting"])],
     },
     ParamSpec {
         key: "kp",
@@ -425,6 +465,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(140.0, 0.0, 10000.0, 1.0),
         equation: "Sec. V-C",
         doc: "Proportional gain of the PID: iqControl counts per degree with pid_units = lk, N·m/rad with pid_units = si. The paper: 140.",
+        matters_when: &[("ctrl", &["pid"])],
     },
     ParamSpec {
         key: "ki",
@@ -434,6 +475,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(1.0, 0.0, 10000.0, 0.1),
         equation: "Sec. V-C",
         doc: "Integral gain of the PID: iqControl counts per degree·s with pid_units = lk, N·m/(rad·s) with pid_units = si. The paper: 1.",
+        matters_when: &[("ctrl", &["pid"])],
     },
     ParamSpec {
         key: "kd",
@@ -443,6 +485,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(4.0, 0.0, 1000.0, 0.1),
         equation: "Sec. V-C",
         doc: "Derivative gain of the PID: iqControl counts per °/s with pid_units = lk, N·m·s/rad with pid_units = si. The paper: 4.",
+        matters_when: &[("ctrl", &["pid"])],
     },
     ParamSpec {
         key: "pid_vel",
@@ -455,6 +498,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "Sec. V-C",
         doc: "diff: the PID differentiates by backward difference, as a plain PID does. obs: it uses the selected observer's estimate.",
+        matters_when: &[("ctrl", &["pid"])],
     },
     ParamSpec {
         key: "pid_units",
@@ -467,6 +511,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "Sec. V-C",
         doc: "What the PID gains are in. si: N·m per rad (Kp), per rad·s (Ki), per rad/s (Kd). lk: the LK motor's iqControl counts per degree (±2048 counts ↔ ±33 A, so one count is 33/2048 A × Kt × N of torque), as a program that sends the PID's output straight as the 0xA1 torque command would.",
+        matters_when: &[("ctrl", &["pid"])],
     },
     ParamSpec {
         key: "ad_lambda",
@@ -476,6 +521,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(55.0, 0.0, 1000.0, 1.0),
         equation: "Sec. V-C",
         doc: "Sliding-surface slope s = ė + λe of the adaptive stand-in. 55: the largest of 65, 55, 50, … at which the stand-in settles without a limit cycle on the calibrated plant at every bend (docs/REPRODUCTION.md); control.md's starting point is 65.",
+        matters_when: &[("ctrl", &["adaptive"])],
     },
     ParamSpec {
         key: "ad_kd",
@@ -485,6 +531,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.18, 0.0, 100.0, 0.01),
         equation: "Sec. V-C",
         doc: "Feedback gain on the sliding variable s.",
+        matters_when: &[("ctrl", &["adaptive"])],
     },
     ParamSpec {
         key: "ad_gamma_i",
@@ -494,6 +541,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.001, 0.0, 10.0, 0.0001),
         equation: "Sec. V-C",
         doc: "Adaptation gain of the inertia estimate.",
+        matters_when: &[("ctrl", &["adaptive"])],
     },
     ParamSpec {
         key: "ad_gamma_c",
@@ -503,6 +551,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.01, 0.0, 10.0, 0.001),
         equation: "Sec. V-C",
         doc: "Adaptation gain of the Coulomb estimate.",
+        matters_when: &[("ctrl", &["adaptive"])],
     },
     ParamSpec {
         key: "ad_gamma_v",
@@ -512,6 +561,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(1e-3, 0.0, 10.0, 1e-4),
         equation: "Sec. V-C",
         doc: "Adaptation gain of the viscous estimate.",
+        matters_when: &[("ctrl", &["adaptive"])],
     },
     ParamSpec {
         key: "ad_i0_kgm2",
@@ -521,6 +571,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.013, 0.0, 1.0, 0.001),
         equation: "Sec. V-C",
         doc: "Initial inertia estimate.",
+        matters_when: &[("ctrl", &["adaptive"])],
     },
     ParamSpec {
         key: "ad_fc0_nm",
@@ -530,6 +581,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.02, 0.0, 10.0, 0.001),
         equation: "Sec. V-C",
         doc: "Initial Coulomb-friction estimate.",
+        matters_when: &[("ctrl", &["adaptive"])],
     },
     ParamSpec {
         key: "ad_fv0_nms_per_rad",
@@ -539,6 +591,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.005, 0.0, 10.0, 0.001),
         equation: "Sec. V-C",
         doc: "Initial viscous-friction estimate.",
+        matters_when: &[("ctrl", &["adaptive"])],
     },
     ParamSpec {
         key: "ad_veps_rad_s",
@@ -548,6 +601,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.01, 0.0001, 10.0, 0.001),
         equation: "Sec. V-C",
         doc: "Velocity scale of tanh(θ̇/v_ε) in the Coulomb regressor.",
+        matters_when: &[("ctrl", &["adaptive"])],
     },
     ParamSpec {
         key: "obs",
@@ -560,6 +614,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "(15)",
         doc: "sto_explicit: the super-twisting observer (15) by explicit Euler, as the paper apparently ran it. sto_implicit: the same observer by implicit Euler, chattering-free at h = 5 ms. diff: backward difference of the measurement.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "obs_input",
@@ -572,6 +627,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "(15)",
         doc: "The known input of the observer's velocity update (15). model: the acceleration the nominal model (10) predicts for the applied torque, converted to the law's units. law: the law's own number, (τ − τd feed-forward)/I, as it is, as a program that keeps angles in degrees end to end feeds it; the same as model when gain_units = rad.",
+        matters_when: &[("obs", &["sto_implicit", "sto_explicit"])],
     },
     ParamSpec {
         key: "k1",
@@ -581,6 +637,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(950.0, 0.0, 100000.0, 1.0),
         equation: "(15), (19)",
         doc: "Gain of the |e|^ε term. The paper: 950 (600 in Fig. 11).",
+        matters_when: &[("obs", &["sto_implicit", "sto_explicit"])],
     },
     ParamSpec {
         key: "k2",
@@ -590,6 +647,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(60.0, 0.0, 100000.0, 1.0),
         equation: "(15), (19)",
         doc: "Linear gain of the position update; (19) asks k2 > 1. The paper: 60.",
+        matters_when: &[("obs", &["sto_implicit", "sto_explicit"])],
     },
     ParamSpec {
         key: "k3",
@@ -599,6 +657,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(12.0, 0.0, 100000.0, 0.1),
         equation: "(15), (19)",
         doc: "Gain of the sign term of the velocity update. The paper: 12.",
+        matters_when: &[("obs", &["sto_implicit", "sto_explicit"])],
     },
     ParamSpec {
         key: "k4",
@@ -608,6 +667,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(3400.0, 0.0, 1000000.0, 10.0),
         equation: "(15), (19)",
         doc: "Linear gain of the velocity update. The paper: 3400.",
+        matters_when: &[("obs", &["sto_implicit", "sto_explicit"])],
     },
     ParamSpec {
         key: "eps",
@@ -617,6 +677,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.5, 0.5, 0.6666666666666666, 0.01),
         equation: "(15), (16)",
         doc: "Exponent of the observer's nonlinear term, in [1/2, 2/3] by (16). 1/2 is the classic super-twisting observer.",
+        matters_when: &[("obs", &["sto_implicit", "sto_explicit"])],
     },
     ParamSpec {
         key: "gain_units",
@@ -629,6 +690,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "Sec. V-C",
         doc: "The laws have fractional powers, so one gain set acts differently on degrees and on radians. deg: the twisting law and the observer see angles in degrees and the law's output is used as it is, as the paper's implementation evidently did. rad: SI throughout.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "lambda0_src",
@@ -641,6 +703,7 @@ pub const PARAMS: &[ParamSpec] = &[
         },
         equation: "(14)",
         doc: "derived: λ0 is the bound of the disturbance w over φ ∈ [0, φ] (Fig. 2), in the law's units. given: use the value of lambda0.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "lambda0",
@@ -650,6 +713,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.5, 0.0, 100000.0, 0.01),
         equation: "(14)",
         doc: "The disturbance growth bound of (14), used when lambda0_src = given.",
+        matters_when: &[("lambda0_src", &["given"])],
     },
     ParamSpec {
         key: "h_ms",
@@ -659,6 +723,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(5.0, 0.1, 50.0, 0.1),
         equation: "Sec. V-C",
         doc: "Period of the controller and observer, with zero-order hold. The rig: 200 Hz, h = 5 ms.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "plant_dt_ms",
@@ -668,6 +733,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.1, 0.01, 1.0, 0.01),
         equation: "",
         doc: "Fixed integration step of the plant. Each control period is split into whole sub-steps no longer than this.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "cpr",
@@ -677,6 +743,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: integer(8192.0, 0.0, 1048576.0),
         equation: "Sec. V-A",
         doc: "Resolution of the secondary encoder (AMT102: 2048 PPR × 4 = 8192; the paper writes 8196). 0 means an ideal, unquantised measurement.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "noise_counts",
@@ -686,6 +753,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.1067, 0.0, 100.0, 0.1),
         equation: "Sec. V-C",
         doc: "Standard deviation of Gaussian noise added to the encoder reading, in counts, before quantisation. Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0–1.5 counts: a quadrature encoder reads whole counts, and the AMT102's capacitive sensing flickers by a count at most; docs/REPRODUCTION.md shows how the trends move with it.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "jitter_ms",
@@ -695,6 +763,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(1.459, 0.0, 2.0, 0.01),
         equation: "Sec. V-A",
         doc: "Standard deviation of when each sample is really taken around its nominal time k·h (Gaussian, cut at ±0.45 h, seeded by `seed`). The laws and the backward difference still divide by h, so a late sample reads as speed. 0 for a hard real-time loop. Fitted by `bowden calibrate` (docs/REPRODUCTION.md); bounds 0–2 ms: a Raspberry Pi running Linux, as the paper's rig did, wakes a 200 Hz loop late by tenths of a millisecond to a few; beyond 2 ms rms it would not hold 200 Hz.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "seed",
@@ -704,6 +773,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: integer(1.0, 0.0, 4294967295.0),
         equation: "",
         doc: "Seed of the encoder noise. The same seed gives the same run, bit for bit.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "tau_max_nm",
@@ -713,6 +783,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(2.5, 0.01, 2.5, 0.01),
         equation: "Sec. V-A",
         doc: "Every command is clamped to ±this. The MG4005v2 peaks at 2.5 N·m (1 N·m nominal).",
+        matters_when: &[],
     },
     ParamSpec {
         key: "kt_nm_per_a",
@@ -722,6 +793,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(0.06, 0.001, 1.0, 0.001),
         equation: "(21)",
         doc: "Motor torque constant for the current i = τ / (Kt N) of the Joule index (21). MG4005: 0.06 N·m/A.",
+        matters_when: &[],
     },
     ParamSpec {
         key: "gear",
@@ -731,6 +803,7 @@ pub const PARAMS: &[ParamSpec] = &[
         kind: number(10.0, 1.0, 100.0, 1.0),
         equation: "Sec. V-A",
         doc: "Motor gearbox ratio. MG4005v2: 10:1.",
+        matters_when: &[],
     },
 ];
 
