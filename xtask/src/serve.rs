@@ -1,6 +1,14 @@
 //! A small static file server for the site: correct MIME types (wasm as
 //! `application/wasm`) and the page's Content-Security-Policy as a header.
 //!
+//! Hardened for a machine on a network it does not control: at most
+//! [`MAX_CONNECTIONS`] at once (more are refused with 503 at once), a
+//! request head must arrive within [`HEAD_TIMEOUT`] of its first byte (a
+//! slow-header client gets 408 and the close), an idle keep-alive
+//! connection is closed after [`IDLE_TIMEOUT`], no path (symlinks included)
+//! resolves outside the site, and the `Host` must name this machine's
+//! loopback (DNS rebinding gets 421).
+//!
 //! One thread a connection, on `std::net`, with `httparse` reading the
 //! request head. A browser opens six connections at once and keeps them
 //! open between requests; a pool in which a connection waits for a free
@@ -13,14 +21,20 @@
 use std::io::{ErrorKind, Read, Write};
 use std::net::{Shutdown, TcpListener, TcpStream};
 use std::path::{Component, Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::thread::JoinHandle;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use crate::proc::Result;
 
 /// A keep-alive connection with no request for this long is closed.
-pub const IDLE_TIMEOUT: Duration = Duration::from_secs(30);
+pub const IDLE_TIMEOUT: Duration = Duration::from_secs(15);
+/// A request head must be whole this long after its first byte.
+pub const HEAD_TIMEOUT: Duration = Duration::from_secs(10);
+/// Connections served at once; a browser opens six, a page's tests a few
+/// dozen at most.
+pub const MAX_CONNECTIONS: usize = 128;
 /// The longest request head read; a longer one is refused (431).
 const MAX_HEAD: usize = 16 * 1024;
 const MAX_HEADERS: usize = 64;
@@ -37,15 +51,48 @@ pub fn serve_forever(root: &Path, dir: &Path, port: u16) -> Result<()> {
 /// Starts serving `dir` on 127.0.0.1:`port` (0 picks a free port) in a
 /// thread, and returns its URL.
 pub fn spawn(root: &Path, dir: &Path, port: u16) -> Result<(String, JoinHandle<()>)> {
-    let site = Arc::new(Site {
-        dir: dir.to_path_buf(),
-        csp: content_security_policy(root)?,
-    });
+    spawn_with(root, dir, port, Limits::DEFAULT)
+}
+
+/// How much the server takes.
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    /// Connections served at once.
+    pub max_connections: usize,
+    /// A request head's time from its first byte.
+    pub head_timeout: Duration,
+    /// A keep-alive connection's time without a request.
+    pub idle_timeout: Duration,
+}
+
+impl Limits {
+    /// The served site's.
+    pub const DEFAULT: Limits = Limits {
+        max_connections: MAX_CONNECTIONS,
+        head_timeout: HEAD_TIMEOUT,
+        idle_timeout: IDLE_TIMEOUT,
+    };
+}
+
+/// [`spawn`] with other limits (the tests' short ones).
+pub fn spawn_with(
+    root: &Path,
+    dir: &Path,
+    port: u16,
+    limits: Limits,
+) -> Result<(String, JoinHandle<()>)> {
     let listener = TcpListener::bind(("127.0.0.1", port))
         .map_err(|e| format!("cannot listen on 127.0.0.1:{port}: {e}"))?;
     let addr = listener
         .local_addr()
         .map_err(|e| format!("the server has no address: {e}"))?;
+    let site = Arc::new(Site {
+        dir: dir.to_path_buf(),
+        csp: content_security_policy(root)?,
+        port: addr.port(),
+        limits,
+        open: AtomicUsize::new(0),
+    });
     let url = format!("http://{addr}/");
     let handle = std::thread::spawn(move || {
         for stream in listener.incoming() {
@@ -56,10 +103,18 @@ pub fn spawn(root: &Path, dir: &Path, port: u16) -> Result<(String, JoinHandle<(
                 std::thread::sleep(Duration::from_millis(10));
                 continue;
             };
+            if site.open.fetch_add(1, Ordering::SeqCst) >= site.limits.max_connections {
+                site.open.fetch_sub(1, Ordering::SeqCst);
+                refuse_busy(stream);
+                continue;
+            }
             let site = Arc::clone(&site);
             let spawned = std::thread::Builder::new()
                 .name("serve-connection".into())
-                .spawn(move || site.connection(stream));
+                .spawn(move || {
+                    site.connection(stream);
+                    site.open.fetch_sub(1, Ordering::SeqCst);
+                });
             if let Err(e) = spawned {
                 eprintln!("serve: cannot start a thread for a connection: {e}");
             }
@@ -68,9 +123,30 @@ pub fn spawn(root: &Path, dir: &Path, port: u16) -> Result<(String, JoinHandle<(
     Ok((url, handle))
 }
 
+/// Over the cap: 503 and the close, from the accepting thread, without
+/// waiting on the client.
+fn refuse_busy(mut stream: TcpStream) {
+    stream
+        .set_write_timeout(Some(Duration::from_millis(100)))
+        .ok();
+    let body = "service unavailable: too many connections\n";
+    let reply = format!(
+        "HTTP/1.1 503 Service Unavailable\r\nContent-Type: text/plain; charset=utf-8\r\n\
+         Content-Length: {}\r\nRetry-After: 1\r\nConnection: close\r\n\r\n{body}",
+        body.len()
+    );
+    stream.write_all(reply.as_bytes()).ok();
+    stream.shutdown(Shutdown::Both).ok();
+}
+
 struct Site {
     dir: PathBuf,
     csp: String,
+    /// The port it listens on, for the `Host` check.
+    port: u16,
+    limits: Limits,
+    /// Connections open now.
+    open: AtomicUsize,
 }
 
 /// What one request gets, and what follows it on the connection.
@@ -120,9 +196,11 @@ impl Site {
     /// asks to, idles for [`IDLE_TIMEOUT`] or sends what is not HTTP.
     fn connection(&self, mut stream: TcpStream) {
         // Errors here are a client that went away: nothing to report.
-        stream.set_read_timeout(Some(IDLE_TIMEOUT)).ok();
+        stream.set_read_timeout(Some(self.limits.idle_timeout)).ok();
         // A client that stops reading cannot hold the thread either.
-        stream.set_write_timeout(Some(IDLE_TIMEOUT)).ok();
+        stream
+            .set_write_timeout(Some(self.limits.idle_timeout))
+            .ok();
         stream.set_nodelay(true).ok();
         let mut buf: Vec<u8> = Vec::with_capacity(4096);
         while let Some(answer) = self.next_request(&mut stream, &mut buf) {
@@ -140,6 +218,11 @@ impl Site {
     /// Reads one request head into `buf` (more bytes as needed) and answers
     /// it. `None`: the connection is over (closed, idle, broken).
     fn next_request(&self, stream: &mut TcpStream, buf: &mut Vec<u8>) -> Option<Answer> {
+        // The head's clock starts at its first byte (an idle connection
+        // waits on the idle timeout instead); each read may take only what
+        // is left of it, so one byte at a time cannot hold the thread.
+        let mut head_deadline =
+            (!buf.is_empty()).then(|| Instant::now() + self.limits.head_timeout);
         loop {
             let mut headers = [httparse::EMPTY_HEADER; MAX_HEADERS];
             let mut request = httparse::Request::new(&mut headers);
@@ -156,12 +239,18 @@ impl Site {
                             .map(|h| String::from_utf8_lossy(h.value).to_ascii_lowercase())
                     };
                     let connection = header("connection").unwrap_or_default();
+                    let host_ok = match header("host") {
+                        Some(host) => self.is_our_host(&host),
+                        // HTTP/1.0 may leave it out; 1.1 must send it.
+                        None => !http_1_1,
+                    };
                     let has_body = header("content-length").is_some_and(|v| v.trim() != "0")
                         || header("transfer-encoding").is_some();
                     // A body is never read, so a request with one ends the
                     // connection.
                     let keep_alive = http_1_1 && !connection.contains("close") && !has_body;
                     let reply = match method {
+                        _ if !host_ok => Reply::text(421, "Misdirected Request"),
                         "GET" | "HEAD" => self.file(path),
                         _ => Reply::text(405, "Method Not Allowed"),
                     };
@@ -187,14 +276,42 @@ impl Site {
                 }
                 Err(_) => return Some(Answer::closing(Reply::text(400, "Bad Request"))),
             }
+            if let Some(deadline) = head_deadline {
+                let left = deadline.saturating_duration_since(Instant::now());
+                if left.is_zero() {
+                    return Some(Answer::closing(Reply::text(408, "Request Timeout")));
+                }
+                stream.set_read_timeout(Some(left)).ok();
+            }
             let mut chunk = [0u8; 4096];
             match stream.read(&mut chunk) {
                 Ok(0) => return None,
-                Ok(n) => buf.extend_from_slice(&chunk[..n]),
+                Ok(n) => {
+                    head_deadline.get_or_insert_with(|| Instant::now() + self.limits.head_timeout);
+                    buf.extend_from_slice(&chunk[..n]);
+                }
                 Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e)
+                    if head_deadline.is_some()
+                        && matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) =>
+                {
+                    return Some(Answer::closing(Reply::text(408, "Request Timeout")));
+                }
                 Err(_) => return None,
             }
         }
+    }
+
+    /// True when `host` (lower-cased) names this server on the loopback:
+    /// `127.0.0.1`, `localhost` or `[::1]`, with this port or none. Any
+    /// other name is a page that was not loaded from here (DNS rebinding).
+    fn is_our_host(&self, host: &str) -> bool {
+        let (name, port) = match host.rsplit_once(':') {
+            Some((name, port)) if !name.is_empty() && !port.contains(']') => (name, Some(port)),
+            _ => (host, None),
+        };
+        let port_ok = port.is_none_or(|p| p.parse::<u16>() == Ok(self.port));
+        port_ok && matches!(name, "127.0.0.1" | "localhost" | "[::1]")
     }
 
     fn file(&self, url: &str) -> Reply {
@@ -240,6 +357,7 @@ fn write_reply(stream: &mut TcpStream, answer: &Answer, csp: &str) -> std::io::R
     let head = format!(
         "HTTP/1.1 {} {}\r\nContent-Type: {}\r\nContent-Length: {}\r\n\
          Content-Security-Policy: {csp}\r\nX-Content-Type-Options: nosniff\r\n\
+         Referrer-Policy: no-referrer\r\nPermissions-Policy: {PERMISSIONS}\r\n\
          Cache-Control: no-cache\r\n{}Connection: {}\r\n\r\n",
         reply.status,
         reply.reason,
@@ -265,8 +383,13 @@ fn write_reply(stream: &mut TcpStream, answer: &Answer, csp: &str) -> std::io::R
     stream.flush()
 }
 
+/// What the page may ask of the browser: Web Serial and WebUSB from this
+/// origin only, for the hardware link; nothing else.
+const PERMISSIONS: &str = "serial=(self), usb=(self), camera=(), microphone=(), geolocation=()";
+
 /// The file under `dir` for a request path, or `None` for anything that
-/// would leave `dir`.
+/// would leave `dir`, a symlink that points out of it included (both are
+/// resolved to their real paths first).
 fn resolve(dir: &Path, url: &str) -> Option<PathBuf> {
     let path = url.split(['?', '#']).next().unwrap_or("/");
     let path = if path.ends_with('/') {
@@ -275,11 +398,15 @@ fn resolve(dir: &Path, url: &str) -> Option<PathBuf> {
         path.to_string()
     };
     let relative = Path::new(path.trim_start_matches('/'));
-    relative
+    if !relative
         .components()
         .all(|c| matches!(c, Component::Normal(_)))
-        .then(|| dir.join(relative))
-        .filter(|p| p.is_file())
+    {
+        return None;
+    }
+    let real_dir = dir.canonicalize().ok()?;
+    let real = dir.join(relative).canonicalize().ok()?;
+    (real.starts_with(&real_dir) && real.is_file()).then_some(real)
 }
 
 fn mime_type(path: &Path) -> &'static str {
@@ -366,6 +493,10 @@ mod tests {
     /// A fresh site: `dir` under the system's temporary folder, with one
     /// script, served with the repository's CSP.
     fn serve_scratch(name: &str) -> (std::net::SocketAddr, PathBuf) {
+        serve_scratch_with(name, Limits::DEFAULT)
+    }
+
+    fn serve_scratch_with(name: &str, limits: Limits) -> (std::net::SocketAddr, PathBuf) {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"))
             .parent()
             .unwrap_or(Path::new("."))
@@ -373,7 +504,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("bowden-serve-{name}-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap_or_default();
         std::fs::write(dir.join("a.js"), "export const a = 1;\n").unwrap_or_default();
-        let (url, _thread) = spawn(&root, &dir, 0).unwrap_or_else(|e| panic!("{e}"));
+        let (url, _thread) = spawn_with(&root, &dir, 0, limits).unwrap_or_else(|e| panic!("{e}"));
         let addr = url
             .trim_start_matches("http://")
             .trim_end_matches('/')
@@ -434,7 +565,7 @@ mod tests {
     fn get(s: &mut TcpStream, path: &str) -> (u16, Vec<(String, String)>, Vec<u8>) {
         write!(
             s,
-            "GET {path} HTTP/1.1\r\nHost: x\r\nConnection: keep-alive\r\n\r\n"
+            "GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: keep-alive\r\n\r\n"
         )
         .unwrap_or_default();
         response(s, false)
@@ -459,7 +590,7 @@ mod tests {
         // ...and opens more at once for a page's modules.
         let mut burst: Vec<TcpStream> = (0..12).map(|_| connect(addr)).collect();
         for s in &mut burst {
-            write!(s, "GET /a.js HTTP/1.1\r\nHost: x\r\n\r\n").unwrap_or_default();
+            write!(s, "GET /a.js HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").unwrap_or_default();
         }
         for s in &mut burst {
             let (status, headers, body) = response(s, false);
@@ -482,7 +613,7 @@ mod tests {
         let (addr, dir) = serve_scratch("head");
         let mut s = connect(addr);
         let (_, get_headers, body) = get(&mut s, "/a.js?v=2");
-        write!(s, "HEAD /a.js HTTP/1.1\r\nHost: x\r\n\r\n").unwrap_or_default();
+        write!(s, "HEAD /a.js HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").unwrap_or_default();
         let (status, headers, _) = response(&mut s, true);
         assert_eq!(status, 200);
         assert_eq!(header(&headers, "content-length"), body.len().to_string());
@@ -506,13 +637,13 @@ mod tests {
             (404, "keep-alive")
         );
         assert_eq!(get(&mut s, "/../Cargo.toml").0, 404);
-        write!(s, "DELETE /a.js HTTP/1.1\r\nHost: x\r\n\r\n").unwrap_or_default();
+        write!(s, "DELETE /a.js HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").unwrap_or_default();
         let (status, headers, _) = response(&mut s, false);
         assert_eq!((status, header(&headers, "allow")), (405, "GET, HEAD"));
 
         let mut many = connect(addr);
         let lines: String = (0..100).map(|i| format!("X-{i}: y\r\n")).collect();
-        write!(many, "GET /a.js HTTP/1.1\r\nHost: x\r\n{lines}\r\n").unwrap_or_default();
+        write!(many, "GET /a.js HTTP/1.1\r\nHost: 127.0.0.1\r\n{lines}\r\n").unwrap_or_default();
         assert_eq!(response(&mut many, false).0, 431);
 
         // A body is not read: the reply still arrives whole, then the close.
@@ -520,7 +651,7 @@ mod tests {
         let body = "z".repeat(200_000);
         write!(
             post,
-            "POST /a.js HTTP/1.1\r\nHost: x\r\nContent-Length: {}\r\n\r\n",
+            "POST /a.js HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: {}\r\n\r\n",
             body.len()
         )
         .unwrap_or_default();
@@ -548,13 +679,156 @@ mod tests {
         let mut s = connect(addr);
         write!(
             s,
-            "GET /a.js HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"
+            "GET /a.js HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n"
         )
         .unwrap_or_default();
         let (status, headers, _) = response(&mut s, false);
         assert_eq!((status, header(&headers, "connection")), (200, "close"));
         let mut rest = [0u8; 16];
         assert_eq!(s.read(&mut rest).unwrap_or(99), 0);
+        std::fs::remove_dir_all(dir).unwrap_or_default();
+    }
+
+    #[test]
+    fn a_slow_header_is_cut_at_the_head_timeout_with_408() {
+        let limits = Limits {
+            head_timeout: Duration::from_millis(400),
+            ..Limits::DEFAULT
+        };
+        let (addr, dir) = serve_scratch_with("slow", limits);
+        let mut s = connect(addr);
+        let start = Instant::now();
+        // A byte every 100 ms: each read would reset a plain read timeout.
+        let head = b"GET /a.js HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: ";
+        let mut refused = false;
+        for b in head.iter().chain(b"aaaaaaaaaaaaaaaaaaaaaaaaaaaaaa".iter()) {
+            if s.write_all(&[*b]).is_err() {
+                refused = true;
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(100));
+            if start.elapsed() > Duration::from_millis(800) {
+                break;
+            }
+        }
+        let (status, headers, _) = response(&mut s, false);
+        assert_eq!(
+            (status, header(&headers, "connection")),
+            (408, "close"),
+            "{refused}"
+        );
+        let elapsed = start.elapsed();
+        assert!(elapsed < Duration::from_millis(1500), "{elapsed:?}");
+        std::fs::remove_dir_all(dir).unwrap_or_default();
+    }
+
+    #[test]
+    fn connections_over_the_cap_get_503_at_once_and_a_freed_slot_serves_again() {
+        let limits = Limits {
+            max_connections: 3,
+            ..Limits::DEFAULT
+        };
+        let (addr, dir) = serve_scratch_with("cap", limits);
+        let mut held: Vec<TcpStream> = (0..3).map(|_| connect(addr)).collect();
+        for s in &mut held {
+            assert_eq!(get(s, "/a.js").0, 200);
+        }
+        let mut extra = connect(addr);
+        let start = Instant::now();
+        write!(extra, "GET /a.js HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").unwrap_or_default();
+        let (status, headers, _) = response(&mut extra, false);
+        assert_eq!((status, header(&headers, "retry-after")), (503, "1"));
+        assert!(start.elapsed() < Duration::from_secs(1));
+        // One closes: its slot serves the next.
+        drop(held.pop());
+        let deadline = Instant::now() + Duration::from_secs(5);
+        loop {
+            let mut next = connect(addr);
+            write!(next, "GET /a.js HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").unwrap_or_default();
+            let status = response(&mut next, false).0;
+            if status == 200 {
+                break;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "the freed slot never served: {status}"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        std::fs::remove_dir_all(dir).unwrap_or_default();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symlink_out_of_the_site_is_not_followed() {
+        let (addr, dir) = serve_scratch("symlink");
+        let outside =
+            std::env::temp_dir().join(format!("bowden-serve-secret-{}", std::process::id()));
+        std::fs::write(&outside, "secret\n").unwrap_or_default();
+        std::os::unix::fs::symlink(&outside, dir.join("planted.txt")).unwrap_or_default();
+        std::os::unix::fs::symlink(dir.join("a.js"), dir.join("inside.js")).unwrap_or_default();
+        std::os::unix::fs::symlink(std::env::temp_dir(), dir.join("tmp")).unwrap_or_default();
+        let mut s = connect(addr);
+        assert_eq!(get(&mut s, "/planted.txt").0, 404);
+        assert_eq!(
+            get(
+                &mut s,
+                &format!(
+                    "/tmp/{}",
+                    outside.file_name().unwrap_or_default().to_string_lossy()
+                )
+            )
+            .0,
+            404
+        );
+        assert_eq!(
+            get(&mut s, "/inside.js").0,
+            200,
+            "a link within the site is fine"
+        );
+        std::fs::remove_file(outside).unwrap_or_default();
+        std::fs::remove_dir_all(dir).unwrap_or_default();
+    }
+
+    #[test]
+    fn only_this_machines_loopback_names_are_served() {
+        let (addr, dir) = serve_scratch("host");
+        let port = addr.port();
+        for (host, status) in [
+            (format!("127.0.0.1:{port}"), 200),
+            (format!("localhost:{port}"), 200),
+            (format!("[::1]:{port}"), 200),
+            ("localhost".to_string(), 200),
+            (format!("evil.example:{port}"), 421),
+            ("evil.example".to_string(), 421),
+            (format!("127.0.0.1:{}", port.wrapping_add(1)), 421),
+            (format!("127.0.0.1.evil.example:{port}"), 421),
+        ] {
+            let mut s = connect(addr);
+            write!(s, "GET /a.js HTTP/1.1\r\nHost: {host}\r\n\r\n").unwrap_or_default();
+            assert_eq!(response(&mut s, false).0, status, "{host}");
+        }
+        // HTTP/1.1 without a Host is refused too; 1.0 may leave it out.
+        let mut s = connect(addr);
+        write!(s, "GET /a.js HTTP/1.1\r\n\r\n").unwrap_or_default();
+        assert_eq!(response(&mut s, false).0, 421);
+        let mut s = connect(addr);
+        write!(s, "GET /a.js HTTP/1.0\r\n\r\n").unwrap_or_default();
+        assert_eq!(response(&mut s, false).0, 200);
+        std::fs::remove_dir_all(dir).unwrap_or_default();
+    }
+
+    #[test]
+    fn every_reply_says_no_referrer_and_what_the_page_may_use() {
+        let (addr, dir) = serve_scratch("headers");
+        let mut s = connect(addr);
+        let (_, headers, _) = get(&mut s, "/a.js");
+        assert_eq!(header(&headers, "referrer-policy"), "no-referrer");
+        let permissions = header(&headers, "permissions-policy");
+        assert!(
+            permissions.contains("serial=(self)") && permissions.contains("usb=(self)"),
+            "{permissions}"
+        );
         std::fs::remove_dir_all(dir).unwrap_or_default();
     }
 }

@@ -33,43 +33,75 @@ pub fn build(root: &Path, dir: &Path) -> Result<PathBuf> {
         ])
         .current_dir(root))?;
 
-    prepare_dir(dir)?;
     let wasm = root
         .join("target")
         .join(WASM_TARGET)
         .join("release/bowden_wasm.wasm");
-    run(Command::new(&bindgen.cli)
-        .args(["--target", "web", "--no-typescript", "--out-dir"])
-        .arg(dir.join("pkg"))
-        .arg(&wasm))?;
-
-    copy(&root.join("index.html"), &dir.join("index.html"))?;
-    copy_tree(&root.join("web"), &dir.join("web"))?;
-    let uplot = root.join("node_modules/uplot");
-    for (from, to) in [
-        ("dist/uPlot.esm.js", "uPlot.esm.js"),
-        ("dist/uPlot.min.css", "uPlot.min.css"),
-        ("LICENSE", "LICENSE"),
-    ] {
-        copy(&uplot.join(from), &dir.join("vendor/uplot").join(to))?;
-    }
-    std::fs::write(dir.join(MARKER), "built by cargo xtask\n")
-        .map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
+    install_fresh(dir, |fresh| {
+        run(Command::new(&bindgen.cli)
+            .args(["--target", "web", "--no-typescript", "--out-dir"])
+            .arg(fresh.join("pkg"))
+            .arg(&wasm))?;
+        copy(&root.join("index.html"), &fresh.join("index.html"))?;
+        copy_tree(&root.join("web"), &fresh.join("web"))?;
+        let uplot = root.join("node_modules/uplot");
+        for (from, to) in [
+            ("dist/uPlot.esm.js", "uPlot.esm.js"),
+            ("dist/uPlot.min.css", "uPlot.min.css"),
+            ("LICENSE", "LICENSE"),
+        ] {
+            copy(&uplot.join(from), &fresh.join("vendor/uplot").join(to))?;
+        }
+        Ok(())
+    })?;
     Ok(dir.to_path_buf())
 }
 
-/// Empties `dir` if it is a site we built; refuses to touch any other
-/// non-empty folder.
-fn prepare_dir(dir: &Path) -> Result<()> {
-    if dir.join(MARKER).exists() {
-        std::fs::remove_dir_all(dir).map_err(|e| format!("cannot clear {}: {e}", dir.display()))?;
-    } else if std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_some()) {
+/// Builds a site with `fill` into a fresh folder beside `dir`, then swaps
+/// it in: a server already serving `dir` never finds it half built or
+/// deleted (it reads its files by path, so it serves the new build from the
+/// swap on). Refuses to replace a non-empty folder that is not a site built
+/// here.
+pub fn install_fresh(dir: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    if !dir.join(MARKER).exists() && std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_some()) {
         return Err(format!(
             "{} exists and is not a site built by xtask; choose an empty or new folder",
             dir.display()
         ));
     }
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
+    let parent = dir.parent().unwrap_or(Path::new("."));
+    let name = dir
+        .file_name()
+        .map_or_else(|| "site".into(), |n| n.to_string_lossy().into_owned());
+    let pid = std::process::id();
+    let fresh = parent.join(format!(".{name}.new-{pid}"));
+    let old = parent.join(format!(".{name}.old-{pid}"));
+    for leftover in [&fresh, &old] {
+        if leftover.exists() {
+            std::fs::remove_dir_all(leftover)
+                .map_err(|e| format!("cannot clear {}: {e}", leftover.display()))?;
+        }
+    }
+    std::fs::create_dir_all(&fresh)
+        .map_err(|e| format!("cannot create {}: {e}", fresh.display()))?;
+    if let Err(e) = fill(&fresh) {
+        std::fs::remove_dir_all(&fresh).ok();
+        return Err(e);
+    }
+    std::fs::write(fresh.join(MARKER), "built by cargo xtask\n")
+        .map_err(|e| format!("cannot write {}: {e}", fresh.display()))?;
+    // Two renames: the folder is missing for the moment between them, not
+    // for the build.
+    if dir.exists() {
+        std::fs::rename(dir, &old)
+            .map_err(|e| format!("cannot move {} aside: {e}", dir.display()))?;
+    }
+    std::fs::rename(&fresh, dir).map_err(|e| format!("cannot put the new site in place: {e}"))?;
+    if old.exists() {
+        std::fs::remove_dir_all(&old)
+            .map_err(|e| format!("cannot remove {}: {e}", old.display()))?;
+    }
+    Ok(())
 }
 
 fn copy(from: &Path, to: &Path) -> Result<()> {
@@ -133,4 +165,67 @@ fn list_files(root: &Path, dir: &Path, out: &mut Vec<String>) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::install_fresh;
+    use std::io::{Read, Write};
+    use std::net::TcpStream;
+    use std::path::Path;
+
+    fn get(addr: &str, path: &str) -> String {
+        let mut s = TcpStream::connect(addr).unwrap_or_else(|e| panic!("{e}"));
+        write!(
+            s,
+            "GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n"
+        )
+        .unwrap_or_default();
+        let mut out = String::new();
+        s.read_to_string(&mut out).unwrap_or_default();
+        out
+    }
+
+    #[test]
+    fn a_rebuild_swaps_in_a_fresh_folder_under_a_running_server() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .unwrap_or(Path::new("."))
+            .to_path_buf();
+        let base = std::env::temp_dir().join(format!("bowden-site-swap-{}", std::process::id()));
+        std::fs::create_dir_all(&base).unwrap_or_default();
+        let dir = base.join("site");
+        install_fresh(&dir, |d| {
+            std::fs::write(d.join("a.js"), "1\n").map_err(|e| e.to_string())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+        let (url, _server) = crate::serve::spawn(&root, &dir, 0).unwrap_or_else(|e| panic!("{e}"));
+        let addr = url
+            .trim_start_matches("http://")
+            .trim_end_matches('/')
+            .to_string();
+        assert!(get(&addr, "/a.js").ends_with("\r\n\r\n1\n"));
+        // A failed build leaves the served site as it was.
+        let failed = install_fresh(&dir, |_| Err("the build failed".into()));
+        assert_eq!(failed, Err("the build failed".into()));
+        assert!(get(&addr, "/a.js").ends_with("\r\n\r\n1\n"));
+        // A rebuild: the running server serves the new files at once.
+        install_fresh(&dir, |d| {
+            std::fs::write(d.join("a.js"), "2\n").map_err(|e| e.to_string())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+        assert!(get(&addr, "/a.js").ends_with("\r\n\r\n2\n"));
+        // Nothing is left beside it.
+        let left: Vec<_> = std::fs::read_dir(&base)
+            .map(|d| d.filter_map(|e| e.ok()).map(|e| e.file_name()).collect())
+            .unwrap_or_default();
+        assert_eq!(left, vec![std::ffi::OsString::from("site")]);
+        // A folder that is not ours is never replaced.
+        let foreign = base.join("foreign");
+        std::fs::create_dir_all(&foreign).unwrap_or_default();
+        std::fs::write(foreign.join("notes.txt"), "mine").unwrap_or_default();
+        assert!(install_fresh(&foreign, |_| Ok(())).is_err());
+        assert!(foreign.join("notes.txt").exists());
+        std::fs::remove_dir_all(base).unwrap_or_default();
+    }
 }
