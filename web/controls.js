@@ -149,9 +149,24 @@ function control(spec, onChange, getValue, refreshers) {
       report(onChange(spec.key, String(value)));
     });
     number.addEventListener('change', () => {
-      const message = onChange(spec.key, number.value);
-      report(message);
-      if (!message) slider.value = String(toSlider(kind, Number(getValue(spec.key))));
+      const entered = number.value;
+      const message = onChange(spec.key, entered);
+      if (message) {
+        // Refused: the field says so, and shows again the value that runs.
+        const kept = getValue(spec.key);
+        report(`${message}; kept ${kept}`);
+        number.value = kept;
+        number.setAttribute('aria-invalid', 'true');
+        number.classList.remove('reverted');
+        // Restart the flash on a second refusal in a row.
+        void number.offsetWidth;
+        number.classList.add('reverted');
+        return;
+      }
+      report(null);
+      number.removeAttribute('aria-invalid');
+      number.classList.remove('reverted');
+      slider.value = String(toSlider(kind, Number(getValue(spec.key))));
     });
     refreshers.push(() => {
       const text = getValue(spec.key);

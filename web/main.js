@@ -152,11 +152,34 @@ function updateCaption() {
   $('mech-caption').textContent = `${model} plant, φ = ${sim.get('phi_deg')}° (the controller assumes ${sim.get('phi_ref_deg')}°), ${ctrl}, ${what}.`;
 }
 
+// The tension colour scale of the run: fixed for all its frames, so a
+// colour means the same tension from the first frame to the last.
+let tensionScaleN = 20;
+
+/** The run's largest cable tension (N), rounded up to a multiple of 10. */
+function runTensionScale() {
+  let lo = 0;
+  let hi = 0;
+  for (const t of cols.tau) {
+    if (t < lo) lo = t;
+    if (t > hi) hi = t;
+  }
+  let top = 20;
+  for (const tau of [lo, 0, hi]) {
+    const p = sim.tensionProfile(tau, 48);
+    for (const v of p.pull) top = Math.max(top, v);
+    for (const v of p.ret) top = Math.max(top, v);
+  }
+  return Math.ceil(top / 10) * 10;
+}
+
 /** Re-simulates and redraws everything that depends on the scenario. */
 function simulate() {
   const start = performance.now();
   sim.run();
   cols = readColumns();
+  tensionScaleN = runTensionScale();
+  $('mechanism').dataset.tensionMaxN = String(tensionScaleN);
   updatePlots();
   showMetrics($('metrics'), sim.metrics());
   showGainCheck($('gain-check'), $('gain-summary'), sim.gainCheck());
@@ -164,6 +187,7 @@ function simulate() {
   updateFig2();
   updateCaption();
   markFig6();
+  markStale();
   scheduleUrlUpdate();
   const dur = cols.t.at(-1) ?? 0;
   if (simTime > dur) simTime = 0;
@@ -179,8 +203,13 @@ function simulate() {
 // slider re-simulates at every step: the URL follows at most 4 times a
 // second, and always ends on the last state.
 let urlTimer = null;
+// A link with problems stays in the address bar, as the user typed or
+// received it, until the user edits something: then the page's own link
+// replaces it.
+let keepLinkUntilEdit = false;
+
 function scheduleUrlUpdate() {
-  if (urlTimer !== null) return;
+  if (urlTimer !== null || keepLinkUntilEdit) return;
   urlTimer = setTimeout(() => {
     urlTimer = null;
     const hash = `#${sim.link()}`;
@@ -189,6 +218,7 @@ function scheduleUrlUpdate() {
 }
 
 function onChange(key, text) {
+  keepLinkUntilEdit = false;
   try {
     sim.set(key, text);
   } catch (err) {
@@ -230,6 +260,7 @@ function drawFrameNow() {
     loadKg: num('load_kg'),
     armM: num('arm_m'),
     tension: sim.tensionProfile(tau, 48),
+    tensionMaxN: tensionScaleN,
     tSecs: cols.t[i],
   });
   $('scrub').value = String(i);
@@ -297,13 +328,25 @@ function showLinkErrors(errors) {
     li.textContent = e;
     list.append(li);
   }
-  banner.replaceChildren(title, list);
+  const dismiss = document.createElement('button');
+  dismiss.type = 'button';
+  dismiss.className = 'secondary dismiss';
+  dismiss.textContent = 'Dismiss';
+  dismiss.setAttribute('aria-label', 'Dismiss the link problems');
+  dismiss.addEventListener('click', () => {
+    banner.hidden = true;
+  });
+  const note = document.createElement('p');
+  note.className = 'hint';
+  note.textContent = 'The address bar keeps the link as it came until you change a setting.';
+  banner.replaceChildren(title, list, note, dismiss);
   banner.hidden = false;
 }
 
 function loadFromUrl() {
   const errors = Array.from(sim.loadLink(fragmentOf(location)));
   showLinkErrors(errors);
+  keepLinkUntilEdit = errors.length > 0;
   refreshControls?.();
 }
 
@@ -355,6 +398,8 @@ async function compare() {
   rows.push(['digest', ...runs.map((r) => r.digest)]);
   fillTable($('compare-table'), ['', 'twisting', 'PID', 'adaptive (stand-in)'], rows);
   panel.dataset.runs = String(runs.length);
+  compareLink = link;
+  markStale();
   panel.scrollIntoView({ behavior: 'smooth', block: 'start' });
 }
 
@@ -377,6 +422,8 @@ async function reproduceTable1() {
     return;
   }
   endWork(`Table I: 12 runs in ${(performance.now() - start).toFixed(0)} ms, off the main thread.`);
+  table1Link = link;
+  markStale();
   const panel = $('table1-panel');
   showTable1($('table1-table'), $('table1-trends'), result, paperTable1());
   panel.hidden = false;
@@ -384,6 +431,16 @@ async function reproduceTable1() {
 }
 
 let fig6Link = null;
+// The links the comparison and Table I were computed for.
+let compareLink = null;
+let table1Link = null;
+
+/** Says so on Compare and Table I when they are for earlier settings. */
+function markStale() {
+  const link = sim.link();
+  $('compare-stale').hidden = compareLink === null || compareLink === link;
+  $('table1-stale').hidden = table1Link === null || table1Link === link;
+}
 
 async function computeFig6() {
   const note = $('fig6-status');
@@ -443,12 +500,16 @@ function wire() {
       $('share-status').textContent = 'Select the text and copy it.';
     }
   });
-  $('export-csv').addEventListener('click', () => download('bowden-run.csv', sim.csv(), 'text/csv'));
-  $('export-json').addEventListener('click', () => download('bowden-run.json', sim.json(), 'application/json'));
+  // Each export is named by its run's digest; the CSV's first line and the
+  // JSON's `link` say which settings made it.
+  $('export-csv').addEventListener('click', () => download(`bowden-${sim.digest()}.csv`, sim.csv(), 'text/csv'));
+  $('export-json').addEventListener('click', () => download(`bowden-${sim.digest()}.json`, sim.json(), 'application/json'));
   $('open-about').addEventListener('click', () => $('about').showModal());
   $('close-about').addEventListener('click', () => $('about').close());
   $('compare').addEventListener('click', compare);
   $('reproduce').addEventListener('click', reproduceTable1);
+  $('table1-again').addEventListener('click', reproduceTable1);
+  $('compare-again').addEventListener('click', compare);
   $('compute-fig6').addEventListener('click', computeFig6);
   $('cancel-fig6').addEventListener('click', () => pool.cancel('fig6'));
   $('cancel-work').addEventListener('click', () => {
@@ -456,6 +517,7 @@ function wire() {
     pool.cancel('table1');
   });
   $('reset').addEventListener('click', () => {
+    keepLinkUntilEdit = false;
     sim.loadLink('');
     showLinkErrors([]);
     refreshControls();

@@ -35,7 +35,8 @@ export class Mechanism {
 
   /**
    * Draws one frame. `frame`: {phiDeg, thetaSDeg, thetaMDeg, refDeg, tauNm,
-   * tauMaxNm, loadKg, armM, tension: {pull, ret}, tSecs}.
+   * tauMaxNm, loadKg, armM, tension: {pull, ret}, tensionMaxN?, tSecs};
+   * tensionMaxN fixes the colour scale (the run's largest tension).
    */
   draw(frame) {
     this.lastFrame = frame;
@@ -63,7 +64,9 @@ export class Mechanism {
     ctx.fillRect(main.x - 74, main.y - 6, 74, 12);
 
     // Sheaths and cables.
-    const maxT = Math.max(20, ...frame.tension.pull, ...frame.tension.ret);
+    // The run's scale when given (the same for every frame), else this
+    // frame's own.
+    const maxT = frame.tensionMaxN ?? Math.max(20, ...frame.tension.pull, ...frame.tension.ret);
     // The pulling sheath bends away from the axis (mirrored about its chord),
     // and the returning one mirrors it about the axis.
     const top = main.y - r;

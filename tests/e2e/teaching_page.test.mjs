@@ -5,6 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import { join } from 'node:path';
 import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, launch } from './browser.mjs';
 
@@ -144,11 +145,17 @@ test('the JSON export is byte for byte what the CLI prints', async () => {
 test('the CSV export downloads with the documented columns', async () => {
   const { page } = await open('#v=2&dur_s=1');
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
-  assert.equal(download.suggestedFilename(), 'bowden-run.csv');
+  const digest = await page.textContent('#digest');
+  assert.equal(download.suggestedFilename(), `bowden-${digest}.csv`);
   const text = readFileSync(await download.path(), 'utf8');
   const lines = text.trimEnd().split('\n');
-  assert.equal(lines[0], 't_s,ref_deg,theta_s_deg,theta_m_deg,vel_hat_deg_s,vel_bd_deg_s,tau_nm,current_a');
-  assert.equal(lines.length, 1 + 201);
+  // The first line says which run it is, as the command that prints it.
+  assert.equal(lines[0], `# bowden run --link 'v=2&dur_s=1' --format csv (digest ${digest})`);
+  assert.equal(lines[1], 't_s,ref_deg,theta_s_deg,theta_m_deg,vel_hat_deg_s,vel_bd_deg_s,tau_nm,current_a');
+  assert.equal(lines.length, 2 + 201);
+  const [json] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
+  assert.equal(json.suggestedFilename(), `bowden-${digest}.json`);
+  assert.equal(JSON.parse(readFileSync(await json.path(), 'utf8')).link, 'v=2&dur_s=1');
   assert.equal(text, cli(['run', '--format', 'csv', '--link', 'v=2&dur_s=1']));
   await page.close();
 });
@@ -164,6 +171,12 @@ test('a bad link names the bad keys, loads the rest, and the page still works', 
   assert.equal(await banner.locator('img').count(), 0, 'and never becomes HTML');
   assert.equal(await page.inputValue('#param-mu'), '0.2');
   assert.equal(await page.inputValue('#param-phi_deg'), '0');
+  // The bad link stays in the address bar until the user edits.
+  await page.waitForTimeout(600);
+  assert.equal(new URL(page.url()).hash, '#v=2&phi_deg=9999&mu=0.2&ctrl=lqr&%3Cimg%20src%3Dx%3E=1');
+  // The banner can be dismissed.
+  await page.click('#link-error button.dismiss');
+  assert.equal(await banner.isVisible(), false);
   await page.fill('#param-phi_deg', '90');
   await page.dispatchEvent('#param-phi_deg', 'change');
   await page.waitForFunction(() => location.hash === '#v=2&phi_deg=90&mu=0.2');
@@ -180,8 +193,15 @@ test('an out-of-range number in a field shows the allowed range and changes noth
   await page.dispatchEvent('#param-h_ms', 'change');
   const error = page.locator('#param-h_ms-error');
   await error.waitFor({ state: 'visible' });
-  assert.equal(await error.textContent(), '`h_ms`: 1000 is out of range; allowed: 0.1 to 50 ms');
+  assert.equal(await error.textContent(), '`h_ms`: 1000 is out of range; allowed: 0.1 to 50 ms; kept 5');
   assert.equal(await page.textContent('#digest'), digest);
+  // The field shows again the value that runs, marked invalid.
+  assert.equal(await page.inputValue('#param-h_ms'), '5');
+  assert.equal(await page.getAttribute('#param-h_ms', 'aria-invalid'), 'true');
+  await page.fill('#param-h_ms', '2');
+  await page.dispatchEvent('#param-h_ms', 'change');
+  assert.equal(await error.isVisible(), false);
+  assert.equal(await page.getAttribute('#param-h_ms', 'aria-invalid'), null);
   await page.close();
 });
 
@@ -314,6 +334,73 @@ test('only the parameters that matter now are shown, with a switch for all of th
   // A link keeps every value, shown or not.
   await page.uncheck('#show-all-params');
   await page.waitForFunction(() => location.hash.includes('ctrl=pid'));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+/** axe-core's source, evaluated in the page (past its CSP, as a tool would). */
+const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
+
+for (const colorScheme of ['light', 'dark']) {
+  test(`axe-core finds no WCAG 2 A/AA violation in the ${colorScheme} theme, with every panel open`, async () => {
+    const page = await browser.context.newPage();
+    await page.setViewportSize({ width: 1366, height: 900 });
+    await page.emulateMedia({ colorScheme });
+    const errors = collectErrors(page);
+    await goto(page, BASE_URL);
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+    await page.check('#show-all-params');
+    await page.evaluate(() => document.querySelectorAll('details').forEach((d) => (d.open = true)));
+    await page.click('#reproduce');
+    await page.waitForSelector('#table1-panel:not([hidden])', { timeout: 20000 });
+    await page.click('#calibrate');
+    await page.evaluate(AXE);
+    const violations = await page.evaluate(async () => {
+      const r = await window.axe.run(document, { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa'] } });
+      return r.violations.map((v) => `${v.id}: ${v.nodes.map((n) => `${n.target.join(' ')} ${n.any[0]?.message ?? ''}`).join(' | ')}`);
+    });
+    assert.deepEqual(violations, []);
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+}
+
+test('Compare and Table I say when they are for earlier settings, and recompute on a click', async () => {
+  const { page, errors } = await open();
+  await page.click('#compare');
+  await page.waitForSelector('#compare-panel[data-runs="3"]', { timeout: 20000 });
+  await page.click('#reproduce');
+  await page.waitForSelector('#table1-panel:not([hidden])', { timeout: 20000 });
+  assert.equal(await page.isVisible('#compare-stale'), false);
+  assert.equal(await page.isVisible('#table1-stale'), false);
+  await page.fill('#param-phi_deg', '180');
+  await page.dispatchEvent('#param-phi_deg', 'change');
+  assert.equal(await page.isVisible('#compare-stale'), true);
+  assert.equal(await page.isVisible('#table1-stale'), true);
+  const before = await page.getAttribute('#table1-table tbody tr td', 'data-value');
+  await page.click('#table1-again');
+  await page.waitForFunction(() => document.getElementById('table1-stale').hidden, null, { timeout: 20000 });
+  // Table I's cells set φ themselves; μ would move them. Compare moves with φ.
+  assert.equal(await page.getAttribute('#table1-table tbody tr td', 'data-value'), before);
+  await page.click('#compare-again');
+  await page.waitForFunction(() => document.getElementById('compare-stale').hidden, null, { timeout: 20000 });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the tension colour scale is fixed for a run and follows the run', async () => {
+  const { page, errors } = await open('#v=2&phi_deg=90');
+  const scale = () => page.getAttribute('#mechanism', 'data-tension-max-n');
+  const first = await scale();
+  for (const at of ['40', '300', '600']) {
+    await page.fill('#scrub', at);
+    await page.dispatchEvent('#scrub', 'input');
+    assert.equal(await scale(), first, `at sample ${at}`);
+  }
+  // A stiffer pretension pulls both cables harder: the scale follows it.
+  await page.evaluate(() => { location.hash = '#v=2&phi_deg=90&pretension_n=150'; });
+  await page.waitForFunction((f) => Number(document.querySelector('#mechanism').dataset.tensionMaxN) > f, Number(first));
+  assert.ok(Number(await scale()) > Number(first), `${first} → ${await scale()} N`);
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -216,7 +216,7 @@ fn exit_code(result: Result<ExitCode, String>) -> ExitCode {
 fn run_output(scenario: &Scenario, format: RunFormat) -> String {
     let trajectory = run(scenario);
     match format {
-        RunFormat::Csv => export::csv(&trajectory),
+        RunFormat::Csv => export::csv_of_run(scenario, &trajectory),
         RunFormat::Json => {
             let metrics = Metrics::of(&trajectory, scenario);
             export::Summary::of(scenario, &trajectory, &metrics).to_json()

@@ -183,14 +183,28 @@ fn a_link_and_its_sets_give_the_same_run() {
 }
 
 #[test]
-fn csv_has_the_documented_columns_and_a_row_per_sample() {
+fn csv_says_which_run_it_is_then_has_the_documented_columns_and_a_row_per_sample() {
     let text = stdout(&["run", "--format", "csv", "--set", "dur_s=1"]);
     let mut lines = text.lines();
+    let first = lines.next().unwrap_or_default();
+    let digest = json(&["run", "--set", "dur_s=1"])["digest"]
+        .as_str()
+        .unwrap_or_default()
+        .to_string();
+    assert_eq!(
+        first,
+        format!("# bowden run --link 'v=2&dur_s=1' --format csv (digest {digest})")
+    );
     assert_eq!(
         lines.next(),
         Some("t_s,ref_deg,theta_s_deg,theta_m_deg,vel_hat_deg_s,vel_bd_deg_s,tau_nm,current_a")
     );
     assert_eq!(lines.count(), 201);
+    // The command it names prints the same bytes.
+    assert_eq!(
+        stdout(&["run", "--link", "v=2&dur_s=1", "--format", "csv"]),
+        text
+    );
 }
 
 #[test]

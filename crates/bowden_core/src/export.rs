@@ -52,6 +52,34 @@ pub fn csv(traj: &Trajectory) -> String {
     out
 }
 
+/// The CSV of a run of `scenario`, saying which settings made it: a first
+/// line `# bowden run --link '<link>' --format csv (digest <digest>)`, the
+/// command that prints the same bytes, then [`csv`]. Readers skip it as a
+/// comment (pandas' `comment='#'`, R's `comment.char`, numpy's `comments`).
+///
+/// ```
+/// use bowden_core::{export::csv_of_run, run, Scenario};
+/// let s = Scenario::default();
+/// let text = csv_of_run(&s, &run(&s));
+/// let mut lines = text.lines();
+/// assert!(lines.next().unwrap().starts_with("# bowden run --link 'v=2' --format csv (digest "));
+/// assert!(lines.next().unwrap().starts_with("t_s,ref_deg,"));
+/// ```
+pub fn csv_of_run(scenario: &crate::Scenario, traj: &Trajectory) -> String {
+    let body = csv(traj);
+    let mut out = String::with_capacity(body.len() + 128);
+    // Writing to a String cannot fail.
+    writeln!(
+        out,
+        "# bowden run --link '{}' --format csv (digest {})",
+        crate::link::encode(scenario),
+        traj.digest_hex()
+    )
+    .ok();
+    out.push_str(&body);
+    out
+}
+
 /// What `bowden run --format json` prints and the page exports: the
 /// scenario's canonical link, the digest, and every metric and gain check.
 #[cfg(feature = "serde")]

@@ -457,9 +457,10 @@ impl Sim {
         Ok(out.into())
     }
 
-    /// The last run as CSV, with the same columns and bytes as `bowden run --format csv`.
+    /// The last run as CSV, with the same bytes as `bowden run --format
+    /// csv`: a first comment line names the link and the digest.
     pub fn csv(&self) -> String {
-        export::csv(&self.trajectory)
+        export::csv_of_run(&self.scenario, &self.trajectory)
     }
 
     /// The last run's summary as JSON text, as `bowden run --format json`
