@@ -2,7 +2,7 @@
 // plots, the animated mechanism, and the URL as the state. JS moves numbers
 // from the core to the DOM; it computes none of them.
 
-import init, { checkBudget, fig6Points, figure, paperTable1, params, Sim } from '../pkg/bowden_wasm.js';
+import init, { checkBudget, fig2Marker, fig6Points, figure, lessonLink, lessons, paperTable1, params, presets, Sim } from '../pkg/bowden_wasm.js';
 import { Cancelled, ComputePool } from './compute-pool.js';
 import { OnScreen } from './on-screen.js';
 import { setupCalibration } from './calibration.js';
@@ -13,6 +13,8 @@ import { fillTable, showGainCheck, showMetrics, showTable1, METRIC_ROWS } from '
 import { figurePlot, phasePlot, timePlot } from './plots.js';
 import { fragmentOf, urlFor } from './url.js';
 import { setupRigPanel } from './rig-panel.js';
+import { LessonPanel, parseLessonFragment, setupPresets } from './lessons.js';
+import { Presentation } from './present.js';
 
 const $ = (id) => document.getElementById(id);
 const status = $('status');
@@ -33,6 +35,8 @@ let speed = 0.25;
 let simTime = 0;
 let lastFrame = null;
 let pendingRun = false;
+let lessonPanel = null;
+let presentation = null;
 
 function showError(message) {
   status.textContent = message;
@@ -78,40 +82,50 @@ function currentIndex() {
   return Math.min(cols.t.length - 1, Math.max(0, Math.round(simTime / h)));
 }
 
+// Dash styles that tell four overlapping series apart without colour.
+const SERIES_DASHES = [undefined, [8, 4], [2, 3], [10, 3, 2, 3]];
+
 /** Each plot's maker, so that the page can build them a task at a time. */
 const PLOT_MAKERS = {
   theta: () => timePlot($('plot-theta'), 'angle (deg)', [
     { label: 'θd', color: '--ref', dash: [6, 4], digits: 2, unit: '°' },
     { label: 'θs', color: '--theta', width: 2, digits: 2, unit: '°' },
-    { label: 'θm', color: '--motor-line', digits: 2, unit: '°' },
+    { label: 'θm', color: '--motor-line', presentDash: [7, 4], digits: 2, unit: '°' },
   ]),
   velocity: () => timePlot($('plot-velocity'), 'velocity (deg/s)', [
-    { label: 'backward difference', color: '--bd', width: 1, digits: 1, unit: '°/s' },
+    // The thin noisy backward difference is drawn last, over the observer.
     { label: 'x̂2 observer', color: '--accent', width: 1.8, digits: 1, unit: '°/s' },
-    { label: 'θ̇s true', color: '--ref', dash: [4, 3], digits: 1, unit: '°/s' },
+    { label: 'θ̇s true', color: '--ref', dash: [8, 4], digits: 1, unit: '°/s' },
+    { label: 'backward difference', color: '--bd', width: 1, presentDash: [3, 2], digits: 1, unit: '°/s' },
   ]),
   torque: () => timePlot(
     $('plot-torque'),
     'τa (N·m)',
     [
       { label: 'τa', color: '--torque', digits: 3, unit: ' N·m' },
-      { label: 'i', color: '--current', scale: 'right', digits: 3, unit: ' A' },
+      { label: 'i', color: '--current', scale: 'right', presentDash: [6, 3], digits: 3, unit: ' A' },
     ],
     { rightLabel: 'i (A)' },
   ),
   phase: () => phasePlot($('plot-phase'), 'e = θs − θd (deg)', 'ė (deg/s)', '--theta', currentIndex),
   observer: () => phasePlot($('plot-observer'), 'e1 = θs − x̂1 (deg)', 'e2 = θ̇s − x̂2 (deg/s)', '--accent', currentIndex),
-  fig2: () => figurePlot($('plot-fig2'), 'φ (deg)', '|w| (rad/s²)', [
-    { label: 'μ = 0.05', color: '--series-1' },
-    { label: 'μ = 0.1', color: '--series-2' },
-    { label: 'μ = 0.15', color: '--series-3' },
-    { label: 'μ = 0.2', color: '--series-4' },
-  ]),
+  fig2: () => figurePlot(
+    $('plot-fig2'),
+    'φ (deg)',
+    '|w| (rad/s²)',
+    [
+      { label: 'μ = 0.05', color: '--series-1', dash: SERIES_DASHES[0] },
+      { label: 'μ = 0.1', color: '--series-2', dash: SERIES_DASHES[1] },
+      { label: 'μ = 0.15', color: '--series-3', dash: SERIES_DASHES[2] },
+      { label: 'μ = 0.2', color: '--series-4', dash: SERIES_DASHES[3] },
+    ],
+    { marker: () => fig2Mark },
+  ),
   fig6: () => figurePlot(
     $('plot-fig6'),
     'f (Hz)',
     'θs/θm (%)',
-    [0, 90, 180, 360].map((phi, i) => ({ label: `φ = ${phi}°`, color: `--series-${i + 1}`, points: true, digits: 1, unit: ' %' })),
+    [0, 90, 180, 360].map((phi, i) => ({ label: `φ = ${phi}°`, color: `--series-${i + 1}`, dash: SERIES_DASHES[i], points: true, digits: 1, unit: ' %' })),
     { logX: true },
   ),
 };
@@ -132,16 +146,46 @@ function redrawPlot(name) {
 function updatePlots() {
   const c = cols;
   setPlotData('theta', [c.t, c.ref, c.theta, c.thetaM]);
-  setPlotData('velocity', [c.t, c.velBd, c.velHat, c.omega]);
+  setPlotData('velocity', [c.t, c.velHat, c.omega, c.velBd]);
   setPlotData('torque', [c.t, c.tau, c.current]);
   setPlotData('phase', [null, [c.err, c.errDot]]);
   setPlotData('observer', [null, [c.obsE1, c.obsE2]]);
   $('plot-theta').dataset.points = String(c.t.length);
 }
 
+// Where this run sits in Fig. 2: its φ and |w| at its own μ.
+let fig2Mark = null;
+
 function updateFig2() {
-  const fig = figure('fig2', sim.link());
+  const link = sim.link();
+  const fig = figure('fig2', link);
+  const [x, y] = fig2Marker(link);
+  fig2Mark = { x, y, label: `φ = ${sim.get('phi_deg')}°, μ = ${sim.get('mu')}` };
+  $('plot-fig2').dataset.marker = `${x},${y}`;
   setPlotData('fig2', fig.columns.map((col) => col.values));
+}
+
+/**
+ * Builds every plot again (the presentation mode changes their type and
+ * line sizes, which uPlot takes when a plot is built) with its data.
+ */
+function rebuildPlots() {
+  for (const [name, make] of Object.entries(PLOT_MAKERS)) {
+    const old = plots[name];
+    const data = old.data;
+    onScreen.forget(old.root);
+    old.destroy();
+    plots[name] = make();
+    onScreen.watch(plots[name].root);
+    if (data && data.length && data[0] !== undefined) setPlotData(name, data);
+  }
+  plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
+  if (plots.compare) {
+    const data = plots.compare.data;
+    plots.compare.destroy();
+    plots.compare = null;
+    if (compareLink) makeComparePlot().setData(data);
+  }
 }
 
 function updateCaption() {
@@ -149,7 +193,8 @@ function updateCaption() {
   const exp = sim.get('exp');
   const ctrl = sim.get('ctrl');
   const what = exp === 'step' ? `a ${sim.get('ref_deg')}° step` : exp === 'sine' ? `a ${sim.get('freq_hz')} Hz sine` : 'a sweep';
-  $('mech-caption').textContent = `${model} plant, φ = ${sim.get('phi_deg')}° (the controller assumes ${sim.get('phi_ref_deg')}°), ${ctrl}, ${what}.`;
+  const assumed = sim.get('phi_ref_src') === 'true' ? 'the controller knows it' : `the controller assumes ${sim.get('phi_ref_deg')}°`;
+  $('mech-caption').textContent = `${model} plant, φ = ${sim.get('phi_deg')}° (${assumed}), ${ctrl}, ${what}.`;
 }
 
 // The tension colour scale of the run: fixed for all its frames, so a
@@ -212,7 +257,8 @@ function scheduleUrlUpdate() {
   if (urlTimer !== null || keepLinkUntilEdit) return;
   urlTimer = setTimeout(() => {
     urlTimer = null;
-    const hash = `#${sim.link()}`;
+    const link = sim.link();
+    const hash = `#${lessonPanel?.fragmentFor(link) ?? link}`;
     if (location.hash !== hash) history.replaceState(null, '', hash);
   }, 250);
 }
@@ -344,10 +390,43 @@ function showLinkErrors(errors) {
 }
 
 function loadFromUrl() {
-  const errors = Array.from(sim.loadLink(fragmentOf(location)));
+  const fragment = fragmentOf(location);
+  const lesson = parseLessonFragment(fragment);
+  if (lesson && lessonPanel) {
+    try {
+      // The panel loads the step's link (through loadLesson) and runs it.
+      lessonPanel.open(lesson.id, lesson.step);
+      showLinkErrors([]);
+      keepLinkUntilEdit = false;
+      return false;
+    } catch (err) {
+      showLinkErrors([err?.message ?? String(err)]);
+      keepLinkUntilEdit = true;
+      sim.loadLink('');
+      refreshControls?.();
+      return true;
+    }
+  }
+  const errors = Array.from(sim.loadLink(fragment));
   showLinkErrors(errors);
   keepLinkUntilEdit = errors.length > 0;
   refreshControls?.();
+  return true;
+}
+
+/** Makes `link` (a lesson step's) the page's scenario and runs it. */
+function loadLesson(link) {
+  sim.loadLink(link);
+  refreshControls?.();
+  simulate();
+}
+
+/** Opens a preset: its link, then the card that shows it. */
+function openPreset(preset) {
+  location.hash = preset.link;
+  const target = $(preset.focus);
+  target?.closest('.card')?.scrollIntoView({ behavior: 'smooth', block: 'start' });
+  if (preset.focus === 'plot-fig6') setTimeout(computeFig6, 0);
 }
 
 /** The compute pool's running batches show here, with one Cancel. */
@@ -367,6 +446,19 @@ function failure(err) {
   return err instanceof Cancelled ? null : String(err?.message ?? err);
 }
 
+/** The Compare plot, built on first use. */
+function makeComparePlot() {
+  if (!plots.compare) {
+    plots.compare = timePlot($('plot-compare'), 'θs (deg)', [
+      { label: 'θd', color: '--ref', dash: [6, 4] },
+      { label: 'twisting', color: '--series-1', width: 2 },
+      { label: 'PID', color: '--series-2', width: 2, dash: SERIES_DASHES[1] },
+      { label: 'adaptive (stand-in)', color: '--series-3', width: 2, dash: SERIES_DASHES[2] },
+    ]);
+  }
+  return plots.compare;
+}
+
 async function compare() {
   const link = sim.link();
   const ctrls = ['twisting', 'pid', 'adaptive'];
@@ -382,15 +474,7 @@ async function compare() {
   endWork('');
   const panel = $('compare-panel');
   panel.hidden = false;
-  if (!plots.compare) {
-    plots.compare = timePlot($('plot-compare'), 'θs (deg)', [
-      { label: 'θd', color: '--ref', dash: [6, 4] },
-      { label: 'twisting', color: '--series-1', width: 2 },
-      { label: 'PID', color: '--series-2', width: 2 },
-      { label: 'adaptive (stand-in)', color: '--series-3', width: 2 },
-    ]);
-  }
-  plots.compare.setData([runs[0].t, cols.ref, ...runs.map((r) => toDegrees(r.theta))]);
+  makeComparePlot().setData([runs[0].t, cols.ref, ...runs.map((r) => toDegrees(r.theta))]);
   const rows = METRIC_ROWS.filter(([key]) => runs.some((r) => r.metrics[key] !== null)).map(([key, name]) => [
     name,
     ...runs.map((r) => formatMetric(key, r.metrics[key])),
@@ -529,9 +613,10 @@ function wire() {
     });
   }
   window.addEventListener('hashchange', () => {
-    if (fragmentOf(location) === sim.link()) return;
-    loadFromUrl();
-    simulate();
+    const fragment = fragmentOf(location);
+    if (fragment === sim.link()) return;
+    if (lessonPanel?.active && fragment === lessonPanel.fragmentFor(sim.link())) return;
+    if (loadFromUrl()) simulate();
   });
 }
 
@@ -553,10 +638,24 @@ async function main() {
   }
   plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
   refreshControls = buildControls($('controls'), table, { onChange, getValue: (key) => sim.get(key) });
+  lessonPanel = new LessonPanel({
+    list: lessons(),
+    pool,
+    stepLink: lessonLink,
+    load: loadLesson,
+    go: (fragment) => {
+      if (fragmentOf(location) === fragment) {
+        if (loadFromUrl()) simulate();
+      } else {
+        location.hash = fragment;
+      }
+    },
+  });
+  setupPresets(presets(), openPreset);
+  presentation = new Presentation({ rebuild: rebuildPlots, mechanism });
   await yieldTask();
-  loadFromUrl();
+  if (loadFromUrl()) simulate();
   wire();
-  simulate();
   performance.mark('bowden-first-plot');
   requestAnimationFrame(tick);
   await yieldTask();

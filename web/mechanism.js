@@ -23,9 +23,31 @@ export class Mechanism {
     new ResizeObserver(() => this.resize()).observe(canvas);
   }
 
+  /**
+   * The size of the drawing's text: `presenting` makes it larger. Text is
+   * sized in CSS pixels, not in the drawing's units, so it does not shrink
+   * with a narrow canvas and grows with the browser's zoom.
+   */
+  setPresenting(presenting) {
+    this.presenting = presenting;
+    this.resize();
+  }
+
+  /** A canvas font of `px` CSS pixels at a desk (weight `weight`). */
+  font(weight, px) {
+    return `${weight} ${(px * this.textScale).toFixed(2)}px system-ui, sans-serif`;
+  }
+
   resize() {
     const ratio = window.devicePixelRatio || 1;
     const w = this.canvas.clientWidth || 960;
+    // In drawing units (960 across), a CSS pixel is 960 / w of them. Text
+    // keeps its CSS size down to a canvas of 480 px, then shrinks with it
+    // so that labels stay inside the drawing.
+    const perCss = 960 / Math.max(480, Math.min(w, 960));
+    this.textScale = perCss * (this.presenting ? 1.45 : 1);
+    // The main labels' size in CSS pixels, for tests and for the curious.
+    this.canvas.dataset.labelPx = ((14 * this.textScale * w) / 960).toFixed(1);
     const h = Math.round((w * 380) / 960);
     this.canvas.width = Math.round(w * ratio);
     this.canvas.height = Math.round(h * ratio);
@@ -55,7 +77,8 @@ export class Mechanism {
     roundRect(ctx, main.x - 150, main.y - 42, 76, 84, 8);
     ctx.fill();
     ctx.fillStyle = cssVar('--card');
-    ctx.font = '600 11px system-ui, sans-serif';
+    // Part of the drawing: it scales with it, as far as it fits its box.
+    ctx.font = `600 ${11 * Math.min(this.textScale, 1.2)}px system-ui, sans-serif`;
     ctx.textAlign = 'center';
     ctx.fillText('MG4005', main.x - 112, main.y - 4);
     ctx.fillText('10:1', main.x - 112, main.y + 12);
@@ -127,23 +150,25 @@ export class Mechanism {
 
     // Labels.
     ctx.fillStyle = fg;
-    ctx.font = '600 14px system-ui, sans-serif';
+    ctx.font = this.font(600, 14);
     ctx.textAlign = 'left';
-    ctx.fillText(`θs = ${frame.thetaSDeg.toFixed(1)}°`, sec.x + r + 28, sec.y - 40);
+    text(ctx, `θs = ${frame.thetaSDeg.toFixed(1)}°`, sec.x + r + 28, sec.y - 40);
     ctx.fillStyle = muted;
-    ctx.font = '13px system-ui, sans-serif';
-    ctx.fillText(`θd = ${frame.refDeg.toFixed(1)}°`, sec.x + r + 28, sec.y - 20);
+    ctx.font = this.font(400, 13);
+    text(ctx, `θd = ${frame.refDeg.toFixed(1)}°`, sec.x + r + 28, sec.y - 40 + 20 * this.textScale);
     ctx.textAlign = 'center';
     ctx.fillText(`θm = ${frame.thetaMDeg.toFixed(1)}°`, main.x, main.y + r + 36);
-    ctx.fillText(`τa = ${frame.tauNm.toFixed(2)} N·m`, main.x, main.y + r + 54);
+    ctx.fillText(`τa = ${frame.tauNm.toFixed(2)} N·m`, main.x, main.y + r + 36 + 18 * this.textScale);
     ctx.fillStyle = fg;
-    ctx.font = '600 14px system-ui, sans-serif';
-    ctx.fillText(`φ = ${frame.phiDeg.toFixed(0)}° per sheath`, (main.x + sec.x) / 2, 22);
+    ctx.font = this.font(600, 14);
+    text(ctx, `φ = ${frame.phiDeg.toFixed(0)}° per sheath`, (main.x + sec.x) / 2, 8 + 14 * this.textScale);
     ctx.fillStyle = muted;
-    ctx.font = '12px system-ui, sans-serif';
+    ctx.font = this.font(400, 12);
     const pullIn = frame.tension.pull[0];
     const pullOut = frame.tension.pull.at(-1);
-    ctx.fillText(`pulling cable: F_in ${pullIn.toFixed(1)} N → F_out ${pullOut.toFixed(1)} N, by the capstan law (1)`, (main.x + sec.x) / 2, 40);
+    const capstan = `pulling cable: F_in ${pullIn.toFixed(1)} N → F_out ${pullOut.toFixed(1)} N, by the capstan law (1)`;
+    const short = `F_in ${pullIn.toFixed(1)} N → F_out ${pullOut.toFixed(1)} N (1)`;
+    text(ctx, ctx.measureText(capstan).width < 940 ? capstan : short, (main.x + sec.x) / 2, 22 + 18 * this.textScale);
     ctx.textAlign = 'left';
     ctx.fillText(`t = ${frame.tSecs.toFixed(3)} s`, 12, 366);
     this.drawLegend(maxT);
@@ -194,17 +219,36 @@ export class Mechanism {
 
   drawLegend(maxT) {
     const ctx = this.ctx;
-    const x = 700;
     const y = 358;
+    // The label ends at the right edge; the colour bar sits left of it.
+    ctx.font = this.font(400, 11);
+    const label = `cable tension 0 – ${maxT.toFixed(0)} N`;
+    const x = 954 - ctx.measureText(label).width - 106;
     for (let i = 0; i < 100; i++) {
       ctx.fillStyle = tensionColor((i / 99) * maxT, maxT);
       ctx.fillRect(x + i, y, 1, 8);
     }
     ctx.fillStyle = cssVar('--fg-muted');
-    ctx.font = '11px system-ui, sans-serif';
     ctx.textAlign = 'left';
-    ctx.fillText(`cable tension 0 – ${maxT.toFixed(0)} N`, x + 106, y + 8);
+    ctx.fillText(label, x + 106, y + 8);
   }
+}
+
+/**
+ * fillText on a halo of the card's colour (legible where a bent sheath runs
+ * under it), moved sideways as needed to stay inside the 960-wide drawing.
+ */
+function text(ctx, s, x, y) {
+  const w = ctx.measureText(s).width;
+  const left = ctx.textAlign === 'center' ? x - w / 2 : ctx.textAlign === 'right' ? x - w : x;
+  const shift = Math.min(0, 954 - (left + w)) + Math.max(0, 6 - left);
+  ctx.save();
+  ctx.strokeStyle = cssVar('--card');
+  ctx.lineWidth = 4;
+  ctx.lineJoin = 'round';
+  ctx.strokeText(s, x + shift, y);
+  ctx.restore();
+  ctx.fillText(s, x + shift, y);
 }
 
 function line(ctx, a, b) {

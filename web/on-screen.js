@@ -47,6 +47,13 @@ export class OnScreen {
     jobs.set(kind, job);
   }
 
+  /** Stops following `el` (a plot that was rebuilt) and drops its jobs. */
+  forget(el) {
+    this.observer.unobserve(el);
+    this.shown.delete(el);
+    this.waiting.delete(el);
+  }
+
   /** Runs every waiting job now (before printing: paper has no viewport). */
   flush() {
     const waiting = [...this.waiting.values()];

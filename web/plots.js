@@ -9,9 +9,39 @@ export function cssVar(name) {
   return getComputedStyle(document.documentElement).getPropertyValue(name).trim();
 }
 
+// The type scale of the plots: 1 at a desk, larger in presentation mode.
+// Plots read it when they are built; the page rebuilds them to change it.
+let typeScale = 1;
+
+/** Sets the plots' type scale (ticks are 12 px × k); rebuild to apply. */
+export function setPlotTypeScale(k) {
+  typeScale = k;
+}
+
+/** The tick font size in CSS px. */
+export function tickPx() {
+  return Math.round(12 * typeScale);
+}
+
+/**
+ * A series' dash pattern, scaled with the type: `dash` always, or
+ * `presentDash` in presentation mode only (where two series overlap and
+ * the lines are thick enough for a pattern to read).
+ */
+function seriesDash(s) {
+  const dash = s.dash ?? (typeScale > 1 ? s.presentDash : undefined);
+  return dash?.map((d) => d * typeScale);
+}
+
 function axis(label, extra = {}) {
+  const px = tickPx();
   return {
     label,
+    font: `${px}px system-ui, sans-serif`,
+    labelFont: `600 ${px}px system-ui, sans-serif`,
+    size: Math.round(50 * typeScale),
+    labelSize: Math.round(24 * typeScale),
+    gap: 5,
     stroke: cssVar('--fg-muted'),
     grid: { stroke: cssVar('--grid'), width: 1 },
     ticks: { stroke: cssVar('--grid'), width: 1 },
@@ -23,14 +53,15 @@ const fmt = (digits, unit = '') => (u, v) => (v == null ? '—' : `${v.toFixed(d
 
 function size(host, square = false) {
   const width = Math.max(280, host.clientWidth);
-  return { width, height: square ? Math.min(300, Math.round(width * 0.8)) : 220 };
+  const tall = typeScale > 1 ? 1.35 : 1;
+  return { width, height: Math.round((square ? Math.min(300, Math.round(width * 0.8)) : 220) * tall) };
 }
 
 function resizeWith(plot, host, square) {
   new ResizeObserver(() => plot.setSize(size(host, square))).observe(host);
 }
 
-/** A time plot: x is t (s), `series` are `{label, color, dash?, scale?, digits, unit}`. */
+/** A time plot: x is t (s), `series` are `{label, color, dash?, presentDash?, scale?, digits, unit}`. */
 export function timePlot(host, yLabel, series, { rightLabel } = {}) {
   const axes = [axis('t (s)'), axis(yLabel)];
   const scales = { x: { time: false } };
@@ -49,8 +80,8 @@ export function timePlot(host, yLabel, series, { rightLabel } = {}) {
       ...series.map((s) => ({
         label: s.label,
         stroke: cssVar(s.color),
-        width: s.width ?? 1.6,
-        dash: s.dash,
+        width: (s.width ?? 1.6) * typeScale,
+        dash: seriesDash(s),
         scale: s.scale ?? 'y',
         value: fmt(s.digits ?? 2, s.unit ?? ''),
         points: { show: false },
@@ -59,6 +90,7 @@ export function timePlot(host, yLabel, series, { rightLabel } = {}) {
   };
   const empty = [[], ...series.map(() => [])];
   const plot = new uPlot(opts, empty, host);
+  host.dataset.tickPx = String(tickPx());
   resizeWith(plot, host, false);
   return plot;
 }
@@ -80,7 +112,7 @@ export function phasePlot(host, xLabel, yLabel, color, markerIndex) {
       {
         label: yLabel,
         stroke: cssVar(color),
-        width: 1.4,
+        width: 1.4 * typeScale,
         facets: [
           { scale: 'x', auto: true },
           { scale: 'y', auto: true },
@@ -97,27 +129,36 @@ export function phasePlot(host, xLabel, yLabel, color, markerIndex) {
           if (!data || i == null || i < 0 || i >= data[0].length) return;
           const x = u.valToPos(data[0][i], 'x', true);
           const y = u.valToPos(data[1][i], 'y', true);
-          const ctx = u.ctx;
-          ctx.save();
-          ctx.fillStyle = cssVar('--accent');
-          ctx.strokeStyle = cssVar('--card');
-          ctx.lineWidth = 2;
-          ctx.beginPath();
-          ctx.arc(x, y, 5 * devicePixelRatio, 0, 2 * Math.PI);
-          ctx.fill();
-          ctx.stroke();
-          ctx.restore();
+          dot(u.ctx, x, y, 5 * typeScale, cssVar('--accent'));
         },
       ],
     },
   };
   const plot = new uPlot(opts, [null, [[], []]], host);
+  host.dataset.tickPx = String(tickPx());
   resizeWith(plot, host, true);
   return plot;
 }
 
-/** A plot of figure columns: x is `xName`, one series per other column. */
-export function figurePlot(host, xLabel, yLabel, series, { logX = false } = {}) {
+/** A filled dot with a ring, `r` CSS px, at canvas position (x, y). */
+function dot(ctx, x, y, r, fill) {
+  ctx.save();
+  ctx.fillStyle = fill;
+  ctx.strokeStyle = cssVar('--card');
+  ctx.lineWidth = 2 * devicePixelRatio;
+  ctx.beginPath();
+  ctx.arc(x, y, r * devicePixelRatio, 0, 2 * Math.PI);
+  ctx.fill();
+  ctx.stroke();
+  ctx.restore();
+}
+
+/**
+ * A plot of figure columns: x is `xName`, one series per other column.
+ * `marker()`, if given, returns `{x, y, label}` to mark with a labelled dot
+ * (Fig. 2: where the current run sits), or null.
+ */
+export function figurePlot(host, xLabel, yLabel, series, { logX = false, marker = null } = {}) {
   const opts = {
     ...size(host),
     scales: { x: { time: false, distr: logX ? 3 : 1 } },
@@ -128,14 +169,47 @@ export function figurePlot(host, xLabel, yLabel, series, { logX = false } = {}) 
       ...series.map((s) => ({
         label: s.label,
         stroke: cssVar(s.color),
-        width: s.width ?? 1.6,
-        dash: s.dash,
+        width: (s.width ?? 1.6) * typeScale,
+        dash: seriesDash(s),
         value: fmt(s.digits ?? 3, s.unit ?? ''),
         points: { show: s.points ?? false, size: 5 },
       })),
     ],
+    hooks: {
+      draw: [
+        (u) => {
+          const m = marker?.();
+          if (!m || !Number.isFinite(m.x) || !Number.isFinite(m.y)) return;
+          const x = u.valToPos(m.x, 'x', true);
+          const y = u.valToPos(m.y, 'y', true);
+          dot(u.ctx, x, y, 6 * typeScale, cssVar('--fg'));
+          // The label on a card-coloured box, on whichever side of the dot
+          // it fits inside the plotting area.
+          const ctx = u.ctx;
+          const dpr = devicePixelRatio;
+          ctx.save();
+          ctx.font = `600 ${tickPx() * dpr}px system-ui, sans-serif`;
+          const w = ctx.measureText(m.label).width;
+          const h = tickPx() * 1.3 * dpr;
+          const pad = 4 * dpr;
+          let left = x + 10 * dpr;
+          if (left + w + pad > u.bbox.left + u.bbox.width) left = x - 10 * dpr - w;
+          left = Math.max(u.bbox.left + pad, left);
+          const top = Math.max(u.bbox.top, y - 8 * dpr - h);
+          ctx.fillStyle = cssVar('--card');
+          ctx.globalAlpha = 0.85;
+          ctx.fillRect(left - pad, top, w + 2 * pad, h);
+          ctx.globalAlpha = 1;
+          ctx.fillStyle = cssVar('--fg');
+          ctx.textBaseline = 'middle';
+          ctx.fillText(m.label, left, top + h / 2);
+          ctx.restore();
+        },
+      ],
+    },
   };
   const plot = new uPlot(opts, [[], ...series.map(() => [])], host);
+  host.dataset.tickPx = String(tickPx());
   resizeWith(plot, host, false);
   return plot;
 }

@@ -1,6 +1,7 @@
 // Shared set-up of the browser tests: Debian's Chromium, driven by
 // playwright-core, with the flags this machine needs and a fresh profile.
-import { mkdtempSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { after, before } from 'node:test';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
@@ -75,4 +76,30 @@ export async function goto(page, url) {
     page.off('requestfinished', ended);
     page.off('requestfailed', ended);
   }
+}
+
+/**
+ * One Chromium for a test file: launched before its tests and closed after
+ * them. `shared.browser` is the launched browser; `shared.open(fragment,
+ * viewport)` opens the page at `fragment`, waits until it is ready and
+ * returns `{page, errors}`.
+ */
+export function sharedBrowser() {
+  const shared = { browser: null };
+  before(async () => {
+    shared.browser = await launch();
+    mkdirSync(ARTIFACTS, { recursive: true });
+  });
+  after(async () => {
+    await shared.browser?.close();
+  });
+  shared.open = async (fragment = '', viewport = { width: 1440, height: 900 }) => {
+    const page = await shared.browser.context.newPage();
+    await page.setViewportSize(viewport);
+    const errors = collectErrors(page);
+    await goto(page, `${BASE_URL}${fragment}`);
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+    return { page, errors };
+  };
+  return shared;
 }

@@ -1,33 +1,16 @@
 // The teaching page end to end: controls, URL state, sharing, bad links,
 // animation, comparison, exports and layouts, in headless Chromium (Table I
 // is checked against the CLI in page_shows_the_cli_numbers.test.mjs).
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { join } from 'node:path';
-import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, launch } from './browser.mjs';
+import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, sharedBrowser } from './browser.mjs';
 
-let browser;
-
-before(async () => {
-  browser = await launch();
-  mkdirSync(ARTIFACTS, { recursive: true });
-});
-
-after(async () => {
-  await browser?.close();
-});
-
-async function open(fragment = '', viewport = { width: 1440, height: 900 }) {
-  const page = await browser.context.newPage();
-  await page.setViewportSize(viewport);
-  const errors = collectErrors(page);
-  await goto(page, `${BASE_URL}${fragment}`);
-  await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
-  return { page, errors };
-}
+const shared = sharedBrowser();
+const open = shared.open;
 
 async function metrics(page) {
   return page.evaluate(() =>
@@ -42,7 +25,7 @@ function cli(args) {
 /** The colours of each plot's series, as in web/main.js. */
 const PLOT_SERIES = {
   'plot-theta': ['--ref', '--theta', '--motor-line'],
-  'plot-velocity': ['--bd', '--accent', '--ref'],
+  'plot-velocity': ['--accent', '--ref', '--bd'],
   'plot-torque': ['--torque', '--current'],
   'plot-phase': ['--theta'],
   'plot-observer': ['--accent'],
@@ -341,14 +324,17 @@ test('only the parameters that matter now are shown, with a switch for all of th
 /** axe-core's source, evaluated in the page (past its CSP, as a tool would). */
 const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
 
-for (const colorScheme of ['light', 'dark']) {
-  test(`axe-core finds no WCAG 2 A/AA violation in the ${colorScheme} theme, with every panel open`, async () => {
-    const page = await browser.context.newPage();
+for (const [colorScheme, present] of [['light', false], ['dark', false], ['light', true], ['dark', true]]) {
+  const mode = present ? ' in presentation mode' : '';
+  test(`axe-core finds no WCAG 2 A/AA violation in the ${colorScheme} theme${mode}, with every panel open`, async () => {
+    const page = await shared.browser.context.newPage();
     await page.setViewportSize({ width: 1366, height: 900 });
     await page.emulateMedia({ colorScheme });
     const errors = collectErrors(page);
-    await goto(page, BASE_URL);
+    await goto(page, `${BASE_URL}#lesson=headline&step=4`);
     await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+    await page.waitForSelector('#lesson-panel[data-ready="true"]', { timeout: 20000 });
+    if (present) await page.click('#present');
     await page.check('#show-all-params');
     await page.evaluate(() => document.querySelectorAll('details').forEach((d) => (d.open = true)));
     await page.click('#reproduce');
@@ -486,7 +472,7 @@ test('a v=1 link opens the run it always did, and the address becomes the same r
 
 /** The long tasks of the page's main thread, as a PerformanceObserver sees them. */
 async function openWatchingLongTasks(fragment = '') {
-  const page = await browser.context.newPage();
+  const page = await shared.browser.context.newPage();
   await page.setViewportSize({ width: 1440, height: 900 });
   const errors = collectErrors(page);
   await page.addInitScript(() => {

@@ -96,6 +96,19 @@ enum Command {
     },
     /// Write docs/REPRODUCTION.md: Table I, Figs. 6 and 11 and the trends, regenerated.
     Reproduce,
+    /// A guided lesson, each step with its link and its numbers (what the page's Lessons panel shows).
+    ///
+    /// Without a lesson, lists them. The page opens a step as `#lesson=<id>&step=<n>`.
+    Lesson {
+        /// Which lesson (omit to list them).
+        id: Option<String>,
+        /// Only this step (from 1); all of them by default.
+        #[arg(long)]
+        step: Option<usize>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = TableFormat::Md)]
+        format: TableFormat,
+    },
     /// Serve the virtual rig (emulated adapter and LK motor on the scenario's plant) on a pty until Ctrl-C.
     ///
     /// Prints the tty path alone on the first line; logs `bowden rig: <t> s: motor on|off`
@@ -170,6 +183,7 @@ fn main() -> ExitCode {
                 })
             }),
         Command::Reproduce => Ok(report::reproduction()),
+        Command::Lesson { id, step, format } => lesson_text(id.as_deref(), step, format),
     };
     match output {
         Ok(text) => write_stdout(&text),
@@ -241,4 +255,56 @@ fn write_stdout(text: &str) -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// `bowden lesson`: the list of lessons, or one lesson's steps rendered.
+fn lesson_text(
+    id: Option<&str>,
+    step: Option<usize>,
+    format: TableFormat,
+) -> Result<String, String> {
+    use bowden_core::lessons::{lesson, render_step, LessonError, LESSONS};
+    let Some(id) = id else {
+        let mut out = String::new();
+        for l in LESSONS {
+            out.push_str(&format!(
+                "{}\t{} ({} steps): {}\n",
+                l.id,
+                l.title,
+                l.steps.len(),
+                l.summary
+            ));
+        }
+        return Ok(out);
+    };
+    let l = lesson(id).ok_or_else(|| LessonError::UnknownLesson(id.into()).to_string())?;
+    let steps: Vec<usize> = match step {
+        Some(n) => vec![n],
+        None => (1..=l.steps.len()).collect(),
+    };
+    let rendered = steps
+        .into_iter()
+        .map(|n| render_step(id, n).map_err(|e| e.to_string()))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(match format {
+        TableFormat::Json => json(&rendered),
+        TableFormat::Md => {
+            let mut out = format!("# {}\n\n{}\n", l.title, l.summary);
+            for r in &rendered {
+                out.push_str(&format!(
+                    "\n## Step {} of {}: {}\n\n",
+                    r.step, r.steps, r.title
+                ));
+                out.push_str(&format!("Link: `#{}`", r.link));
+                if !r.change.is_empty() {
+                    out.push_str(&format!(" (changes {})", r.change));
+                }
+                out.push_str(&format!("\n\n{}\n", r.notice));
+            }
+            if let Some(last) = rendered.last() {
+                out.push_str(&format!("\n## Question\n\n{}\n", last.question));
+            }
+            out
+        }
+    })
 }

@@ -119,6 +119,24 @@ pub fn fig2(base: &Scenario) -> Figure {
     }
 }
 
+/// The point of Fig. 2 that `base` itself sits on: its φ (deg) and its
+/// |w| (rad/s²) at its own μ, by the same formula as the curves.
+pub fn fig2_marker(base: &Scenario) -> (f64, f64) {
+    let phi = deg_to_rad(base.phi_deg);
+    let inertia = effective_inertia(
+        base.im_kgm2,
+        base.is_kgm2,
+        base.rm_m,
+        base.rs_m,
+        base.mu,
+        phi,
+    );
+    (
+        base.phi_deg,
+        disturbance_w(base.f0_n, base.mu, phi, base.rm_m, inertia),
+    )
+}
+
 /// Initial conditions on the unit circle, for the phase portraits.
 fn circle(n: usize, radius: f64) -> impl Iterator<Item = (f64, f64)> {
     (0..n).map(move |i| {

@@ -44,6 +44,7 @@ pub mod export;
 pub mod figures;
 pub mod gain_check;
 pub mod identify;
+pub mod lessons;
 pub mod link;
 pub mod math;
 pub mod metrics;

@@ -304,6 +304,61 @@ pub fn calibration_finish(
     Ok(text)
 }
 
+/// The lessons, in the page's order:
+/// `[{id, title, summary, steps: [title]}]`.
+#[wasm_bindgen]
+pub fn lessons() -> Result<JsValue, JsError> {
+    #[derive(Serialize)]
+    struct Entry {
+        id: &'static str,
+        title: &'static str,
+        summary: &'static str,
+        steps: Vec<&'static str>,
+    }
+    let list: Vec<Entry> = bowden_core::lessons::LESSONS
+        .iter()
+        .map(|l| Entry {
+            id: l.id,
+            title: l.title,
+            summary: l.summary,
+            steps: l.steps.iter().map(|s| s.title).collect(),
+        })
+        .collect();
+    to_js(&list)
+}
+
+/// Step `step` (from 1) of lesson `id`, its numbers computed from its runs,
+/// as `bowden lesson <id> --step <n> --format json` prints it:
+/// `{lesson, lesson_title, step, steps, title, link, change, notice, question}`.
+#[wasm_bindgen(js_name = lessonStep)]
+pub fn lesson_step(id: &str, step: usize) -> Result<JsValue, JsError> {
+    let r =
+        bowden_core::lessons::render_step(id, step).map_err(|e| JsError::new(&e.to_string()))?;
+    to_js(&r)
+}
+
+/// Where the scenario of `link` sits in Fig. 2: `[phi_deg, w_rad_s2]` at
+/// its own μ (lenient: a bad key falls back to its default).
+#[wasm_bindgen(js_name = fig2Marker)]
+pub fn fig2_marker(link: &str) -> Vec<f64> {
+    let (s, _) = link::decode_lenient(link);
+    let (phi, w) = bowden_core::figures::fig2_marker(&s);
+    vec![phi, w]
+}
+
+/// The canonical link of step `step` of lesson `id`, at once (no run).
+#[wasm_bindgen(js_name = lessonLink)]
+pub fn lesson_link(id: &str, step: usize) -> Result<String, JsError> {
+    bowden_core::lessons::step_link(id, step).map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// The presets menu: each Table I cell and each figure,
+/// `[{group, label, link, focus}]`.
+#[wasm_bindgen]
+pub fn presets() -> Result<JsValue, JsError> {
+    to_js(&bowden_core::lessons::presets())
+}
+
 /// The paper's Table I numbers, by controller:
 /// `[{sse_deg: [4], overshoot_deg, rise_time_s, itae_deg_s, joule_ma2s}]`.
 #[wasm_bindgen(js_name = paperTable1)]
