@@ -9,21 +9,9 @@ import { toDegrees } from './format.js';
 import { showMetrics } from './panels.js';
 import { timePlot } from './plots.js';
 import { openStore } from './recording-store.js';
+import { buildRigSettings } from './rig-settings.js';
 
 const $ = (id) => document.getElementById(id);
-
-/** USB filters of the adapters the page knows (hardware.md, §2). */
-const TRANSPORTS = {
-  canable: {
-    adapter: 'slcan',
-    filters: [
-      { usbVendorId: 0xad50, usbProductId: 0x60c4 },
-      { usbVendorId: 0x16d0, usbProductId: 0x117e },
-    ],
-  },
-  ch340: { adapter: 'usbcana', filters: [{ usbVendorId: 0x1a86, usbProductId: 0x7523 }] },
-  any: { adapter: null, filters: [] },
-};
 
 export function setupRigPanel({ getLink, download }) {
   const worker = new Worker(new URL('./rig-worker.js', import.meta.url), { type: 'module' });
@@ -31,6 +19,7 @@ export function setupRigPanel({ getLink, download }) {
   window.__bowdenRigWorker = worker;
   const columns = recordingColumns();
   const ncols = columns.length;
+  const settings = buildRigSettings($('rig-panel'));
   const status = $('rig-status');
   const plot = timePlot($('plot-rig'), 'angle (deg)', [
     { label: 'θd', color: '--ref', dash: [6, 4] },
@@ -205,37 +194,25 @@ export function setupRigPanel({ getLink, download }) {
   async function connect() {
     lostDetail = null;
     transport = $('rig-transport').value;
-    const adapterChoice = $('rig-adapter').value;
-    const motorId = Number($('rig-motor-id').value);
+    const adapter = settings.adapter();
     connectedLink = getLink();
-    const id = $('rig-secondary-id').value.trim();
-    const limits = {
-      torqueLimitNm: Number($('rig-torque-limit').value),
-      angleLimitDeg: Number($('rig-angle-limit').value),
-      velocityLimitDegS: Number($('rig-velocity-limit').value),
-      watchdogMs: Number($('rig-watchdog').value),
-      skipInputTimeoutCheck: $('rig-skip-preflight').checked,
-      ...($('rig-feedback').value === 'secondary'
-        ? { secondaryEncoderId: Number(id), secondaryEncoderCpr: Number($('rig-secondary-cpr').value) }
-        : {}),
-    };
-    const msg = { type: 'open', link: connectedLink, motorId, periodMs: 5, limits };
+    const msg = { type: 'open', link: connectedLink, periodMs: 5, options: settings.values(), adapter: adapter.name };
     if (transport === 'virtual') {
-      Object.assign(msg, { transport: 'virtual', adapter: adapterChoice });
+      msg.transport = 'virtual';
     } else {
       if (!('serial' in navigator)) {
         say('This browser has no Web Serial (use Chrome or Edge on a desktop, from localhost or https). The virtual rig works everywhere.', true);
         return;
       }
-      const t = TRANSPORTS[transport];
       let port;
       try {
-        port = await navigator.serial.requestPort({ filters: t.filters });
+        // The chooser lists the adapter's USB ids, or every port.
+        port = await navigator.serial.requestPort({ filters: transport === 'serial' ? adapter.usb_ids : [] });
       } catch (err) {
         say(`No port chosen (${err?.message ?? err}).`);
         return;
       }
-      Object.assign(msg, { transport: 'serial', adapter: t.adapter ?? adapterChoice, portInfo: port.getInfo() });
+      Object.assign(msg, { transport: 'serial', portInfo: port.getInfo() });
     }
     say('Connecting…');
     worker.postMessage(msg);
@@ -254,10 +231,6 @@ export function setupRigPanel({ getLink, download }) {
   $('rig-arm').addEventListener('click', () => worker.postMessage({ type: 'arm' }));
   $('rig-run').addEventListener('click', run);
   $('rig-stop').addEventListener('click', stop);
-  $('rig-transport').addEventListener('change', (e) => {
-    const t = TRANSPORTS[e.target.value];
-    if (t?.adapter) $('rig-adapter').value = t.adapter;
-  });
   for (const b of document.querySelectorAll('[data-fault]')) {
     b.addEventListener('click', () => worker.postMessage({ type: 'fault', kind: b.dataset.fault }));
   }

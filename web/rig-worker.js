@@ -4,7 +4,7 @@
 // controller, the observer, the state machine and every safety rule are the
 // Rust RigSession's.
 
-import init, { recordingColumns, Rig, VirtualRig } from '../pkg/bowden_wasm.js';
+import init, { recordingColumns, Rig, rigAdapters, VirtualRig } from '../pkg/bowden_wasm.js';
 import { Pacer } from './pacer.js';
 
 let wasmMemory = null;
@@ -184,9 +184,10 @@ async function openSerial(m) {
       return info.usbVendorId === wanted.usbVendorId && info.usbProductId === wanted.usbProductId;
     }) ?? ports[0];
   if (!port) throw new Error('no serial port was granted to this page; choose one with Connect');
-  // CANable's CDC-ACM ignores the rate; the CH340 of USB-CAN-A runs at 2 Mbaud.
-  const usbcana = m.adapter === 'usbcana';
-  await port.open({ baudRate: usbcana ? 2000000 : 115200, stopBits: usbcana ? 2 : 1, bufferSize: 4096 });
+  // The adapter's line, as bowden drive opens it (bowden_rig::ADAPTERS).
+  const adapter = rigAdapters().find((a) => a.name === m.adapter);
+  if (!adapter) throw new Error(`unknown adapter ${m.adapter}`);
+  await port.open(adapter.serial);
   reader = port.readable.getReader();
   writer = port.writable.getWriter();
   port.addEventListener('disconnect', () => lost('the device was disconnected'));
@@ -239,8 +240,8 @@ const handlers = {
     await ready;
     if (rig) await close();
     columns = recordingColumns();
-    rig = Rig.withOptions(m.link, { adapter: m.adapter, motorId: m.motorId, ...(m.limits ?? {}) });
-    if (m.transport === 'virtual') virtualRig = new VirtualRig(m.link, m.adapter, m.motorId);
+    rig = Rig.withOptions(m.link, m.options);
+    if (m.transport === 'virtual') virtualRig = new VirtualRig(m.link, m.adapter, Number(m.options.motor_id));
     else await openSerial(m);
     t0 = performance.now();
     tick = 0;

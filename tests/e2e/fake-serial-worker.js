@@ -14,6 +14,7 @@ class FakePort extends EventTarget {
   }
 
   async open(options) {
+    channel.postMessage({ type: 'opened', options });
     await init();
     const adapter = options.baudRate === 2000000 ? 'usbcana' : 'slcan';
     this.rig = new VirtualRig('v=1', adapter, 1);

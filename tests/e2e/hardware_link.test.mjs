@@ -75,7 +75,7 @@ const stateIs = (page, state, timeout = 8000) =>
   page.waitForFunction((s) => document.getElementById('rig-panel').dataset.state === s, state, { timeout });
 
 async function connectAndArm(page) {
-  await page.selectOption('#rig-transport', 'canable');
+  await page.selectOption('#rig-transport', 'serial');
   await page.click('#rig-connect');
   await stateIs(page, 'connected');
   await page.click('#rig-arm');
@@ -313,7 +313,7 @@ test('an adapter error reply (BEL) while armed stops the motor', async () => {
 test('a velocity limit set in the page stops the motor when the step exceeds it', async () => {
   const { page } = await open();
   await page.click('.rig-setup summary');
-  await page.fill('#rig-velocity-limit', '100');
+  await page.fill('#rig-param-velocity_limit_deg_s', '100');
   await connectAndArm(page);
   const k = await page.evaluate(() => window.__written.length);
   await page.click('#rig-run');
@@ -328,10 +328,69 @@ test('a velocity limit set in the page stops the motor when the step exceeds it'
 test('a torque limit above the motor is refused with a message that names it', async () => {
   const { page } = await open();
   await page.click('.rig-setup summary');
-  await page.fill('#rig-torque-limit', '3');
-  await page.selectOption('#rig-transport', 'canable');
+  await page.fill('#rig-param-torque_limit_nm', '3');
+  await page.selectOption('#rig-transport', 'serial');
   await page.click('#rig-connect');
   await page.waitForFunction(() => /Refused/.test(document.getElementById('rig-status').textContent));
-  assert.match(await page.textContent('#rig-status'), /torque limit 3 N·m is outside \(0, 2\.5\] N·m/);
+  assert.match(await page.textContent('#rig-status'), /`torque_limit_nm`: 3 is out of range; allowed: 0\.01 to 2\.5 N·m/);
+  await page.close();
+});
+
+test("the rig inputs carry the rig table's ranges and defaults, and the adapter sets the protocol and the serial line", async () => {
+  const { page, errors } = await open();
+  const { table, adapters, fields } = await page.evaluate(async () => {
+    const { rigAdapters, rigParams } = await import('./pkg/bowden_wasm.js');
+    const table = rigParams();
+    const fields = Object.fromEntries(
+      table.map((spec) => {
+        const f = document.getElementById(`rig-param-${spec.key}`);
+        return [spec.key, f && { tag: f.tagName, type: f.type, min: f.min, max: f.max, value: f.value, checked: f.checked, options: [...(f.options ?? [])].map((o) => o.value) }];
+      }),
+    );
+    return { table, adapters: rigAdapters(), fields };
+  });
+  assert.ok(table.length >= 10, `${table.length} rows`);
+  for (const spec of table) {
+    const f = fields[spec.key];
+    assert.ok(f, `no input for ${spec.key}`);
+    if (spec.kind.type === 'number') {
+      assert.deepEqual([f.type, Number(f.min), Number(f.max), Number(f.value)], ['number', spec.kind.min, spec.kind.max, spec.kind.default], spec.key);
+    } else if (spec.kind.type === 'choice') {
+      assert.deepEqual([f.tag, f.value, f.options], ['SELECT', spec.kind.default, spec.kind.options.map((o) => o.name)], spec.key);
+    } else {
+      assert.deepEqual([f.type, f.checked], ['checkbox', false], spec.key);
+    }
+  }
+  assert.equal(await page.locator('#rig-adapter').count(), 0, 'no protocol menu apart from the adapter');
+  // Each adapter sets its protocol: shown, written on Connect, and its
+  // serial line is the one the port is opened with.
+  await page.evaluate(() => {
+    window.__opened = [];
+    new BroadcastChannel('bowden-fake-serial').addEventListener('message', (e) => {
+      if (e.data.type === 'opened') window.__opened.push(e.data.options);
+    });
+  });
+  await page.selectOption('#rig-transport', 'serial');
+  for (const adapter of [...adapters].reverse()) {
+    await page.selectOption('#rig-param-adapter', adapter.name);
+    assert.equal(await page.getAttribute('#rig-protocol', 'data-protocol'), adapter.protocol);
+    const k = await page.evaluate(() => window.__written.length);
+    await page.click('#rig-connect');
+    await stateIs(page, 'connected');
+    await page.waitForFunction((n) => window.__written.length > n && window.__opened.length > 0, k);
+    const first = await page.evaluate((n) => window.__written[n].bytes, k);
+    const opened = await page.evaluate(() => window.__opened.pop());
+    assert.deepEqual(opened, adapter.serial, adapter.name);
+    if (adapter.protocol === 'slcan') assert.equal(String.fromCharCode(...first), 'C\rS8\rO\r');
+    else assert.deepEqual(first.slice(0, 3), [0xaa, 0x55, 0x12], `${adapter.name}: the USB-CAN-A settings packet`);
+    await page.click('#rig-disconnect');
+    await stateIs(page, 'closed');
+  }
+  // A row that does not matter is hidden, and shown when it does.
+  assert.equal(await page.isVisible('#rig-param-secondary_encoder_id'), false);
+  await page.click('.rig-setup summary');
+  await page.selectOption('#rig-param-feedback', 'secondary');
+  assert.equal(await page.isVisible('#rig-param-secondary_encoder_id'), true);
+  assert.deepEqual(errors, []);
   await page.close();
 });

@@ -33,9 +33,9 @@ use std::time::{Duration, Instant};
 use bowden_core::math::rad_to_deg;
 use bowden_rig::{RigConfig, RigSession, SessionState, StopReason};
 
-use crate::rig_args::{motor_id, motor_id_parser, AdapterArg};
+use crate::rig_args::{adapters_help, RigFlags};
 use crate::schedule::Schedule;
-use crate::serial_link::{default_stop_bits, SerialLink};
+use crate::serial_link::SerialLink;
 use crate::signals::Interrupt;
 use crate::ScenarioArgs;
 
@@ -45,12 +45,9 @@ pub struct DriveArgs {
     /// The serial port: the virtual rig's pty (`bowden rig --pty`) or an adapter (/dev/ttyACM0, /dev/ttyUSB0, COM3).
     #[arg(long, value_name = "PATH")]
     port: String,
-    /// The adapter's protocol.
-    #[arg(long, value_enum)]
-    adapter: AdapterArg,
-    /// The motor's ID: commands go to 0x140 + N; replies on 0x140 + N or 0x180 + N are both accepted.
-    #[arg(long, value_name = "N", default_value_t = 1, value_parser = motor_id_parser())]
-    motor_id: u8,
+    /// The rig table's settings: adapter, motor, limits, feedback, pre-flight.
+    #[command(flatten)]
+    rig: RigFlags,
     #[command(flatten)]
     scenario: ScenarioArgs,
     /// Where to write the recording as CSV, a row each period as the run goes (so a killed process leaves its rows).
@@ -59,66 +56,20 @@ pub struct DriveArgs {
     /// The experiment's length, s: the same as `--set dur_s=S`, applied last.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     duration_s: Option<String>,
-    /// Stop bits on the serial line: 2 for usbcana (as canusb.c), 1 for slcan, unless given.
-    #[arg(long, value_name = "1|2")]
+    #[arg(long, value_name = "1|2", help = stop_bits_help())]
     stop_bits: Option<u8>,
-    /// Torque limit, N·m (at most the motor's 2.5; the scenario's tau_max_nm also applies).
-    #[arg(long, value_name = "NM")]
-    torque_limit_nm: Option<f64>,
-    /// Soft angle limit, ± degrees from the angle at arming (default 180).
-    #[arg(long, value_name = "DEG")]
-    angle_limit_deg: Option<f64>,
-    /// Velocity limit at the output, deg/s (default 1146, 20 rad/s).
-    #[arg(long, value_name = "DEG_S")]
-    velocity_limit_deg_s: Option<f64>,
-    /// The watchdog, ms: a command unanswered this long stops the run, whatever the control period (default 15).
-    #[arg(long, value_name = "MS")]
-    watchdog_ms: Option<f64>,
-    /// Arm without proving the motor's input-signal timeout first. Unsafe: if this process dies, the motor keeps its last torque.
-    #[arg(long)]
-    skip_input_timeout_check: bool,
-    /// The pre-flight's pause in commands, ms; longer than the timeout set in the motor (default 100).
-    #[arg(long, value_name = "MS", conflicts_with = "skip_input_timeout_check")]
-    input_timeout_pause_ms: Option<f64>,
-    /// Take the angle from a secondary-encoder node with this CAN id (e.g. 0x300) instead of the motor's encoder.
-    #[arg(long, value_name = "ID", value_parser = parse_can_id)]
-    secondary_encoder_id: Option<u16>,
-    /// The secondary encoder's counts per output turn (AMT102: 8192).
-    #[arg(long, value_name = "N", default_value_t = 8192)]
-    secondary_encoder_cpr: u32,
 }
 
-/// A standard CAN id, decimal or 0x-hex.
-fn parse_can_id(text: &str) -> Result<u16, String> {
-    let parsed = match text.strip_prefix("0x").or_else(|| text.strip_prefix("0X")) {
-        Some(hex) => u16::from_str_radix(hex, 16),
-        None => text.parse::<u16>(),
-    };
-    parsed
-        .ok()
-        .filter(|id| *id <= 0x7FF)
-        .ok_or_else(|| format!("`{text}` is not a standard CAN id; allowed: 0 to 0x7FF"))
+/// `--stop-bits`'s help: the adapters' own lines are the default.
+fn stop_bits_help() -> String {
+    format!("Stop bits on the serial line, if an adapter disagrees with its entry [default: the adapter's: {}]", adapters_help())
 }
 
 /// The rig's set-up from the flags, through the options the page uses too.
-fn rig_config(args: &DriveArgs, adapter: bowden_rig::AdapterKind) -> Result<RigConfig, String> {
-    let base = RigConfig {
-        adapter,
-        motor_id: motor_id(args.motor_id)?,
-        ..RigConfig::default()
-    };
-    bowden_rig::RigOptions {
-        torque_limit_nm: args.torque_limit_nm,
-        angle_limit_deg: args.angle_limit_deg,
-        velocity_limit_deg_s: args.velocity_limit_deg_s,
-        watchdog_ms: args.watchdog_ms,
-        secondary_encoder_id: args.secondary_encoder_id,
-        secondary_encoder_cpr: Some(args.secondary_encoder_cpr),
-        skip_input_timeout_check: args.skip_input_timeout_check,
-        input_timeout_pause_ms: args.input_timeout_pause_ms,
-    }
-    .apply(base)
-    .map_err(|e| format!("rig limits: {e}"))
+fn rig_config(options: &bowden_rig::RigOptions) -> Result<RigConfig, String> {
+    options
+        .apply(RigConfig::default())
+        .map_err(|e| format!("rig settings: {e}"))
 }
 
 /// How the loop ended, beyond the session's own stop reason.
@@ -182,11 +133,14 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
             .set("dur_s", d)
             .map_err(|e| format!("--duration-s: {e}"))?;
     }
-    let adapter = args.adapter.kind();
-    let config = rig_config(args, adapter)?;
+    let options = args.rig.options()?;
+    let config = rig_config(&options)?;
     let mut session = RigSession::new(&scenario, config).map_err(|e| e.to_string())?;
-    let stop_bits = args.stop_bits.unwrap_or_else(|| default_stop_bits(adapter));
-    let mut link = SerialLink::open(&args.port, adapter, stop_bits)?;
+    let mut serial = options.adapter().serial;
+    if let Some(stop_bits) = args.stop_bits {
+        serial.stop_bits = stop_bits;
+    }
+    let mut link = SerialLink::open(&args.port, &serial)?;
     let mut out =
         CsvOut::create(&args.out).map_err(|e| format!("--out {}: {e}", args.out.display()))?;
     let interrupt = Interrupt::install()?;

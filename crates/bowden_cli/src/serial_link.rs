@@ -1,40 +1,13 @@
 //! The serial port `bowden drive` talks through: a real USB-CAN adapter or
-//! the virtual rig's pty.
-//!
-//! | adapter | line | why |
-//! |---|---|---|
-//! | slcan | 115 200 baud, 8N1 | CANable is USB CDC-ACM: the firmware ignores the line coding, any rate works |
-//! | usbcana | 2 000 000 baud, 8N2 | the CH340's UART runs at 2 Mbaud; `canusb.c`, the Linux tool for this adapter, opens it with two stop bits |
-//!
-//! Two stop bits for USB-CAN-A, although python-can's `seeedstudio`
-//! interface opens it 8N1 and is reported to work: a UART receiver checks
-//! only the first stop bit, so 8N2 from the host is accepted by an adapter
-//! expecting either, while 8N1 would not suit one that insisted on two. The
-//! cost is one bit in eleven. `--stop-bits 1` is there in case an adapter
-//! disagrees (no real one has been tried). The page's Web Serial worker
-//! opens it the same way (`stopBits: 2`).
+//! the virtual rig's pty, opened with its adapter's line settings from
+//! `bowden_rig::ADAPTERS` (the page's worker opens Web Serial with the same
+//! ones).
 
 use std::io::{self, Read, Write};
 use std::time::Duration;
 
-use bowden_rig::AdapterKind;
+use bowden_rig::adapters::{self, SerialSettings};
 use serialport::{ClearBuffer, DataBits, FlowControl, Parity, SerialPort, StopBits};
-
-/// The baud rate for each protocol.
-pub fn baud_rate(adapter: AdapterKind) -> u32 {
-    match adapter {
-        AdapterKind::Slcan => 115_200,
-        AdapterKind::UsbCanA => 2_000_000,
-    }
-}
-
-/// The stop bits used unless `--stop-bits` says otherwise.
-pub fn default_stop_bits(adapter: AdapterKind) -> u8 {
-    match adapter {
-        AdapterKind::Slcan => 1,
-        AdapterKind::UsbCanA => 2,
-    }
-}
 
 /// An open serial port. See the [module docs](self).
 pub struct SerialLink {
@@ -43,10 +16,10 @@ pub struct SerialLink {
 }
 
 impl SerialLink {
-    /// Opens `path` for `adapter`, dropping anything left in its buffers
-    /// from an earlier client.
-    pub fn open(path: &str, adapter: AdapterKind, stop_bits: u8) -> Result<Self, String> {
-        let stop_bits = match stop_bits {
+    /// Opens `path` with the line `serial`, dropping anything left in its
+    /// buffers from an earlier client.
+    pub fn open(path: &str, serial: &SerialSettings) -> Result<Self, String> {
+        let stop_bits = match serial.stop_bits {
             1 => StopBits::One,
             2 => StopBits::Two,
             n => {
@@ -55,11 +28,24 @@ impl SerialLink {
                 ))
             }
         };
-        let port = serialport::new(path, baud_rate(adapter))
-            .data_bits(DataBits::Eight)
-            .parity(Parity::None)
+        let data_bits = match serial.data_bits {
+            7 => DataBits::Seven,
+            _ => DataBits::Eight,
+        };
+        let parity = match serial.parity {
+            adapters::Parity::None => Parity::None,
+            adapters::Parity::Even => Parity::Even,
+            adapters::Parity::Odd => Parity::Odd,
+        };
+        let flow_control = match serial.flow_control {
+            adapters::FlowControl::None => FlowControl::None,
+            adapters::FlowControl::Hardware => FlowControl::Hardware,
+        };
+        let port = serialport::new(path, serial.baud_rate)
+            .data_bits(data_bits)
+            .parity(parity)
             .stop_bits(stop_bits)
-            .flow_control(FlowControl::None)
+            .flow_control(flow_control)
             // Writes wait at most this long for room; reads never wait.
             .timeout(Duration::from_millis(100))
             .open()
@@ -68,7 +54,7 @@ impl SerialLink {
             .map_err(|e| format!("--port {path}: cannot clear its buffers: {e}"))?;
         Ok(Self {
             port,
-            buf: vec![0; 4096],
+            buf: vec![0; serial.buffer_size.max(1) as usize],
         })
     }
 

@@ -13,7 +13,7 @@ use std::process::ExitCode;
 
 use bowden_rig::{VirtualRig, VirtualRigConfig};
 
-use crate::rig_args::{motor_id, motor_id_parser, AdapterArg};
+use crate::rig_args::DeviceFlags;
 use crate::ScenarioArgs;
 
 /// The options of `bowden rig`.
@@ -22,12 +22,9 @@ pub struct RigArgs {
     /// Serve on a pseudo-terminal and print its path (e.g. /dev/pts/3) alone on the first line.
     #[arg(long)]
     pty: bool,
-    /// The protocol of the emulated adapter.
-    #[arg(long, value_enum, default_value_t = AdapterArg::Slcan)]
-    adapter: AdapterArg,
-    /// The emulated motor's ID: it answers commands on 0x140 + N, replying on 0x180 + N (V2.36).
-    #[arg(long, value_name = "N", default_value_t = 1, value_parser = motor_id_parser())]
-    motor_id: u8,
+    /// The emulated adapter and motor (the emulated motor replies on 0x180 + id, as V2.36 has it).
+    #[command(flatten)]
+    device: DeviceFlags,
     /// The emulated motor's input-signal timeout, ms: with no command for this long while on, it drops the torque and sets errorState bit 7 (0: off, as a motor that was never configured).
     #[arg(long, value_name = "MS", default_value_t = 50.0)]
     input_timeout_ms: f64,
@@ -47,16 +44,17 @@ pub fn serve(args: &RigArgs) -> Result<ExitCode, String> {
             "--input-timeout-ms {timeout}: allowed: 0 (off) to 1000"
         ));
     }
+    let (adapter, motor_id) = args.device.read()?;
     let config = VirtualRigConfig {
-        adapter: args.adapter.kind(),
-        motor_id: motor_id(args.motor_id)?,
+        adapter: adapter.protocol,
+        motor_id,
         input_timeout_ms: (timeout > 0.0).then_some(timeout),
         ..VirtualRigConfig::default()
     };
     platform::serve(
         VirtualRig::new(&scenario, config),
-        args.adapter,
-        args.motor_id,
+        adapter.name,
+        motor_id.get(),
     )
 }
 
@@ -70,7 +68,6 @@ mod platform {
     use nix::poll::{poll, PollFd, PollFlags, PollTimeout};
 
     use crate::pty::Pty;
-    use crate::rig_args::AdapterArg;
     use crate::rig_log::RigLog;
     use crate::signals::Interrupt;
 
@@ -78,11 +75,7 @@ mod platform {
     /// oldest bytes go (a client that stopped reading has lost them anyway).
     const MAX_PENDING: usize = 64 * 1024;
 
-    pub fn serve(
-        mut rig: VirtualRig,
-        adapter: AdapterArg,
-        motor_id: u8,
-    ) -> Result<ExitCode, String> {
+    pub fn serve(mut rig: VirtualRig, adapter: &str, motor_id: u8) -> Result<ExitCode, String> {
         let interrupt = Interrupt::install()?;
         let mut pty = Pty::open()?;
         let start = Instant::now();
@@ -93,8 +86,7 @@ mod platform {
                 .map_err(|e| format!("cannot write the tty path: {e}"))?;
         }
         eprintln!(
-            "bowden rig: serving {} with motor {motor_id} on {}; Ctrl-C stops",
-            adapter.name(),
+            "bowden rig: serving {adapter} with motor {motor_id} on {}; Ctrl-C stops",
             pty.path.display()
         );
         let mut log = RigLog::default();
@@ -163,9 +155,7 @@ mod platform {
 
     use bowden_rig::VirtualRig;
 
-    use crate::rig_args::AdapterArg;
-
-    pub fn serve(_: VirtualRig, _: AdapterArg, _: u8) -> Result<ExitCode, String> {
+    pub fn serve(_: VirtualRig, _: &str, _: u8) -> Result<ExitCode, String> {
         Err("`bowden rig --pty` needs a Unix pseudo-terminal; this platform has none".into())
     }
 }

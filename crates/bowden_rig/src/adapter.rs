@@ -11,6 +11,8 @@ use crate::usbcana::{encode_frame, Settings, UsbCanADecoder, UsbCanAMessage};
 
 /// Which protocol the adapter on the serial port speaks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum AdapterKind {
     /// SLCAN / Lawicel ASCII (CANable and friends; any baud rate).
     #[default]

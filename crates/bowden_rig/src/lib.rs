@@ -75,11 +75,13 @@
 extern crate alloc;
 
 pub mod adapter;
+pub mod adapters;
 pub mod bitrate;
 pub mod error;
 pub mod frame;
 mod hex;
 pub mod lk;
+pub mod params;
 pub mod secondary_encoder;
 pub mod session;
 pub mod slcan;
@@ -87,12 +89,15 @@ pub mod usbcana;
 pub mod virtual_rig;
 
 pub use adapter::{AdapterKind, HostAdapter, LinkEvent};
+pub use adapters::{Adapter, SerialSettings, ADAPTERS};
 pub use bitrate::Bitrate;
 pub use error::{ErrorKind, Garbage};
 pub use frame::{CanFrame, ExtendedId, Id, StandardId};
 pub use lk::{EncoderUnwrapper, LkCommand, LkReply, MotorId, MotorModel};
+pub use params::{RigParam, RigParamKind, RigParamSpec, RIG_PARAMS};
 pub use session::{
     ConfigError, Feedback, FeedbackSource, InputTimeoutCheck, LinkStats, OptionsError, Recording,
-    RigConfig, RigOptions, RigSample, RigSession, SessionError, SessionState, StopReason,
+    RigConfig, RigOptions, RigParamError, RigSample, RigSession, RigValue, SessionError,
+    SessionState, StopReason,
 };
 pub use virtual_rig::{VirtualRig, VirtualRigConfig};

@@ -219,14 +219,14 @@ fn bad_configurations_name_the_problem() {
                 torque_limit_nm: 2.6,
                 ..RigConfig::default()
             },
-            "torque limit 2.6 N·m is outside (0, 2.5] N·m",
+            "`torque_limit_nm`: 2.6 is out of range; allowed: 0.01 to 2.5 N·m",
         ),
         (
             RigConfig {
                 torque_limit_nm: 0.0,
                 ..RigConfig::default()
             },
-            "torque limit 0 N·m is outside (0, 2.5] N·m",
+            "`torque_limit_nm`: 0 is out of range; allowed: 0.01 to 2.5 N·m",
         ),
         (
             RigConfig {
@@ -240,21 +240,21 @@ fn bad_configurations_name_the_problem() {
                 velocity_limit_rad_s: f64::NAN,
                 ..RigConfig::default()
             },
-            "velocity limit NaN rad/s must be positive",
+            "`velocity_limit_deg_s`: NaN is out of range; allowed: 1 to 20000 deg/s",
         ),
         (
             RigConfig {
                 watchdog_ms: 0.0,
                 ..RigConfig::default()
             },
-            "watchdog 0 ms is outside (0, 1000] ms",
+            "`watchdog_ms`: 0 is out of range; allowed: 1 to 1000 ms",
         ),
         (
             RigConfig {
                 watchdog_ms: f64::INFINITY,
                 ..RigConfig::default()
             },
-            "watchdog inf ms is outside (0, 1000] ms",
+            "`watchdog_ms`: inf is out of range; allowed: 1 to 1000 ms",
         ),
         (
             RigConfig {
@@ -275,7 +275,7 @@ fn bad_configurations_name_the_problem() {
                 feedback: FeedbackSource::secondary(0),
                 ..RigConfig::default()
             },
-            "the secondary encoder needs counts_per_rev ≥ 1",
+            "`secondary_encoder_cpr`: 0 is out of range; allowed: whole numbers 1 to 16777216",
         ),
     ];
     for (config, message) in cases {

@@ -13,7 +13,9 @@
 
 mod rig;
 
-pub use rig::{recording_columns, recording_csv, Recording, Rig, VirtualRig};
+pub use rig::{
+    recording_columns, recording_csv, rig_adapters, rig_params, Recording, Rig, VirtualRig,
+};
 
 use bowden_core::figures::figure as core_figure;
 use bowden_core::{

@@ -4,25 +4,42 @@
 
 use bowden_core::{link, Metrics, Scenario};
 use bowden_rig::lk::ErrorFlags;
-use bowden_rig::{AdapterKind, MotorId, RigConfig, RigSession, SessionState, VirtualRigConfig};
+use bowden_rig::{
+    RigConfig, RigOptions, RigSession, SessionState, VirtualRigConfig, ADAPTERS, RIG_PARAMS,
+};
 use js_sys::Float64Array;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 use crate::to_js;
 
-fn adapter(name: &str) -> Result<AdapterKind, JsError> {
-    match name {
-        "slcan" => Ok(AdapterKind::Slcan),
-        "usbcana" => Ok(AdapterKind::UsbCanA),
-        _ => Err(JsError::new(&format!(
-            "unknown adapter `{name}`; allowed: slcan, usbcana"
-        ))),
-    }
+/// The rig table (`bowden_rig::RIG_PARAMS`), as an array of plain objects
+/// `{key, label, unit, group, kind: {type, …}, doc, matters_when}`: the page
+/// builds its rig controls from it.
+#[wasm_bindgen(js_name = rigParams)]
+pub fn rig_params() -> Result<JsValue, JsError> {
+    to_js(RIG_PARAMS)
 }
 
-fn motor_id(id: u8) -> Result<MotorId, JsError> {
-    MotorId::new(id)
-        .ok_or_else(|| JsError::new(&format!("motor id {id} is out of range; allowed: 1 to 32")))
+/// The adapters (`bowden_rig::ADAPTERS`): `{name, label, protocol, serial,
+/// usb_ids}`, where `serial` is Web Serial's `SerialOptions` for
+/// `port.open()` and `usb_ids` its chooser's filters.
+#[wasm_bindgen(js_name = rigAdapters)]
+pub fn rig_adapters() -> Result<JsValue, JsError> {
+    to_js(ADAPTERS)
+}
+
+/// The adapter and the motor id, read by the rig table as every setting is.
+fn device(adapter_name: &str, motor_id_raw: u8) -> Result<RigOptions, JsError> {
+    let mut o = RigOptions::default();
+    for (key, text) in [
+        ("adapter", adapter_name.to_string()),
+        ("motor_id", motor_id_raw.to_string()),
+    ] {
+        o.set(key, &text)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+    }
+    Ok(o)
 }
 
 fn scenario(link: &str) -> Result<Scenario, JsError> {
@@ -39,48 +56,46 @@ fn column_from(col: Option<&[f64]>, name: &str, from: usize) -> Result<Float64Ar
     Ok(Float64Array::from(col.get(from..).unwrap_or(&[])))
 }
 
-/// The set-up the page chooses for a session, as a plain JS object:
-/// `{adapter, motorId, torqueLimitNm?, angleLimitDeg?, velocityLimitDegS?,
-/// watchdogMs?, secondaryEncoderId?, secondaryEncoderCpr?,
-/// skipInputTimeoutCheck?, inputTimeoutPauseMs?}`. Missing options keep the
-/// rig's defaults; `bowden_rig::RigOptions` applies and validates them, as
-/// for `bowden drive`'s flags.
-#[derive(serde::Deserialize)]
-#[serde(rename_all = "camelCase", deny_unknown_fields)]
-struct PageRigOptions {
-    adapter: String,
-    motor_id: u8,
-    torque_limit_nm: Option<f64>,
-    angle_limit_deg: Option<f64>,
-    velocity_limit_deg_s: Option<f64>,
-    watchdog_ms: Option<f64>,
-    secondary_encoder_id: Option<u16>,
-    secondary_encoder_cpr: Option<u32>,
-    #[serde(default)]
-    skip_input_timeout_check: bool,
-    input_timeout_pause_ms: Option<f64>,
+/// The page's settings, a plain object of the rig table's keys with text,
+/// number or boolean values, read by `RigOptions::set` as `bowden drive`'s
+/// flags are; a missing key (or `null`) keeps the table's default.
+fn options(value: &JsValue) -> Result<RigOptions, JsError> {
+    let mut options = RigOptions::default();
+    if value.is_undefined() || value.is_null() {
+        return Ok(options);
+    }
+    let object: &js_sys::Object = value
+        .dyn_ref()
+        .ok_or_else(|| JsError::new("rig options: expected an object of the rig table's keys"))?;
+    for entry in js_sys::Object::entries(object).iter() {
+        let pair: js_sys::Array = entry.unchecked_into();
+        let key = pair.get(0).as_string().unwrap_or_default();
+        let value = pair.get(1);
+        let text = if let Some(text) = value.as_string() {
+            text
+        } else if let Some(n) = value.as_f64() {
+            format!("{n}")
+        } else if let Some(on) = value.as_bool() {
+            on.to_string()
+        } else if value.is_undefined() || value.is_null() {
+            continue;
+        } else {
+            return Err(JsError::new(&format!(
+                "rig options: `{key}` is not text, a number or a boolean"
+            )));
+        };
+        options
+            .set(&key, &text)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+    }
+    Ok(options)
 }
 
-impl PageRigOptions {
-    fn config(&self) -> Result<RigConfig, JsError> {
-        let base = RigConfig {
-            adapter: adapter(&self.adapter)?,
-            motor_id: motor_id(self.motor_id)?,
-            ..RigConfig::default()
-        };
-        bowden_rig::RigOptions {
-            torque_limit_nm: self.torque_limit_nm,
-            angle_limit_deg: self.angle_limit_deg,
-            velocity_limit_deg_s: self.velocity_limit_deg_s,
-            watchdog_ms: self.watchdog_ms,
-            secondary_encoder_id: self.secondary_encoder_id,
-            secondary_encoder_cpr: self.secondary_encoder_cpr,
-            skip_input_timeout_check: self.skip_input_timeout_check,
-            input_timeout_pause_ms: self.input_timeout_pause_ms,
-        }
-        .apply(base)
-        .map_err(|e| JsError::new(&e.to_string()))
-    }
+fn session(scenario: &Scenario, options: &RigOptions) -> Result<RigSession, JsError> {
+    let config = options
+        .apply(RigConfig::default())
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    RigSession::new(scenario, config).map_err(|e| JsError::new(&e.to_string()))
 }
 
 /// The 200 Hz rig loop (`bowden_rig::RigSession`): the worker feeds it the
@@ -100,26 +115,18 @@ impl Rig {
     #[wasm_bindgen(constructor)]
     pub fn new(link: &str, adapter_name: &str, motor_id_raw: u8) -> Result<Rig, JsError> {
         let scenario = scenario(link)?;
-        let config = RigConfig {
-            adapter: adapter(adapter_name)?,
-            motor_id: motor_id(motor_id_raw)?,
-            ..RigConfig::default()
-        };
-        let session =
-            RigSession::new(&scenario, config).map_err(|e| JsError::new(&e.to_string()))?;
+        let session = session(&scenario, &device(adapter_name, motor_id_raw)?)?;
         Ok(Rig { session, scenario })
     }
 
-    /// A session with the page's set-up (see the options above): limits and
-    /// feedback source. A limit outside what the motor allows is an error
-    /// that names it.
+    /// A session with the page's settings: an object of the rig table's
+    /// keys (`rigParams()`), e.g. `{adapter: 'usbcana', torque_limit_nm:
+    /// '0.5'}`. A value outside its range is an error that names the key,
+    /// the value and the range.
     #[wasm_bindgen(js_name = withOptions)]
-    pub fn with_options(link: &str, options: JsValue) -> Result<Rig, JsError> {
+    pub fn with_options(link: &str, settings: JsValue) -> Result<Rig, JsError> {
         let scenario = scenario(link)?;
-        let options: PageRigOptions = serde_wasm_bindgen::from_value(options)
-            .map_err(|e| JsError::new(&format!("rig options: {e}")))?;
-        let session = RigSession::new(&scenario, options.config()?)
-            .map_err(|e| JsError::new(&e.to_string()))?;
+        let session = session(&scenario, &options(&settings)?)?;
         Ok(Rig { session, scenario })
     }
 
@@ -257,9 +264,14 @@ impl VirtualRig {
     #[wasm_bindgen(constructor)]
     pub fn new(link: &str, adapter_name: &str, motor_id_raw: u8) -> Result<VirtualRig, JsError> {
         let scenario = scenario(link)?;
+        let o = device(adapter_name, motor_id_raw)?;
+        let motor_id = o
+            .apply(RigConfig::default())
+            .map_err(|e| JsError::new(&e.to_string()))?
+            .motor_id;
         let config = VirtualRigConfig {
-            adapter: adapter(adapter_name)?,
-            motor_id: motor_id(motor_id_raw)?,
+            adapter: o.adapter().protocol,
+            motor_id,
             ..VirtualRigConfig::default()
         };
         Ok(VirtualRig {

@@ -94,12 +94,28 @@ fn message<T>(result: Result<T, JsError>) -> String {
 fn a_bad_adapter_motor_id_link_or_csv_is_an_error_that_names_it() {
     assert_eq!(
         message(Rig::new("v=1", "gs_usb", 1)),
-        "unknown adapter `gs_usb`; allowed: slcan, usbcana"
+        "`adapter`: `gs_usb` is not an option; allowed: slcan, usbcana"
     );
     assert_eq!(
-        message(Rig::new("v=1", "slcan", 33)),
-        "motor id 33 is out of range; allowed: 1 to 32"
+        message(VirtualRig::new("v=1", "slcan", 33)),
+        "`motor_id`: 33 is out of range; allowed: whole numbers 1 to 32"
     );
+    // The page's settings object is read by the rig table, by its keys.
+    let settings = js_sys::Object::new();
+    js_sys::Reflect::set(&settings, &"adapter".into(), &"usbcana".into()).unwrap();
+    js_sys::Reflect::set(&settings, &"torque_limit_nm".into(), &JsValue::from(3.0)).unwrap();
+    assert_eq!(
+        message(Rig::with_options("v=1", settings.clone().into())),
+        "`torque_limit_nm`: 3 is out of range; allowed: 0.01 to 2.5 N·m"
+    );
+    js_sys::Reflect::set(&settings, &"torque_limit_nm".into(), &"0.5".into()).unwrap();
+    js_sys::Reflect::set(
+        &settings,
+        &"skip_input_timeout_check".into(),
+        &JsValue::TRUE,
+    )
+    .unwrap();
+    assert!(Rig::with_options("v=1", settings.into()).is_ok());
     assert_eq!(
         message(VirtualRig::new("v=1&phi_deg=9999", "slcan", 1)),
         "`phi_deg`: 9999 is out of range; allowed: 0 to 720 deg"

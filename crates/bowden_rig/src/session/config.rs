@@ -1,12 +1,17 @@
 //! How a session is set up: adapter, motor, feedback and safety limits.
 
-use core::f64::consts::PI;
 use core::fmt;
+
+use bowden_core::math::deg_to_rad;
 
 use crate::adapter::AdapterKind;
 use crate::bitrate::Bitrate;
 use crate::frame::StandardId;
 use crate::lk::{MotorId, MotorModel};
+use crate::params::{
+    RigParamSpec, ANGLE_LIMIT_DEG, INPUT_TIMEOUT_PAUSE_MS, RIG_PARAMS, SECONDARY_ENCODER_CPR,
+    TORQUE_LIMIT_NM, VELOCITY_LIMIT_DEG_S, WATCHDOG_MS,
+};
 use crate::secondary_encoder::SecondaryEncoderFrame;
 
 /// The longest watchdog a session takes, ms: beyond a second the motor
@@ -43,7 +48,8 @@ impl FeedbackSource {
 
 /// The set-up of a [`RigSession`](super::RigSession). The defaults suit the
 /// paper's rig: SLCAN at 1 Mbit/s, motor ID 1, the MG4005E-i10, the motor's
-/// encoder as feedback.
+/// encoder as feedback; every field a user sets has its default and its
+/// range in the rig table ([`RIG_PARAMS`]).
 ///
 /// ```
 /// use bowden_rig::RigConfig;
@@ -111,9 +117,12 @@ pub enum InputTimeoutCheck {
 }
 
 impl InputTimeoutCheck {
-    /// The default: required, with a 100 ms pause (twice the 50 ms timeout
-    /// docs/HARDWARE.md asks for).
-    pub const DEFAULT: Self = Self::Required { pause_ms: 100.0 };
+    /// The default: required, with the rig table's pause
+    /// ([`INPUT_TIMEOUT_PAUSE_MS`]: twice the 50 ms timeout docs/HARDWARE.md
+    /// asks for).
+    pub const DEFAULT: Self = Self::Required {
+        pause_ms: INPUT_TIMEOUT_PAUSE_MS.default_number(),
+    };
 }
 
 impl Default for InputTimeoutCheck {
@@ -123,27 +132,34 @@ impl Default for InputTimeoutCheck {
 }
 
 impl Default for RigConfig {
+    /// The fields no user sets, and every row of [`RIG_PARAMS`] at its
+    /// default.
     fn default() -> Self {
-        Self {
+        let mut c = Self {
             adapter: AdapterKind::Slcan,
             bitrate: Bitrate::Mbps1,
             motor_id: MotorId::default(),
             motor: MotorModel::MG4005E_I10,
             feedback: FeedbackSource::MotorEncoder,
-            torque_limit_nm: MotorModel::MG4005E_I10.peak_torque_nm,
-            angle_min_rad: -PI,
-            angle_max_rad: PI,
-            velocity_limit_rad_s: 20.0,
-            watchdog_ms: 15.0,
+            torque_limit_nm: 0.0,
+            angle_min_rad: 0.0,
+            angle_max_rad: 0.0,
+            velocity_limit_rad_s: 0.0,
+            watchdog_ms: 0.0,
             state1_every: 20,
             off_attempts: 3,
             input_timeout_check: InputTimeoutCheck::DEFAULT,
+        };
+        for spec in RIG_PARAMS {
+            super::options::apply_value(&mut c, spec, spec.default_value());
         }
+        c
     }
 }
 
 impl RigConfig {
-    /// Checks every field; the first problem found is returned.
+    /// Checks every field, the ones a user sets against the rig table's
+    /// ranges; the first problem found is returned.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let m = &self.motor;
         let positive = |x: f64| x.is_finite() && x > 0.0;
@@ -155,32 +171,28 @@ impl RigConfig {
         {
             return Err(ConfigError::MotorModel);
         }
-        if !(positive(self.torque_limit_nm) && self.torque_limit_nm <= m.peak_torque_nm) {
+        in_range(&TORQUE_LIMIT_NM, self.torque_limit_nm, 1.0)?;
+        if self.torque_limit_nm > m.peak_torque_nm {
             return Err(ConfigError::TorqueLimit {
                 value_nm: self.torque_limit_nm,
                 peak_nm: m.peak_torque_nm,
             });
         }
-        if !(self.angle_min_rad.is_finite()
-            && self.angle_max_rad.is_finite()
-            && self.angle_min_rad < 0.0
-            && self.angle_max_rad > 0.0)
-        {
+        if !(self.angle_min_rad < 0.0 && self.angle_max_rad > 0.0) {
             return Err(ConfigError::AngleLimits {
                 min_rad: self.angle_min_rad,
                 max_rad: self.angle_max_rad,
             });
         }
-        if !positive(self.velocity_limit_rad_s) {
-            return Err(ConfigError::VelocityLimit(self.velocity_limit_rad_s));
-        }
+        // Compared in radians with the range in radians: the same product
+        // as the conversion of a value in degrees, so an edge stays in.
+        let rad = deg_to_rad(1.0);
+        in_range(&ANGLE_LIMIT_DEG, -self.angle_min_rad, rad)?;
+        in_range(&ANGLE_LIMIT_DEG, self.angle_max_rad, rad)?;
+        in_range(&VELOCITY_LIMIT_DEG_S, self.velocity_limit_rad_s, rad)?;
+        in_range(&WATCHDOG_MS, self.watchdog_ms, 1.0)?;
         if let InputTimeoutCheck::Required { pause_ms } = self.input_timeout_check {
-            if !(positive(pause_ms) && pause_ms <= MAX_WATCHDOG_MS) {
-                return Err(ConfigError::InputTimeoutPause(pause_ms));
-            }
-        }
-        if !(positive(self.watchdog_ms) && self.watchdog_ms <= MAX_WATCHDOG_MS) {
-            return Err(ConfigError::Watchdog(self.watchdog_ms));
+            in_range(&INPUT_TIMEOUT_PAUSE_MS, pause_ms, 1.0)?;
         }
         for (name, n) in [
             ("state1_every", self.state1_every),
@@ -190,16 +202,26 @@ impl RigConfig {
                 return Err(ConfigError::ZeroCount(name));
             }
         }
-        if let FeedbackSource::SecondaryEncoder {
-            counts_per_rev: 0, ..
-        } = self.feedback
-        {
-            return Err(ConfigError::SecondaryCounts);
+        if let FeedbackSource::SecondaryEncoder { counts_per_rev, .. } = self.feedback {
+            in_range(&SECONDARY_ENCODER_CPR, f64::from(counts_per_rev), 1.0)?;
         }
         if self.adapter == AdapterKind::Slcan && self.bitrate.slcan_code().is_none() {
             return Err(ConfigError::SlcanBitrate(self.bitrate));
         }
         Ok(())
+    }
+}
+
+/// `value` (the row's unit times `scale`) within the row's range, or the
+/// error that names the key, the value in the row's unit and the range.
+fn in_range(spec: &'static RigParamSpec, value: f64, scale: f64) -> Result<(), ConfigError> {
+    if spec.allows_scaled(value, scale) {
+        Ok(())
+    } else {
+        Err(ConfigError::OutOfRange {
+            spec,
+            value: value / scale,
+        })
     }
 }
 
@@ -209,7 +231,14 @@ pub enum ConfigError {
     /// A motor constant is not positive and finite, or the encoder is not
     /// 1–16 bits.
     MotorModel,
-    /// The torque limit is not in (0, peak].
+    /// A setting of the rig table is outside its range.
+    OutOfRange {
+        /// Its row.
+        spec: &'static RigParamSpec,
+        /// The value, in the row's unit.
+        value: f64,
+    },
+    /// The torque limit is above this motor model's peak.
     TorqueLimit {
         /// The limit given, N·m.
         value_nm: f64,
@@ -223,16 +252,8 @@ pub enum ConfigError {
         /// The upper limit given, rad.
         max_rad: f64,
     },
-    /// The velocity limit is not positive and finite.
-    VelocityLimit(f64),
-    /// The watchdog is not in (0, 1000] ms.
-    Watchdog(f64),
-    /// The input-timeout pre-flight's pause is not in (0, 1000] ms.
-    InputTimeoutPause(f64),
     /// A count that must be at least 1 is 0.
     ZeroCount(&'static str),
-    /// A secondary encoder with 0 counts per turn.
-    SecondaryCounts,
     /// SLCAN has no `Sn` code for this bitrate.
     SlcanBitrate(Bitrate),
     /// The rig drives torque; the sweep needs the motor's own position loop.
@@ -245,115 +266,25 @@ impl fmt::Display for ConfigError {
             Self::MotorModel => f.write_str(
                 "the motor model needs a positive gear ratio, Kt, iq scale and peak torque, and a 1–16 bit encoder",
             ),
+            Self::OutOfRange { spec, value } => write!(
+                f,
+                "`{}`: {value} is out of range; allowed: {}",
+                spec.key,
+                spec.allowed()
+            ),
             Self::TorqueLimit { value_nm, peak_nm } => write!(
                 f,
-                "torque limit {value_nm} N·m is outside (0, {peak_nm}] N·m"
+                "torque limit {value_nm} N·m is above the motor's peak of {peak_nm} N·m"
             ),
             Self::AngleLimits { min_rad, max_rad } => write!(
                 f,
                 "angle limits [{min_rad}, {max_rad}] rad must satisfy min < 0 < max"
             ),
-            Self::VelocityLimit(v) => write!(f, "velocity limit {v} rad/s must be positive"),
-            Self::Watchdog(ms) => write!(
-                f,
-                "watchdog {ms} ms is outside (0, {MAX_WATCHDOG_MS}] ms"
-            ),
-            Self::InputTimeoutPause(ms) => write!(
-                f,
-                "input-timeout check pause {ms} ms is outside (0, {MAX_WATCHDOG_MS}] ms"
-            ),
             Self::ZeroCount(name) => write!(f, "`{name}` must be at least 1"),
-            Self::SecondaryCounts => f.write_str("the secondary encoder needs counts_per_rev ≥ 1"),
             Self::SlcanBitrate(b) => write!(f, "SLCAN cannot select {b}"),
             Self::SweepNotSupported => f.write_str(
                 "the sweep runs on the motor's position loop; the rig session drives torque (step or sine)",
             ),
         }
-    }
-}
-
-/// The limits and options a user sets on top of [`RigConfig::default`], in
-/// the units the user thinks in: what `bowden drive`'s flags and the page's
-/// rig controls hand over. One conversion for both.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RigOptions {
-    /// Torque limit, N·m.
-    pub torque_limit_nm: Option<f64>,
-    /// Soft angle limit, ± degrees from the angle at arming.
-    pub angle_limit_deg: Option<f64>,
-    /// Velocity limit at the output, deg/s.
-    pub velocity_limit_deg_s: Option<f64>,
-    /// The watchdog, ms.
-    pub watchdog_ms: Option<f64>,
-    /// A secondary-encoder node's standard CAN id, for the angle.
-    pub secondary_encoder_id: Option<u16>,
-    /// Its counts per output turn (default 8192, the AMT102's).
-    pub secondary_encoder_cpr: Option<u32>,
-    /// Arm without the input-timeout pre-flight.
-    pub skip_input_timeout_check: bool,
-    /// The pre-flight's pause, ms.
-    pub input_timeout_pause_ms: Option<f64>,
-}
-
-/// Why options could not become a configuration: one line naming the option
-/// and what is allowed.
-#[derive(Clone, Debug, PartialEq)]
-pub enum OptionsError {
-    /// The secondary encoder's id is not a standard CAN id.
-    SecondaryId(u16),
-    /// The pause was given with the check skipped.
-    PauseWithoutCheck,
-    /// The configuration they make is invalid.
-    Config(ConfigError),
-}
-
-impl fmt::Display for OptionsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::SecondaryId(id) => write!(
-                f,
-                "secondary encoder id {id:#x} is not a standard CAN id; allowed: 0 to 0x7FF"
-            ),
-            Self::PauseWithoutCheck => f.write_str(
-                "an input-timeout pause was given with the check skipped; allowed: one or the other",
-            ),
-            Self::Config(e) => write!(f, "{e}"),
-        }
-    }
-}
-
-impl RigOptions {
-    /// `base` with these options applied, validated.
-    pub fn apply(&self, base: RigConfig) -> Result<RigConfig, OptionsError> {
-        let mut c = base;
-        if let Some(t) = self.torque_limit_nm {
-            c.torque_limit_nm = t;
-        }
-        if let Some(a) = self.angle_limit_deg {
-            let a = bowden_core::math::deg_to_rad(a);
-            c.angle_min_rad = -a;
-            c.angle_max_rad = a;
-        }
-        if let Some(v) = self.velocity_limit_deg_s {
-            c.velocity_limit_rad_s = bowden_core::math::deg_to_rad(v);
-        }
-        if let Some(ms) = self.watchdog_ms {
-            c.watchdog_ms = ms;
-        }
-        if let Some(id) = self.secondary_encoder_id {
-            let id = StandardId::new(id).ok_or(OptionsError::SecondaryId(id))?;
-            c.feedback = FeedbackSource::SecondaryEncoder {
-                id,
-                counts_per_rev: self.secondary_encoder_cpr.unwrap_or(8192),
-            };
-        }
-        c.input_timeout_check = match (self.skip_input_timeout_check, self.input_timeout_pause_ms) {
-            (true, Some(_)) => return Err(OptionsError::PauseWithoutCheck),
-            (true, None) => InputTimeoutCheck::Skipped,
-            (false, Some(pause_ms)) => InputTimeoutCheck::Required { pause_ms },
-            (false, None) => c.input_timeout_check,
-        };
-        c.validate().map_err(OptionsError::Config)?;
-        Ok(c)
     }
 }

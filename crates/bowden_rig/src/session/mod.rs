@@ -39,14 +39,13 @@
 
 mod config;
 mod feedback;
+mod options;
 mod recording;
 mod state;
 
-pub use config::{
-    ConfigError, FeedbackSource, InputTimeoutCheck, OptionsError, RigConfig, RigOptions,
-    MAX_WATCHDOG_MS,
-};
+pub use config::{ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig, MAX_WATCHDOG_MS};
 pub use feedback::{Feedback, LinkStats};
+pub use options::{OptionsError, RigOptions, RigParamError, RigValue};
 pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
 pub use state::{SessionError, SessionState, StopReason};
 
