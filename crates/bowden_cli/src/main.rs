@@ -96,6 +96,23 @@ enum Command {
     },
     /// Write docs/REPRODUCTION.md: Table I, Figs. 6 and 11 and the trends, regenerated.
     Reproduce,
+    /// Identify the plant's friction and inertia from recorded runs (CSV of `bowden run` or of the rig).
+    ///
+    /// Each FILE may carry what is known of its run after `#` as a link
+    /// (`run90.csv#v=2&exp=ident&dur_s=17&phi_deg=90`); what is neither given
+    /// there nor fitted takes the defaults. Recordings at two or more bends
+    /// separate μ from F0 and b0 from b1 (docs/IDENTIFY.md).
+    Identify {
+        /// Recordings, each `FILE.csv` or `FILE.csv#LINK`.
+        #[arg(required = true, value_name = "FILE[#LINK]")]
+        files: Vec<String>,
+        /// The parameters to fit, comma-separated.
+        #[arg(long, value_delimiter = ',', default_values_t = bowden_core::ident::DEFAULT_FIT.map(String::from))]
+        fit: Vec<String>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = TableFormat::Md)]
+        format: TableFormat,
+    },
     /// A guided lesson, each step with its link and its numbers (what the page's Lessons panel shows).
     ///
     /// Without a lesson, lists them. The page opens a step as `#lesson=<id>&step=<n>`.
@@ -184,6 +201,7 @@ fn main() -> ExitCode {
             }),
         Command::Reproduce => Ok(report::reproduction()),
         Command::Lesson { id, step, format } => lesson_text(id.as_deref(), step, format),
+        Command::Identify { files, fit, format } => identify_text(&files, &fit, format),
     };
     match output {
         Ok(text) => write_stdout(&text),
@@ -304,6 +322,66 @@ fn lesson_text(
             if let Some(last) = rendered.last() {
                 out.push_str(&format!("\n## Question\n\n{}\n", last.question));
             }
+            out
+        }
+    })
+}
+
+/// `bowden identify`: reads each `FILE[#LINK]`, fits, and prints the values
+/// with their intervals, the re-simulation's RMS and the link.
+fn identify_text(files: &[String], fit: &[String], format: TableFormat) -> Result<String, String> {
+    use bowden_core::ident::{identify, parse_csv, scenario_of};
+    let mut runs = Vec::with_capacity(files.len());
+    for arg in files {
+        let (path, link) = arg.split_once('#').unwrap_or((arg.as_str(), "v=2"));
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+        let data = parse_csv(path, &text).map_err(|e| e.to_string())?;
+        let scenario = scenario_of(path, link)?;
+        runs.push((path, data, scenario));
+    }
+    let keys: Vec<&str> = fit
+        .iter()
+        .map(|k| k.trim())
+        .filter(|k| !k.is_empty())
+        .collect();
+    let id = identify(&runs, &keys).map_err(|e| e.to_string())?;
+    Ok(match format {
+        TableFormat::Json => {
+            let params: serde_json::Map<String, serde_json::Value> = id
+                .params
+                .iter()
+                .map(|(k, v)| (k.clone(), serde_json::json!(v)))
+                .collect();
+            let ci95: serde_json::Map<String, serde_json::Value> = id
+                .ci95
+                .iter()
+                .map(|(k, v)| (k.clone(), serde_json::json!(v)))
+                .collect();
+            json(&serde_json::json!({
+                "params": params,
+                "ci95": ci95,
+                "residual_rms_deg": id.residual_rms_deg,
+                "equation_rms_nm": id.equation_rms_nm,
+                "rows": id.rows,
+                "unidentified": id.unidentified,
+                "link": id.link,
+            }))
+        }
+        TableFormat::Md => {
+            let mut out =
+                String::from("| parameter | identified | 95 % interval |\n|---|---:|---|\n");
+            for ((k, v), (_, [lo, hi])) in id.params.iter().zip(&id.ci95) {
+                let note = if id.unidentified.contains(k) {
+                    " (not identified by these recordings)"
+                } else {
+                    ""
+                };
+                out.push_str(&format!("| `{k}` | {v:.6} | {lo:.6} – {hi:.6}{note} |\n"));
+            }
+            out.push_str(&format!(
+                "\nEquation residual {:.4} N·m RMS over {} samples in motion; the re-simulation differs from the recordings by {:.3}° RMS.\n\nRe-simulate: `bowden run --link '{}'`\n",
+                id.equation_rms_nm, id.rows, id.residual_rms_deg, id.link
+            ));
             out
         }
     })

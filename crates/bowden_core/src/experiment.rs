@@ -31,6 +31,94 @@ pub enum Experiment {
         /// The run's duration, s.
         dur_s: f64,
     },
+    /// The identification program: from 0 to −A at v/4, then −A → +A → −A
+    /// at v/4, v/2 and v (constant-velocity plateaus, each reached and left
+    /// at ±10 v per s²), back to 0 at v/4, then θd = (A/4) sin of an
+    /// exponential chirp from 0.5 to 4 Hz over 4 s, then 0.
+    Ident {
+        /// A, rad.
+        amp_rad: f64,
+        /// v, rad/s.
+        vmax_rad_s: f64,
+    },
+}
+
+/// The identification chirp's band and length.
+pub const IDENT_CHIRP: (f64, f64, f64) = (0.5, 4.0, 4.0);
+
+/// The time to reach a plateau's speed, s (and to leave it).
+const IDENT_RAMP_S: f64 = 0.1;
+
+/// One move of the identification program: from `from` to `to` (rad) at
+/// the plateau speed `speed` (rad/s).
+#[derive(Clone, Copy)]
+struct Move {
+    from: f64,
+    to: f64,
+    speed: f64,
+}
+
+impl Move {
+    /// Its duration: the plateau plus one ramp time (trapezoid), or a
+    /// triangle when the move is too short for the plateau.
+    fn duration(&self) -> f64 {
+        let d = libm::fabs(self.to - self.from);
+        let ramp_d = self.speed * IDENT_RAMP_S;
+        if d >= ramp_d {
+            d / self.speed + IDENT_RAMP_S
+        } else {
+            2.0 * libm::sqrt(d * IDENT_RAMP_S / self.speed)
+        }
+    }
+
+    /// Position, velocity and acceleration at `t` into the move.
+    fn at(&self, t: f64) -> Reference {
+        let d = libm::fabs(self.to - self.from);
+        let dir = if self.to >= self.from { 1.0 } else { -1.0 };
+        let total = self.duration();
+        // Accelerate at a over t_a, cruise at the peak speed, brake at a.
+        let a = self.speed / IDENT_RAMP_S;
+        let t_a = libm::fmin(IDENT_RAMP_S, total / 2.0);
+        let peak = a * t_a;
+        let t = t.clamp(0.0, total);
+        let (pos, vel, acc) = if t < t_a {
+            (0.5 * a * t * t, a * t, a)
+        } else if t <= total - t_a {
+            (0.5 * a * t_a * t_a + peak * (t - t_a), peak, 0.0)
+        } else {
+            let r = total - t;
+            (d - 0.5 * a * r * r, a * r, -a)
+        };
+        Reference {
+            pos_rad: self.from + dir * pos,
+            vel_rad_s: dir * vel,
+            acc_rad_s2: dir * acc,
+        }
+    }
+}
+
+/// The moves of the identification program, in order.
+fn ident_moves(amp: f64, v: f64) -> [Move; 8] {
+    let m = |from, to, speed| Move { from, to, speed };
+    [
+        m(0.0, -amp, v / 4.0),
+        m(-amp, amp, v / 4.0),
+        m(amp, -amp, v / 4.0),
+        m(-amp, amp, v / 2.0),
+        m(amp, -amp, v / 2.0),
+        m(-amp, amp, v),
+        m(amp, -amp, v),
+        m(-amp, 0.0, v / 4.0),
+    ]
+}
+
+/// How long the identification program runs, s: its moves and its chirp.
+pub fn ident_duration_s(amp_rad: f64, vmax_rad_s: f64) -> f64 {
+    ident_moves(amp_rad, vmax_rad_s)
+        .iter()
+        .map(Move::duration)
+        .sum::<f64>()
+        + IDENT_CHIRP.2
 }
 
 impl Experiment {
@@ -49,6 +137,10 @@ impl Experiment {
                 f0_hz: s.sweep_f0_hz,
                 f1_hz: s.sweep_f1_hz,
                 dur_s: s.dur_s,
+            },
+            ExperimentKind::Ident => Self::Ident {
+                amp_rad: deg_to_rad(s.ident_amp_deg),
+                vmax_rad_s: deg_to_rad(s.ident_vmax_deg_s),
             },
         }
     }
@@ -81,6 +173,33 @@ impl Experiment {
                     pos_rad: amp_rad * s,
                     vel_rad_s: amp_rad * w * c,
                     acc_rad_s2: -amp_rad * w * w * s,
+                }
+            }
+            Self::Ident {
+                amp_rad,
+                vmax_rad_s,
+            } => {
+                let mut t0 = 0.0;
+                for m in ident_moves(amp_rad, vmax_rad_s) {
+                    let d = m.duration();
+                    if t < t0 + d {
+                        return m.at(t - t0);
+                    }
+                    t0 += d;
+                }
+                let (f0, f1, dur) = IDENT_CHIRP;
+                let tc = t - t0;
+                if tc >= dur {
+                    return Reference::default();
+                }
+                let a = amp_rad / 4.0;
+                let (phase, freq) = chirp(f0, f1, dur, tc);
+                let w = 2.0 * core::f64::consts::PI * freq;
+                let (s, c) = (libm::sin(phase), libm::cos(phase));
+                Reference {
+                    pos_rad: a * s,
+                    vel_rad_s: a * w * c,
+                    acc_rad_s2: -a * w * w * s,
                 }
             }
         }

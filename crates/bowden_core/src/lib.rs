@@ -43,6 +43,7 @@ pub mod experiment;
 pub mod export;
 pub mod figures;
 pub mod gain_check;
+pub mod ident;
 pub mod identify;
 pub mod lessons;
 pub mod link;

@@ -220,7 +220,7 @@ impl Metrics {
                 m.mae_deg = mean_abs_error(t, y, r, first_period).map(rad_to_deg);
                 m.max_delay_s = max_delay(t, y, r, first_period);
             }
-            ExperimentKind::Sweep => {}
+            ExperimentKind::Sweep | ExperimentKind::Ident => {}
         }
         m
     }

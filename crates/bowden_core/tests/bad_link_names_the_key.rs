@@ -159,7 +159,7 @@ fn keys_and_values_are_percent_decoded() {
     );
     assert_eq!(
         message("v=1&exp=%20sine"),
-        "`exp`: ` sine` is not an option; allowed: step, sine, sweep"
+        "`exp`: ` sine` is not an option; allowed: step, sine, sweep, ident"
     );
 }
 

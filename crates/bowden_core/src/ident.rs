@@ -1,0 +1,623 @@
+//! Identification of recorded runs: the plant's friction and inertia from
+//! what a run measured (the angle) and what it commanded (the torque).
+//!
+//! The method is equation error on the one-mass model (9), fitted by the
+//! bounded Levenberg–Marquardt of [`crate::identify`]:
+//!
+//! `I(μ,φ) θ̈ + (r_m/r_s) e^{μφ} τd(θ) + b(φ) θ̇ + sgn θ̇ · T(θ̇) = τ`,
+//!
+//! where `T` is the Stribeck level between the breakaway and the Coulomb
+//! friction at rest ([`PlantParams::static_coulomb_nm`]). The angle's
+//! velocity and acceleration come from a Savitzky–Golay quadratic over
+//! [`WINDOW`] samples, and the torque is averaged over the periods that
+//! window spans with the weights the acceleration estimate gives them, so
+//! both sides of the equation see the same smoothing. Only
+//! samples that move faster than [`MOVING_RAD_S`] are used: at rest the
+//! friction is anything up to the breakaway, and the equation says nothing.
+//!
+//! Several recordings may be fitted together; each carries its own scenario
+//! (its φ, its load, …). Runs at two or more bending angles separate b0 from
+//! b1 and μ from F0, which one bend cannot: at one φ only the level
+//! F0 (e^{μφ} − 1) r_m is seen (and μ only weakly, through the inertia (8)).
+//! docs/IDENTIFY.md says what each experiment can identify.
+
+use alloc::format;
+use alloc::string::{String, ToString};
+use alloc::vec::Vec;
+use core::fmt;
+
+use nalgebra::DMatrix;
+
+use crate::identify::{fit, Bounded, FitError, FitOptions};
+use crate::link;
+use crate::math::{deg_to_rad, rad_to_deg};
+use crate::params::{ParamKind, ParamSpec};
+use crate::plant::friction::{effective_inertia, stribeck, stribeck_cut};
+use crate::plant::PlantParams;
+use crate::scenario::Scenario;
+use crate::sim::run;
+use crate::text::Shown;
+
+/// Samples per Savitzky–Golay window (odd): 155 ms at h = 5 ms. Long, so
+/// that a sample taken a millisecond early or late (a Linux loop's jitter,
+/// which a recording stamped with nominal times does not show) averages
+/// out of the acceleration.
+pub const WINDOW: usize = 31;
+
+/// The slowest motion used, rad/s (about 3°/s).
+pub const MOVING_RAD_S: f64 = 0.05;
+
+/// The fewest rows a recording must have.
+pub const MIN_ROWS: usize = 50;
+
+/// The parameters fitted when `--fit` is not given.
+pub const DEFAULT_FIT: [&str; 6] = [
+    "mu",
+    "f0_n",
+    "visc0_nms_per_rad",
+    "visc1_nms_per_rad",
+    "stiction_ratio",
+    "im_kgm2",
+];
+
+/// The parameters that can be fitted: those the equation depends on.
+pub const FITTABLE: [&str; 9] = [
+    "mu",
+    "f0_n",
+    "visc0_nms_per_rad",
+    "visc1_nms_per_rad",
+    "stiction_ratio",
+    "stribeck_rad_s",
+    "im_kgm2",
+    "coulomb0_nm",
+    "pre_friction",
+];
+
+/// A recorded run: time, measured angle and commanded torque.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunData {
+    /// Time, s, strictly increasing.
+    pub t_s: Vec<f64>,
+    /// The measured angle, rad.
+    pub theta_rad: Vec<f64>,
+    /// The commanded torque, N·m, held over each period.
+    pub tau_nm: Vec<f64>,
+}
+
+/// Why recordings could not be identified. Each names the file, and the row
+/// or column where it can.
+#[derive(Clone, Debug, PartialEq)]
+pub enum IdentError {
+    /// A column the identifier needs is missing.
+    MissingColumn {
+        /// The file.
+        file: String,
+        /// What is missing: the columns that may stand for it.
+        wanted: &'static str,
+        /// The header as found.
+        header: String,
+    },
+    /// Fewer rows than [`MIN_ROWS`].
+    TooFewRows {
+        /// The file.
+        file: String,
+        /// Its rows.
+        rows: usize,
+    },
+    /// A row's time is not after the row before.
+    TimeNotIncreasing {
+        /// The file.
+        file: String,
+        /// The line, from 1.
+        line: usize,
+    },
+    /// A value is not a finite number.
+    NotANumber {
+        /// The file.
+        file: String,
+        /// The line, from 1.
+        line: usize,
+        /// The column's name.
+        column: String,
+    },
+    /// A row has fewer fields than the header.
+    ShortRow {
+        /// The file.
+        file: String,
+        /// The line, from 1.
+        line: usize,
+    },
+    /// A `--fit` key that the equation does not depend on.
+    UnknownFitKey(String),
+    /// No parameter to fit.
+    EmptyFit,
+    /// A recording that never moves faster than [`MOVING_RAD_S`].
+    NoMotion {
+        /// The file.
+        file: String,
+    },
+    /// The solver refused (a bound or a start).
+    Fit(FitError),
+    /// No fitted key changes the equation for these recordings.
+    NothingIdentifiable(Vec<String>),
+}
+
+impl fmt::Display for IdentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            IdentError::MissingColumn { file, wanted, header } => write!(
+                f,
+                "{}: no column {wanted}; the header is `{}`",
+                Shown(file),
+                Shown(header)
+            ),
+            IdentError::TooFewRows { file, rows } => write!(
+                f,
+                "{}: {rows} rows; an identification needs at least {MIN_ROWS}",
+                Shown(file)
+            ),
+            IdentError::TimeNotIncreasing { file, line } => write!(
+                f,
+                "{}, line {line}: t_s is not after the line before; time must increase",
+                Shown(file)
+            ),
+            IdentError::NotANumber { file, line, column } => write!(
+                f,
+                "{}, line {line}: `{}` is not a finite number",
+                Shown(file),
+                Shown(column)
+            ),
+            IdentError::ShortRow { file, line } => write!(
+                f,
+                "{}, line {line}: fewer values than the header has columns",
+                Shown(file)
+            ),
+            IdentError::UnknownFitKey(key) => write!(
+                f,
+                "cannot fit `{}`; allowed: {}",
+                Shown(key),
+                FITTABLE.join(", ")
+            ),
+            IdentError::EmptyFit => write!(f, "--fit names no parameter; allowed: {}", FITTABLE.join(", ")),
+            IdentError::NoMotion { file } => write!(
+                f,
+                "{}: the angle never moves faster than {:.1}°/s, so it says nothing about friction; record an exp=ident run",
+                Shown(file),
+                rad_to_deg(MOVING_RAD_S)
+            ),
+            IdentError::Fit(e) => write!(f, "{e}"),
+            IdentError::NothingIdentifiable(keys) => write!(
+                f,
+                "these recordings say nothing of {}: none of them changes the equation; fit others or record an exp=ident run",
+                keys.join(", ")
+            ),
+        }
+    }
+}
+
+/// The index of the first of `names` in `header`.
+fn column(header: &[&str], names: &[&str]) -> Option<usize> {
+    names
+        .iter()
+        .find_map(|n| header.iter().position(|h| h == n))
+}
+
+/// Reads a recording: the CLI's `run --format csv` (`t_s`, `theta_s_deg`,
+/// `tau_nm`) or the rig's (`t_s`, `theta_deg`, `tau_cmd_nm`). Lines that
+/// start with `#` are comments.
+pub fn parse_csv(file: &str, text: &str) -> Result<RunData, IdentError> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.starts_with('#') && !l.trim().is_empty());
+    let Some((_, head)) = lines.next() else {
+        return Err(IdentError::TooFewRows {
+            file: file.into(),
+            rows: 0,
+        });
+    };
+    let header: Vec<&str> = head.split(',').map(str::trim).collect();
+    let missing = |wanted| IdentError::MissingColumn {
+        file: file.into(),
+        wanted,
+        header: head.to_string(),
+    };
+    let it = column(&header, &["t_s"]).ok_or_else(|| missing("t_s"))?;
+    let ith = column(&header, &["theta_deg", "theta_s_deg"])
+        .ok_or_else(|| missing("theta_deg or theta_s_deg"))?;
+    let itau = column(&header, &["tau_cmd_nm", "tau_nm"])
+        .ok_or_else(|| missing("tau_cmd_nm or tau_nm"))?;
+    let mut d = RunData {
+        t_s: Vec::new(),
+        theta_rad: Vec::new(),
+        tau_nm: Vec::new(),
+    };
+    for (i, line) in lines {
+        let n = i + 1;
+        let fields: Vec<&str> = line.split(',').collect();
+        if fields.len() < header.len() {
+            return Err(IdentError::ShortRow {
+                file: file.into(),
+                line: n,
+            });
+        }
+        let value = |k: usize| {
+            fields[k]
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| IdentError::NotANumber {
+                    file: file.into(),
+                    line: n,
+                    column: header[k].to_string(),
+                })
+        };
+        let t = value(it)?;
+        if d.t_s.last().is_some_and(|&last| t <= last) {
+            return Err(IdentError::TimeNotIncreasing {
+                file: file.into(),
+                line: n,
+            });
+        }
+        d.t_s.push(t);
+        d.theta_rad.push(deg_to_rad(value(ith)?));
+        d.tau_nm.push(value(itau)?);
+    }
+    if d.t_s.len() < MIN_ROWS {
+        return Err(IdentError::TooFewRows {
+            file: file.into(),
+            rows: d.t_s.len(),
+        });
+    }
+    Ok(d)
+}
+
+/// One equation row: the smoothed angle, velocity, acceleration and torque
+/// at a sample.
+#[derive(Clone, Copy, Debug)]
+struct Row {
+    theta: f64,
+    v: f64,
+    a: f64,
+    tau: f64,
+}
+
+/// The equation rows of a recording: Savitzky–Golay over [`WINDOW`]
+/// samples, the torque averaged over the periods the window spans with the
+/// weights the acceleration estimate gives them, only where it moves.
+fn rows_of(d: &RunData) -> Vec<Row> {
+    let m = WINDOW / 2;
+    let n = d.t_s.len();
+    let mut out = Vec::new();
+    if n < WINDOW {
+        return out;
+    }
+    // Σ j², and Σ (j² − μ2)² for the quadratic term, j = −m..m.
+    let sq = |x: f64| x * x;
+    let jj: f64 = (0..WINDOW).map(|i| sq(i as f64 - m as f64)).sum();
+    let mu2 = jj / WINDOW as f64;
+    let qq: f64 = (0..WINDOW).map(|i| sq(sq(i as f64 - m as f64) - mu2)).sum();
+    // The torque is held over each period, so the estimated acceleration
+    // is a weighted mean of the periods' accelerations: for the period that
+    // starts at sample j (from the centre), its weight is Σ_{i>j} c_i (i − j
+    // − ½) with the quadratic's c_i = 2 (i² − μ2)/qq (and h cancels). The
+    // torque is averaged with the same weights (they sum to 1), so a
+    // chattering torque meets the acceleration it caused.
+    let weights: Vec<f64> = (0..2 * m)
+        .map(|jj_| {
+            let j = jj_ as f64 - m as f64;
+            (0..WINDOW)
+                .map(|ii| ii as f64 - m as f64)
+                .filter(|&i| i > j)
+                .map(|i| 2.0 * (i * i - mu2) / qq * (i - j - 0.5))
+                .sum()
+        })
+        .collect();
+    for k in m..n - m {
+        let h = (d.t_s[k + m] - d.t_s[k - m]) / (2 * m) as f64;
+        let (mut s1, mut s2, mut s0) = (0.0, 0.0, 0.0);
+        for i in 0..WINDOW {
+            let j = i as f64 - m as f64;
+            let y = d.theta_rad[k - m + i];
+            s0 += y;
+            s1 += j * y;
+            s2 += (j * j - mu2) * y;
+        }
+        let a2 = s2 / qq;
+        let v = s1 / jj / h;
+        if libm::fabs(v) <= MOVING_RAD_S {
+            continue;
+        }
+        // The friction must slide the same way over the whole window: at
+        // both ends (a sixth of the window each) the joint moves the way of
+        // v, at half the slowest speed used or more. A joint stuck at a
+        // reversal for part of the window is not sliding there.
+        let q = WINDOW / 6;
+        let least = 0.5 * MOVING_RAD_S * (d.t_s[k - m + q] - d.t_s[k - m]);
+        let head = d.theta_rad[k - m + q] - d.theta_rad[k - m];
+        let least_tail = 0.5 * MOVING_RAD_S * (d.t_s[k + m] - d.t_s[k + m - q]);
+        let tail = d.theta_rad[k + m] - d.theta_rad[k + m - q];
+        let dir = crate::math::sign(v);
+        if head * dir < least || tail * dir < least_tail {
+            continue;
+        }
+        let tau = d.tau_nm[k - m..k + m]
+            .iter()
+            .zip(&weights)
+            .map(|(t, w)| t * w)
+            .sum::<f64>();
+        out.push(Row {
+            theta: s0 / WINDOW as f64 - a2 * mu2,
+            v,
+            a: 2.0 * a2 / (h * h),
+            tau,
+        });
+    }
+    out
+}
+
+/// The equation residual of one row, N·m, for the plant `p`.
+fn residual(p: &PlantParams, inertia: f64, load_gain: f64, row: &Row) -> f64 {
+    let tc = p.static_coulomb_nm();
+    let ts = p.stiction_ratio * tc;
+    let level = stribeck(
+        tc,
+        ts,
+        1.0 / p.stribeck_rad_s,
+        stribeck_cut(p.stiction_ratio),
+        row.v,
+    );
+    inertia * row.a
+        + load_gain * p.load_torque(row.theta)
+        + p.viscous() * row.v
+        + crate::math::sign(row.v) * level
+        - row.tau
+}
+
+/// The bounds of a fitted key, from the parameter table: a log scale where
+/// the range spans more than two decades above zero.
+fn bounds_of(key: &str) -> Result<Bounded, IdentError> {
+    if !FITTABLE.contains(&key) {
+        return Err(IdentError::UnknownFitKey(key.into()));
+    }
+    let spec = ParamSpec::find(key).ok_or_else(|| IdentError::UnknownFitKey(key.into()))?;
+    let ParamKind::Number { min, max, .. } = spec.kind else {
+        return Err(IdentError::UnknownFitKey(key.into()));
+    };
+    Ok(if min > 0.0 && max / min > 100.0 {
+        Bounded::log(key, min, max)
+    } else {
+        Bounded::linear(key, min, max)
+    })
+}
+
+/// The identified values.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Identified {
+    /// The fitted values, by key, in the order asked.
+    pub params: Vec<(String, f64)>,
+    /// 95 % confidence intervals from the Jacobian at the optimum (normal
+    /// approximation, σ² from the residuals), clipped to the bounds; the
+    /// whole range where the data do not determine a parameter.
+    pub ci95: Vec<(String, [f64; 2])>,
+    /// The angle's RMS difference, deg, between each recording and its
+    /// re-simulation with the identified values, over all recordings.
+    pub residual_rms_deg: f64,
+    /// The RMS of the equation residuals at the optimum, N·m.
+    pub equation_rms_nm: f64,
+    /// Equation rows used (samples in motion), over all recordings.
+    pub rows: usize,
+    /// Keys the recordings say nothing of: kept at their start, with the
+    /// whole range as their interval.
+    pub unidentified: Vec<String>,
+    /// The first recording's scenario with the identified values: the
+    /// link that re-simulates it.
+    pub link: String,
+}
+
+/// Identifies `keys` from `runs`, each with the scenario it was recorded
+/// under (its φ, load, controller, experiment; the start of every fitted
+/// key). `names` name the runs in messages.
+pub fn identify(
+    runs: &[(&str, RunData, Scenario)],
+    keys: &[&str],
+) -> Result<Identified, IdentError> {
+    if keys.is_empty() {
+        return Err(IdentError::EmptyFit);
+    }
+    let bounds = keys
+        .iter()
+        .map(|k| bounds_of(k))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut rows = Vec::with_capacity(runs.len());
+    for (name, d, _) in runs {
+        let r = rows_of(d);
+        if r.is_empty() {
+            return Err(IdentError::NoMotion {
+                file: (*name).into(),
+            });
+        }
+        rows.push(r);
+    }
+    let base = &runs[0].2;
+    let start: Vec<f64> = keys
+        .iter()
+        .zip(&bounds)
+        .map(|(k, b)| {
+            let v = base.number(k).unwrap_or(0.0);
+            // A start on a bound is moved just inside it.
+            let (lo, hi) = (b.lo, b.hi);
+            v.clamp(lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo))
+        })
+        .collect();
+    let with = |values: &[f64]| -> Vec<Scenario> {
+        runs.iter()
+            .map(|(_, _, s)| {
+                let mut s = s.clone();
+                for (k, v) in keys.iter().zip(values) {
+                    s.apply_number(k, *v);
+                }
+                s
+            })
+            .collect()
+    };
+    let residuals = |values: &[f64]| -> Vec<f64> {
+        let mut out = Vec::new();
+        for (s, rs) in with(values).iter().zip(&rows) {
+            let p = PlantParams::from_scenario(s);
+            let inertia = effective_inertia(p.im_kgm2, p.is_kgm2, p.rm_m, p.rs_m, p.mu, p.phi_rad);
+            let load_gain = p.rm_m / p.rs_m * p.capstan_gain();
+            // Each recording weighs the same whatever its length.
+            let w = 1.0 / libm::sqrt(rs.len() as f64);
+            out.extend(rs.iter().map(|r| w * residual(&p, inertia, load_gain, r)));
+        }
+        out
+    };
+    // A parameter these data say nothing of (stiction, when no sample moves
+    // slowly enough to feel its hump) would leave the solver a flat
+    // direction: it keeps its start, is reported unidentified, and the
+    // others are fitted without it.
+    let r0 = residuals(&start);
+    let moves: Vec<bool> = (0..keys.len())
+        .map(|i| {
+            let b = &bounds[i];
+            let mut p = start.clone();
+            p[i] = if start[i] + 0.01 * (b.hi - b.lo) <= b.hi {
+                start[i] + 0.01 * (b.hi - b.lo)
+            } else {
+                start[i] - 0.01 * (b.hi - b.lo)
+            };
+            residuals(&p).iter().zip(&r0).any(|(a, b)| a != b)
+        })
+        .collect();
+    let free: Vec<usize> = (0..keys.len()).filter(|&i| moves[i]).collect();
+    if free.is_empty() {
+        return Err(IdentError::NothingIdentifiable(
+            keys.iter().map(|k| k.to_string()).collect(),
+        ));
+    }
+    let full = |sub: &[f64]| -> Vec<f64> {
+        let mut p = start.clone();
+        for (&i, v) in free.iter().zip(sub) {
+            p[i] = *v;
+        }
+        p
+    };
+    let sub_bounds: Vec<Bounded> = free.iter().map(|&i| bounds[i].clone()).collect();
+    let sub_start: Vec<f64> = free.iter().map(|&i| start[i]).collect();
+    let sub_residuals = |sub: &[f64]| residuals(&full(sub));
+    let options = FitOptions {
+        fd_step: 1e-6,
+        patience: 200,
+        tol: 1e-10,
+    };
+    let mut f = fit(&sub_bounds, &sub_start, options, sub_residuals).map_err(IdentError::Fit)?;
+    let sub_ci = intervals(&sub_bounds, &f.values, &sub_residuals);
+    let mut ci95: Vec<[f64; 2]> = bounds.iter().map(|b| [b.lo, b.hi]).collect();
+    for (&i, ci) in free.iter().zip(sub_ci) {
+        ci95[i] = ci;
+    }
+    f.values = full(&f.values);
+    let unidentified: Vec<String> = (0..keys.len())
+        .filter(|&i| !moves[i])
+        .map(|i| keys[i].to_string())
+        .collect();
+    let total_rows: usize = rows.iter().map(Vec::len).sum();
+    let weights: Vec<f64> = rows.iter().map(|r| libm::sqrt(r.len() as f64)).collect();
+    // The unweighted equation RMS, N·m.
+    let mut sq = 0.0;
+    let mut i = 0;
+    for (r, w) in rows.iter().zip(&weights) {
+        for _ in 0..r.len() {
+            sq += (f.residuals[i] * w) * (f.residuals[i] * w);
+            i += 1;
+        }
+    }
+    let scenarios = with(&f.values);
+    let mut se = 0.0;
+    let mut count = 0usize;
+    for ((_, d, _), s) in runs.iter().zip(&scenarios) {
+        let traj = run(s);
+        for (k, t) in d.t_s.iter().enumerate() {
+            let j = libm::round(t / s.h_secs()) as usize;
+            if let Some(y) = traj.theta_s_rad.get(j) {
+                let e = rad_to_deg(y - d.theta_rad[k]);
+                se += e * e;
+                count += 1;
+            }
+        }
+    }
+    Ok(Identified {
+        params: keys
+            .iter()
+            .map(|k| k.to_string())
+            .zip(f.values.iter().copied())
+            .collect(),
+        ci95: keys.iter().map(|k| k.to_string()).zip(ci95).collect(),
+        residual_rms_deg: if count > 0 {
+            libm::sqrt(se / count as f64)
+        } else {
+            f64::NAN
+        },
+        equation_rms_nm: libm::sqrt(sq / total_rows as f64),
+        rows: total_rows,
+        unidentified,
+        link: link::encode(&scenarios[0]),
+    })
+}
+
+/// 95 % intervals from J at `values` (central differences in the values
+/// themselves): σ² (JᵀJ)⁻¹ with σ² = Σr²/(m − n), ± 1.96 σ_i, clipped to the
+/// bounds; a parameter the data do not determine gets its whole range.
+fn intervals(
+    bounds: &[Bounded],
+    values: &[f64],
+    residuals: &impl Fn(&[f64]) -> Vec<f64>,
+) -> Vec<[f64; 2]> {
+    let n = values.len();
+    let r0 = residuals(values);
+    let m = r0.len();
+    let whole = || bounds.iter().map(|b| [b.lo, b.hi]).collect::<Vec<_>>();
+    if m <= n {
+        return whole();
+    }
+    let mut j = DMatrix::<f64>::zeros(m, n);
+    for c in 0..n {
+        let b = &bounds[c];
+        let step = 1e-6 * (b.hi - b.lo);
+        let mut up = values.to_vec();
+        let mut down = values.to_vec();
+        up[c] = (values[c] + step).min(b.hi);
+        down[c] = (values[c] - step).max(b.lo);
+        let (ru, rd) = (residuals(&up), residuals(&down));
+        let dx = up[c] - down[c];
+        for r in 0..m {
+            j[(r, c)] = (ru[r] - rd[r]) / dx;
+        }
+    }
+    let sigma2 = r0.iter().map(|r| r * r).sum::<f64>() / (m - n) as f64;
+    let jtj = j.transpose() * &j;
+    let Some(inv) = jtj.clone().try_inverse() else {
+        return whole();
+    };
+    (0..n)
+        .map(|i| {
+            let var = sigma2 * inv[(i, i)];
+            let b = &bounds[i];
+            // A column the data barely touch: its variance dwarfs its range.
+            if !var.is_finite() || var < 0.0 || libm::sqrt(var) > (b.hi - b.lo) {
+                return [b.lo, b.hi];
+            }
+            let half = 1.96 * libm::sqrt(var);
+            [(values[i] - half).max(b.lo), (values[i] + half).min(b.hi)]
+        })
+        .collect()
+}
+
+/// The scenario of a recording's `#link` (strict), for messages that name
+/// the file.
+pub fn scenario_of(file: &str, link_text: &str) -> Result<Scenario, String> {
+    link::decode(link_text).map_err(|e| format!("{}: {e}", Shown(file)))
+}
