@@ -30,6 +30,7 @@
 //! CAN 总线通讯协议 V2.36); section numbers below refer to it.
 
 mod command;
+mod describe;
 mod encoder_unwrapper;
 mod error;
 mod motor_id;
@@ -38,6 +39,7 @@ mod reply;
 mod state;
 
 pub use command::{IqControl, LkCommand};
+pub use describe::describe;
 pub use encoder_unwrapper::EncoderUnwrapper;
 pub use error::LkError;
 pub use motor_id::{MotorId, ReplyIdBase};
