@@ -13,6 +13,7 @@ import { fillTable, showGainCheck, showMetrics, showTable1, METRIC_ROWS } from '
 import { figurePlot, phasePlot, timePlot } from './plots.js';
 import { fragmentOf, urlFor } from './url.js';
 import { setupRigPanel } from './rig-panel.js';
+import { registerOffline } from './offline.js';
 
 const $ = (id) => document.getElementById(id);
 const status = $('status');
@@ -570,6 +571,8 @@ async function main() {
     },
   });
   document.body.dataset.ready = 'true';
+  // After the page is up: the worker then caches this build for offline use.
+  registerOffline();
   // The amplitude response: in the workers, once, after the first paint.
   setTimeout(computeFig6, 300);
 }

@@ -131,9 +131,12 @@ export function showTable1(table, trendsList, result, paper) {
     claim.append(el('strong', {}, `${t.holds ? 'Holds' : 'Does not hold'}: `), document.createTextNode(t.claim));
     li.append(claim);
     li.append(el('span', { class: 'detail' }, t.detail));
-    if (!t.holds && t.reason) {
+    if (!t.holds) {
       const why = el('p', { class: 'reason', id: whyId, tabindex: '-1' });
-      why.append(el('strong', {}, 'Why: '), document.createTextNode(t.reason));
+      why.append(el('strong', {}, 'Why: '), document.createTextNode(t.reason || 'no argument is known: the model does not show it at these settings.'));
+      // The report's section on this trend, with its numbers at the defaults
+      // (docs/REPRODUCTION.md gives every trend that anchor).
+      why.append(' ', el('a', { class: 'report-link', href: `docs/REPRODUCTION.html#trend-${t.key}` }, 'In the reproduction report'));
       li.append(why);
       // The address's fragment is the experiment link: following the anchor
       // would replace it, so the link moves the focus instead.

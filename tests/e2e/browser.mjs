@@ -22,15 +22,19 @@ const FLAGS = [
 
 /**
  * Launches Chromium with a new, empty user-data-dir. Returns the persistent
- * context and a `close` that also removes the profile.
+ * context and a `close` that also removes the profile. The page's service
+ * worker runs as it does for a user, unless `serviceWorkers: 'block'`: a
+ * test that replaces the site's files with routes needs that, since a
+ * worker answers the requests it caches before any route sees them.
  */
-export async function launch() {
+export async function launch({ serviceWorkers = 'allow' } = {}) {
   const profile = mkdtempSync(join(tmpdir(), 'bowden-chromium-'));
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: process.env.BOWDEN_CHROMIUM ?? '/usr/bin/chromium',
     headless: true,
     args: FLAGS,
     viewport: { width: 1280, height: 800 },
+    serviceWorkers,
   });
   return {
     context,

@@ -12,7 +12,9 @@ const HERE = new URL('.', import.meta.url).pathname;
 let browser;
 
 before(async () => {
-  browser = await launch();
+  // The routes below replace the rig worker's script: the page's service
+  // worker would answer it from its cache first.
+  browser = await launch({ serviceWorkers: 'block' });
   const { context } = browser;
   await context.addInitScript({ path: join(HERE, 'fake-serial-page.js') });
   // The worker gets its fake by a prepended import: init scripts do not run

@@ -128,6 +128,7 @@ test('Reproduce Table I shows every cell and trend verdict the CLI computes, bes
         text: li.textContent,
         link: link?.textContent ?? null,
         reason: target?.textContent ?? null,
+        report: target?.querySelector('a.report-link')?.getAttribute('href') ?? null,
         reasonInside: target ? li.contains(target) : false,
       };
     }),
@@ -163,7 +164,8 @@ test('Reproduce Table I shows every cell and trend verdict the CLI computes, bes
       assert.equal(li.link, null, trend.claim);
     } else {
       assert.equal(li.link, '✗', trend.claim);
-      assert.equal(li.reason, `Why: ${trend.reason}`, trend.claim);
+      assert.equal(li.reason, `Why: ${trend.reason} In the reproduction report`, trend.claim);
+      assert.equal(li.report, `docs/REPRODUCTION.html#trend-${trend.key}`, trend.claim);
       assert.ok(li.reasonInside, trend.claim);
     }
   });

@@ -12,7 +12,9 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 mod bench;
+mod docs;
 mod install;
+mod offline;
 mod proc;
 mod serve;
 mod site;

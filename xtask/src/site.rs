@@ -1,11 +1,15 @@
-//! Builds the static site: the page, its modules, the wasm and the vendored
-//! uPlot, copied from `node_modules` at build time (never committed).
+//! Builds the static site: the page, its modules, the wasm, the docs
+//! rendered to HTML (`docs/NAME.html`, see [`docs`](crate::docs)), the
+//! vendored uPlot, copied from `node_modules` at build time (never
+//! committed), and the service worker that keeps it all offline, sealed
+//! with the build's version (see [`offline`](crate::offline)).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::install::{self, WASM_TARGET};
 use crate::proc::{run, Result};
+use crate::{docs, offline};
 
 /// A file that marks a folder as ours, so that rebuilding may clear it.
 const MARKER: &str = ".bowden-site";
@@ -44,6 +48,13 @@ pub fn build(root: &Path, dir: &Path) -> Result<PathBuf> {
             .arg(&wasm))?;
         copy(&root.join("index.html"), &fresh.join("index.html"))?;
         copy_tree(&root.join("web"), &fresh.join("web"))?;
+        // The worker is served from the root, sealed last.
+        let worker = fresh.join("web").join(offline::WORKER);
+        std::fs::remove_file(&worker)
+            .map_err(|e| format!("cannot remove {}: {e}", worker.display()))?;
+        let index_html = std::fs::read_to_string(root.join("index.html"))
+            .map_err(|e| format!("cannot read index.html: {e}"))?;
+        docs::write_site_docs(&root.join("docs"), &fresh.join("docs"), &index_html)?;
         let uplot = root.join("node_modules/uplot");
         for (from, to) in [
             ("dist/uPlot.esm.js", "uPlot.esm.js"),
@@ -52,9 +63,21 @@ pub fn build(root: &Path, dir: &Path) -> Result<PathBuf> {
         ] {
             copy(&uplot.join(from), &fresh.join("vendor/uplot").join(to))?;
         }
-        Ok(())
+        seal(root, fresh).map(drop)
     })?;
     Ok(dir.to_path_buf())
+}
+
+/// Writes the service worker of the site in `dir`, sealed with the version
+/// of its files as they are now (its source is `web/sw.js` under `root`).
+/// Returns the version.
+pub fn seal(root: &Path, dir: &Path) -> Result<String> {
+    let source_path = root.join("web").join(offline::WORKER);
+    let source = std::fs::read_to_string(&source_path)
+        .map_err(|e| format!("cannot read {}: {e}", source_path.display()))?;
+    let mut files = Vec::new();
+    list_files(dir, dir, &mut files)?;
+    offline::seal(dir, &files, &source)
 }
 
 /// Builds a site with `fill` into a fresh folder beside `dir`, then swaps
@@ -114,7 +137,8 @@ fn copy(from: &Path, to: &Path) -> Result<()> {
         .map_err(|e| format!("cannot copy {} to {}: {e}", from.display(), to.display()))
 }
 
-fn copy_tree(from: &Path, to: &Path) -> Result<()> {
+/// Copies the folder `from` to `to`, every file and folder in it.
+pub fn copy_tree(from: &Path, to: &Path) -> Result<()> {
     let entries =
         std::fs::read_dir(from).map_err(|e| format!("cannot read {}: {e}", from.display()))?;
     for entry in entries {
@@ -149,7 +173,8 @@ pub fn report_sizes(dir: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The site's files, as paths relative to `root`, without our marker.
+/// The site's files, as paths relative to `root` with `/` between
+/// folders, without our marker.
 fn list_files(root: &Path, dir: &Path, out: &mut Vec<String>) -> Result<()> {
     let entries =
         std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
@@ -158,7 +183,11 @@ fn list_files(root: &Path, dir: &Path, out: &mut Vec<String>) -> Result<()> {
         if path.is_dir() {
             list_files(root, &path, out)?;
         } else if let Ok(rel) = path.strip_prefix(root) {
-            let rel = rel.to_string_lossy().into_owned();
+            let parts: Vec<_> = rel
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy())
+                .collect();
+            let rel = parts.join("/");
             if rel != MARKER {
                 out.push(rel);
             }

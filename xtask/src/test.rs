@@ -206,16 +206,58 @@ fn end_to_end(r: &mut Run) {
     };
     let artifacts = root.join("target/e2e");
     std::fs::create_dir_all(&artifacts).ok();
+    let rebuild = artifacts.join("rebuild");
+    let Some((rebuild_url, _rebuild_server)) = r.setup(
+        "serve a copy of the site and a rebuild of it",
+        rebuild_fixture(&root, &dir, &rebuild),
+    ) else {
+        return;
+    };
     let mut cmd = node_test(&js_files(&root.join("tests/e2e")));
     cmd.env("BOWDEN_URL", &url)
         .env("BOWDEN_CLI", root.join("target/debug/bowden"))
         .env("BOWDEN_CHROMIUM", chromium)
-        .env("BOWDEN_ARTIFACTS", &artifacts);
+        .env("BOWDEN_ARTIFACTS", &artifacts)
+        .env("BOWDEN_REBUILD_URL", &rebuild_url)
+        .env("BOWDEN_REBUILD_SITE", rebuild.join("site"))
+        .env("BOWDEN_REBUILD_NEXT", rebuild.join("next"));
     r.tests(
         "browser end-to-end (headless Chromium)",
         &mut cmd,
         parse_node,
     );
+}
+
+/// For the offline tests, a site whose build changes under its server:
+/// `scratch/site`, a copy of the built site in `built`, served on a port of
+/// its own (its own origin, so its own service worker), and `scratch/next`,
+/// the same site with a new title, sealed again as a build seals it. A test
+/// swaps `next` in by renames, as a rebuild swaps a fresh folder in.
+fn rebuild_fixture(
+    root: &Path,
+    built: &Path,
+    scratch: &Path,
+) -> Result<(String, std::thread::JoinHandle<()>)> {
+    if scratch.exists() {
+        std::fs::remove_dir_all(scratch)
+            .map_err(|e| format!("cannot clear {}: {e}", scratch.display()))?;
+    }
+    let (site, next) = (scratch.join("site"), scratch.join("next"));
+    site::copy_tree(built, &site)?;
+    site::copy_tree(built, &next)?;
+    let index = next.join("index.html");
+    let html = std::fs::read_to_string(&index).map_err(|e| format!("cannot read the copy: {e}"))?;
+    let rebuilt = html.replacen(
+        "<title>Bowden Lab</title>",
+        "<title>Bowden Lab (rebuilt)</title>",
+        1,
+    );
+    if rebuilt == html {
+        return Err("index.html has no <title>Bowden Lab</title> to change".into());
+    }
+    std::fs::write(&index, rebuilt).map_err(|e| format!("cannot write the copy: {e}"))?;
+    site::seal(root, &next)?;
+    serve::spawn(root, &site, 0)
 }
 
 /// The python-can release the interop layer pins, and pyserial, the serial

@@ -162,9 +162,17 @@ pub fn reproduction() -> String {
     out.push_str("\n### The paper's trends, under both observer discretisations\n\n");
     out.push_str("| trend | sto_explicit (default) | sto_implicit | numbers (sto_explicit) |\n|---|---|---|---|\n");
     for (a, b) in t.trends.iter().zip(&ti.trends) {
+        // Every trend has one `#trend-<key>` that the page's ✗ links to: a
+        // trend that does not hold here has it on its reason below, one
+        // that holds (and may not at other settings) on its row.
+        let anchor = if a.holds {
+            format!("<a id=\"trend-{}\"></a>", a.key)
+        } else {
+            String::new()
+        };
         writeln!(
             out,
-            "| {} | {} | {} | {} |",
+            "| {anchor}{} | {} | {} | {} |",
             cell(a.claim),
             verdict(a.holds),
             verdict(b.holds),

@@ -279,6 +279,33 @@ fn reproduction_doc_is_what_the_cli_generates() {
 }
 
 #[test]
+fn the_reproduction_report_has_one_anchor_for_each_trend_that_the_page_links_to() {
+    // The page's ✗ links to `docs/REPRODUCTION.html#trend-<key>` for a
+    // trend that fails at any settings, so each key must land somewhere,
+    // once: on its reason where it fails at the defaults, else on its row.
+    let report = stdout(&["reproduce"]);
+    let v = json(&["table1", "--format", "json"]);
+    let trends = v["trends"].as_array().expect("a list of trends");
+    assert!(trends.len() > 10);
+    for t in trends {
+        let key = t["key"].as_str().unwrap_or_default();
+        let anchor = format!("<a id=\"trend-{key}\"></a>");
+        assert_eq!(report.matches(&anchor).count(), 1, "{key}");
+        let line = report
+            .lines()
+            .find(|l| l.contains(&anchor))
+            .unwrap_or_default();
+        let claim = t["claim"].as_str().unwrap_or_default().replace('|', "\\|");
+        assert!(line.contains(&claim), "{key}: {line}");
+        if t["holds"].as_bool() == Some(false) {
+            assert!(line.starts_with("- "), "{key}: not on its reason: {line}");
+        } else {
+            assert!(line.starts_with("| "), "{key}: not on its row: {line}");
+        }
+    }
+}
+
+#[test]
 fn calibrating_the_version_1_model_prints_todays_defaults() {
     // docs/REPRODUCTION.md's command: the version-1 model with the chosen
     // readings, fitted, is exactly the v=2 defaults.
