@@ -15,6 +15,7 @@ import { fragmentOf, urlFor } from './url.js';
 import { setupRigPanel } from './rig-panel.js';
 import { LessonPanel, parseLessonFragment, setupPresets } from './lessons.js';
 import { Presentation } from './present.js';
+import { registerOffline } from './offline.js';
 
 const $ = (id) => document.getElementById(id);
 const status = $('status');
@@ -669,6 +670,8 @@ async function main() {
     },
   });
   document.body.dataset.ready = 'true';
+  // After the page is up: the worker then caches this build for offline use.
+  registerOffline();
   // The amplitude response: in the workers, once, after the first paint.
   setTimeout(computeFig6, 300);
 }
