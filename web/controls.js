@@ -95,7 +95,12 @@ export function buildControls(host, table, { onChange, getValue }) {
   };
 }
 
-function control(spec, onChange, getValue, refreshers) {
+/**
+ * One parameter's row: its label, its slider and number field (or its menu)
+ * and its note and error. `onChange` and `getValue` as for buildControls;
+ * the row's refresh is pushed onto `refreshers`.
+ */
+export function control(spec, onChange, getValue, refreshers) {
   const id = `param-${spec.key}`;
   const row = el('div', { class: 'param', 'data-key': spec.key });
   const label = el('label', { for: id, title: spec.doc });

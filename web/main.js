@@ -10,8 +10,10 @@ import { buildControls } from './controls.js';
 import { formatMetric, toDegrees } from './format.js';
 import { Mechanism } from './mechanism.js';
 import { fillTable, showGainCheck, showMetrics, showTable1, METRIC_ROWS } from './panels.js';
-import { figurePlot, phasePlot, timePlot } from './plots.js';
-import { fragmentOf, urlFor } from './url.js';
+import { figurePlot, timePlot } from './plots.js';
+import { captionOf, mechanismFrame, readColumns, RUN_PLOTS, runTensionScale, sampleIndex, showPlaying } from './run-view.js';
+import { setupEmbedDialog } from './embed-dialog.js';
+import { addressFollower, fragmentOf, urlFor } from './url.js';
 import { setupRigPanel } from './rig-panel.js';
 
 const $ = (id) => document.getElementById(id);
@@ -39,68 +41,13 @@ function showError(message) {
   status.classList.add('error');
 }
 
-function num(key) {
-  return Number(sim.get(key));
-}
-
-function readColumns() {
-  const c = (name) => sim.column(name);
-  const t = c('t_s');
-  const theta = toDegrees(c('theta_s_rad'));
-  const ref = toDegrees(c('ref_rad'));
-  const omega = toDegrees(c('omega_s_rad_s'));
-  const velHat = toDegrees(c('vel_hat_rad_s'));
-  const thetaHat = toDegrees(c('theta_hat_rad'));
-  const refVel = new Float64Array(t.length);
-  for (let i = 1; i < t.length; i++) refVel[i] = (ref[i] - ref[i - 1]) / (t[i] - t[i - 1]);
-  const err = theta.map((v, i) => v - ref[i]);
-  const errDot = omega.map((v, i) => v - refVel[i]);
-  return {
-    t,
-    theta,
-    thetaM: toDegrees(c('theta_m_rad')),
-    ref,
-    omega,
-    velHat,
-    velBd: toDegrees(c('vel_bd_rad_s')),
-    tau: c('tau_nm'),
-    current: c('current_a'),
-    err,
-    errDot,
-    obsE1: theta.map((v, i) => v - thetaHat[i]),
-    obsE2: omega.map((v, i) => v - velHat[i]),
-  };
-}
-
 function currentIndex() {
-  if (!cols || cols.t.length === 0) return null;
-  const h = cols.t.length > 1 ? cols.t[1] - cols.t[0] : 1;
-  return Math.min(cols.t.length - 1, Math.max(0, Math.round(simTime / h)));
+  return sampleIndex(cols, simTime);
 }
 
 /** Each plot's maker, so that the page can build them a task at a time. */
 const PLOT_MAKERS = {
-  theta: () => timePlot($('plot-theta'), 'angle (deg)', [
-    { label: 'θd', color: '--ref', dash: [6, 4], digits: 2, unit: '°' },
-    { label: 'θs', color: '--theta', width: 2, digits: 2, unit: '°' },
-    { label: 'θm', color: '--motor-line', digits: 2, unit: '°' },
-  ]),
-  velocity: () => timePlot($('plot-velocity'), 'velocity (deg/s)', [
-    { label: 'backward difference', color: '--bd', width: 1, digits: 1, unit: '°/s' },
-    { label: 'x̂2 observer', color: '--accent', width: 1.8, digits: 1, unit: '°/s' },
-    { label: 'θ̇s true', color: '--ref', dash: [4, 3], digits: 1, unit: '°/s' },
-  ]),
-  torque: () => timePlot(
-    $('plot-torque'),
-    'τa (N·m)',
-    [
-      { label: 'τa', color: '--torque', digits: 3, unit: ' N·m' },
-      { label: 'i', color: '--current', scale: 'right', digits: 3, unit: ' A' },
-    ],
-    { rightLabel: 'i (A)' },
-  ),
-  phase: () => phasePlot($('plot-phase'), 'e = θs − θd (deg)', 'ė (deg/s)', '--theta', currentIndex),
-  observer: () => phasePlot($('plot-observer'), 'e1 = θs − x̂1 (deg)', 'e2 = θ̇s − x̂2 (deg/s)', '--accent', currentIndex),
+  ...Object.fromEntries(Object.entries(RUN_PLOTS).map(([name, p]) => [name, () => p.make($(`plot-${name}`), currentIndex)])),
   fig2: () => figurePlot($('plot-fig2'), 'φ (deg)', '|w| (rad/s²)', [
     { label: 'μ = 0.05', color: '--series-1' },
     { label: 'μ = 0.1', color: '--series-2' },
@@ -131,11 +78,7 @@ function redrawPlot(name) {
 
 function updatePlots() {
   const c = cols;
-  setPlotData('theta', [c.t, c.ref, c.theta, c.thetaM]);
-  setPlotData('velocity', [c.t, c.velBd, c.velHat, c.omega]);
-  setPlotData('torque', [c.t, c.tau, c.current]);
-  setPlotData('phase', [null, [c.err, c.errDot]]);
-  setPlotData('observer', [null, [c.obsE1, c.obsE2]]);
+  for (const [name, p] of Object.entries(RUN_PLOTS)) setPlotData(name, p.data(c));
   $('plot-theta').dataset.points = String(c.t.length);
 }
 
@@ -145,40 +88,19 @@ function updateFig2() {
 }
 
 function updateCaption() {
-  const model = sim.get('model').replace('_', ' ');
-  const exp = sim.get('exp');
-  const ctrl = sim.get('ctrl');
-  const what = exp === 'step' ? `a ${sim.get('ref_deg')}° step` : exp === 'sine' ? `a ${sim.get('freq_hz')} Hz sine` : 'a sweep';
-  $('mech-caption').textContent = `${model} plant, φ = ${sim.get('phi_deg')}° (the controller assumes ${sim.get('phi_ref_deg')}°), ${ctrl}, ${what}.`;
+  $('mech-caption').textContent = captionOf(sim);
 }
 
 // The tension colour scale of the run: fixed for all its frames, so a
 // colour means the same tension from the first frame to the last.
 let tensionScaleN = 20;
 
-/** The run's largest cable tension (N), rounded up to a multiple of 10. */
-function runTensionScale() {
-  let lo = 0;
-  let hi = 0;
-  for (const t of cols.tau) {
-    if (t < lo) lo = t;
-    if (t > hi) hi = t;
-  }
-  let top = 20;
-  for (const tau of [lo, 0, hi]) {
-    const p = sim.tensionProfile(tau, 48);
-    for (const v of p.pull) top = Math.max(top, v);
-    for (const v of p.ret) top = Math.max(top, v);
-  }
-  return Math.ceil(top / 10) * 10;
-}
-
 /** Re-simulates and redraws everything that depends on the scenario. */
 function simulate() {
   const start = performance.now();
   sim.run();
-  cols = readColumns();
-  tensionScaleN = runTensionScale();
+  cols = readColumns(sim);
+  tensionScaleN = runTensionScale(sim, cols);
   $('mechanism').dataset.tensionMaxN = String(tensionScaleN);
   updatePlots();
   showMetrics($('metrics'), sim.metrics());
@@ -199,22 +121,15 @@ function simulate() {
   status.classList.remove('error');
 }
 
-// Chrome refuses more than about 100 history updates in 10 s, and a dragged
-// slider re-simulates at every step: the URL follows at most 4 times a
-// second, and always ends on the last state.
-let urlTimer = null;
+// The URL follows at most 4 times a second (url.js says why).
+const followAddress = addressFollower(() => sim.link());
 // A link with problems stays in the address bar, as the user typed or
 // received it, until the user edits something: then the page's own link
 // replaces it.
 let keepLinkUntilEdit = false;
 
 function scheduleUrlUpdate() {
-  if (urlTimer !== null || keepLinkUntilEdit) return;
-  urlTimer = setTimeout(() => {
-    urlTimer = null;
-    const hash = `#${sim.link()}`;
-    if (location.hash !== hash) history.replaceState(null, '', hash);
-  }, 250);
+  if (!keepLinkUntilEdit) followAddress();
 }
 
 function onChange(key, text) {
@@ -249,20 +164,7 @@ function drawFrame() {
 function drawFrameNow() {
   const i = currentIndex();
   if (i === null) return;
-  const tau = cols.tau[i];
-  mechanism.draw({
-    phiDeg: num('phi_deg'),
-    thetaSDeg: cols.theta[i],
-    thetaMDeg: cols.thetaM[i],
-    refDeg: cols.ref[i],
-    tauNm: tau,
-    tauMaxNm: num('tau_max_nm'),
-    loadKg: num('load_kg'),
-    armM: num('arm_m'),
-    tension: sim.tensionProfile(tau, 48),
-    tensionMaxN: tensionScaleN,
-    tSecs: cols.t[i],
-  });
+  mechanism.draw(mechanismFrame(sim, cols, i, tensionScaleN));
   $('scrub').value = String(i);
   $('time-readout').textContent = `t = ${cols.t[i].toFixed(3)} s`;
   onScreen.when(plots.theta.root, 'cursor', () => {
@@ -297,8 +199,7 @@ function tick(now) {
 
 function setPlaying(on) {
   playing = on;
-  $('play').textContent = on ? 'Pause' : 'Play';
-  $('play').setAttribute('aria-pressed', String(on));
+  showPlaying($('play'), on);
 }
 
 function download(name, text, type) {
@@ -561,6 +462,7 @@ async function main() {
   requestAnimationFrame(tick);
   await yieldTask();
   setupRigPanel({ getLink: () => sim.link(), download });
+  setupEmbedDialog({ getLink: () => sim.link() });
   setupCalibration({
     pool,
     getLink: () => sim.link(),

@@ -7,6 +7,24 @@ export function fragmentOf(loc) {
   return hash.startsWith('#') ? hash.slice(1) : hash;
 }
 
+/**
+ * A function that brings the address's fragment to `getLink()` soon, keeping
+ * its path and query. Chrome refuses more than about 100 history updates in
+ * 10 s, and a dragged slider re-simulates at every step: the address follows
+ * at most once every `ms`, and always ends on the last state.
+ */
+export function addressFollower(getLink, ms = 250) {
+  let timer = null;
+  return () => {
+    if (timer !== null) return;
+    timer = setTimeout(() => {
+      timer = null;
+      const hash = `#${getLink()}`;
+      if (location.hash !== hash) history.replaceState(null, '', hash);
+    }, ms);
+  };
+}
+
 /** The page URL for `link` (a canonical `v=2&…` fragment), on `base`. */
 export function urlFor(base, link) {
   const u = new URL(base);

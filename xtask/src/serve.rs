@@ -9,6 +9,11 @@
 //! resolves outside the site, and the `Host` must name this machine's
 //! loopback (DNS rebinding gets 421).
 //!
+//! Every page is framed by no one (`frame-ancestors 'none'`) and may use
+//! Web Serial and WebUSB from this origin, except the embed page
+//! ([`EMBED_PAGE`]): other sites may frame it ([`EMBED_FRAME_ANCESTORS`]),
+//! and it may use neither.
+//!
 //! One thread a connection, on `std::net`, with `httparse` reading the
 //! request head. A browser opens six connections at once and keeps them
 //! open between requests; a pool in which a connection waits for a free
@@ -89,6 +94,7 @@ pub fn spawn_with(
     let site = Arc::new(Site {
         dir: dir.to_path_buf(),
         csp: content_security_policy(root)?,
+        embed_csp: embed_content_security_policy(root)?,
         port: addr.port(),
         limits,
         open: AtomicUsize::new(0),
@@ -142,6 +148,8 @@ fn refuse_busy(mut stream: TcpStream) {
 struct Site {
     dir: PathBuf,
     csp: String,
+    /// The embed page's: the same but for who may frame it.
+    embed_csp: String,
     /// The port it listens on, for the `Host` check.
     port: u16,
     limits: Limits,
@@ -166,6 +174,20 @@ struct Reply {
     reason: &'static str,
     content_type: &'static str,
     body: Vec<u8>,
+    /// Who may frame it, and what it may ask of the browser.
+    framing: Framing,
+}
+
+/// The two policies a reply is sent with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Framing {
+    /// Every reply but the embed page: framed by no one; Web Serial and
+    /// WebUSB from this origin, for the hardware link.
+    Own,
+    /// The embed page: framed by [`EMBED_FRAME_ANCESTORS`]; neither Web
+    /// Serial nor WebUSB, so a page that frames it cannot reach a device
+    /// through it.
+    Embed,
 }
 
 impl Reply {
@@ -175,6 +197,7 @@ impl Reply {
             reason,
             content_type: "text/plain; charset=utf-8",
             body: format!("{}\n", reason.to_lowercase()).into_bytes(),
+            framing: Framing::Own,
         }
     }
 }
@@ -204,7 +227,11 @@ impl Site {
         stream.set_nodelay(true).ok();
         let mut buf: Vec<u8> = Vec::with_capacity(4096);
         while let Some(answer) = self.next_request(&mut stream, &mut buf) {
-            if write_reply(&mut stream, &answer, &self.csp).is_err() {
+            let (csp, permissions) = match answer.reply.framing {
+                Framing::Own => (self.csp.as_str(), PERMISSIONS),
+                Framing::Embed => (self.embed_csp.as_str(), EMBED_PERMISSIONS),
+            };
+            if write_reply(&mut stream, &answer, csp, permissions).is_err() {
                 return;
             }
             if !answer.keep_alive {
@@ -321,11 +348,19 @@ impl Site {
         let Ok(body) = std::fs::read(&path) else {
             return Reply::text(404, "Not Found");
         };
+        // The site's own embed page only, by its real path: the query and
+        // the spelling of the request do not change which file it is.
+        let embed = self
+            .dir
+            .join(EMBED_PAGE)
+            .canonicalize()
+            .is_ok_and(|p| p == path);
         Reply {
             status: 200,
             reason: "OK",
             content_type: mime_type(&path),
             body,
+            framing: if embed { Framing::Embed } else { Framing::Own },
         }
     }
 }
@@ -352,12 +387,17 @@ fn close_after_reply(mut stream: TcpStream) {
     }
 }
 
-fn write_reply(stream: &mut TcpStream, answer: &Answer, csp: &str) -> std::io::Result<()> {
+fn write_reply(
+    stream: &mut TcpStream,
+    answer: &Answer,
+    csp: &str,
+    permissions: &str,
+) -> std::io::Result<()> {
     let reply = &answer.reply;
     let head = format!(
         "HTTP/1.1 {} {}\r\nContent-Type: {}\r\nContent-Length: {}\r\n\
          Content-Security-Policy: {csp}\r\nX-Content-Type-Options: nosniff\r\n\
-         Referrer-Policy: no-referrer\r\nPermissions-Policy: {PERMISSIONS}\r\n\
+         Referrer-Policy: no-referrer\r\nPermissions-Policy: {permissions}\r\n\
          Cache-Control: no-cache\r\n{}Connection: {}\r\n\r\n",
         reply.status,
         reply.reason,
@@ -386,6 +426,26 @@ fn write_reply(stream: &mut TcpStream, answer: &Answer, csp: &str) -> std::io::R
 /// What the page may ask of the browser: Web Serial and WebUSB from this
 /// origin only, for the hardware link; nothing else.
 const PERMISSIONS: &str = "serial=(self), usb=(self), camera=(), microphone=(), geolocation=()";
+
+/// The embed page may ask for nothing: no Web Serial, no WebUSB, even where
+/// the page that frames it would delegate them (`<iframe allow="serial">`).
+const EMBED_PERMISSIONS: &str = "serial=(), usb=(), camera=(), microphone=(), geolocation=()";
+
+/// The page other sites may frame, at the site's top: `embed.html#v=2&…`.
+pub const EMBED_PAGE: &str = "embed.html";
+
+/// Who may frame the embed page: itself, any https page, and any page of
+/// this machine's loopback at any port. Those are the origins a browser
+/// counts as potentially trustworthy, and where an embed is expected: a
+/// course site or a slide host over https, a slide deck or a test's host
+/// page served on this machine. Being framed gives a host page nothing to
+/// misuse: the embed page acts on nothing outside its frame (its link back
+/// opens a new tab), and it gets neither Web Serial nor WebUSB
+/// ([`EMBED_PERMISSIONS`]). So `*` would be safe too; this is the least that
+/// serves, and a plain-http page from the network, which anyone on its path
+/// can rewrite, is not among them.
+pub const EMBED_FRAME_ANCESTORS: &str =
+    "frame-ancestors 'self' https: http://127.0.0.1:* http://localhost:*";
 
 /// The file under `dir` for a request path, or `None` for anything that
 /// would leave `dir`, a symlink that points out of it included (both are
@@ -428,21 +488,35 @@ fn mime_type(path: &Path) -> &'static str {
 /// (one source, so a plain static host enforces the same policy), plus the
 /// directive a meta tag cannot carry.
 pub fn content_security_policy(root: &Path) -> Result<String> {
-    let html = std::fs::read_to_string(root.join("index.html"))
-        .map_err(|e| format!("cannot read index.html: {e}"))?;
+    Ok(format!(
+        "{}; frame-ancestors 'none'",
+        meta_policy(root, "index.html")?
+    ))
+}
+
+/// The embed page's CSP: the page's, word for word, but for who may frame
+/// it. `embed.html` carries the same meta tag (a test keeps the two equal).
+pub fn embed_content_security_policy(root: &Path) -> Result<String> {
+    Ok(format!(
+        "{}; {EMBED_FRAME_ANCESTORS}",
+        meta_policy(root, "index.html")?
+    ))
+}
+
+/// The content of the Content-Security-Policy meta tag of `root/page`.
+fn meta_policy(root: &Path, page: &str) -> Result<String> {
+    let html =
+        std::fs::read_to_string(root.join(page)).map_err(|e| format!("cannot read {page}: {e}"))?;
     let start = html
         .find("http-equiv=\"Content-Security-Policy\"")
-        .ok_or("index.html has no Content-Security-Policy meta tag")?;
+        .ok_or_else(|| format!("{page} has no Content-Security-Policy meta tag"))?;
     let rest = &html[start..];
     let content = rest
         .find("content=\"")
         .map(|i| &rest[i + "content=\"".len()..])
         .and_then(|c| c.find('"').map(|j| &c[..j]))
-        .ok_or("the Content-Security-Policy meta tag has no content")?;
-    Ok(format!(
-        "{}; frame-ancestors 'none'",
-        content.trim().trim_end_matches(';')
-    ))
+        .ok_or_else(|| format!("the Content-Security-Policy meta tag of {page} has no content"))?;
+    Ok(content.trim().trim_end_matches(';').to_string())
 }
 
 #[cfg(test)]
@@ -488,6 +562,50 @@ mod tests {
         assert!(!script_src.contains("'unsafe-eval'"), "{csp}");
         assert!(csp.contains("default-src 'self'"), "{csp}");
         assert!(csp.ends_with("frame-ancestors 'none'"), "{csp}");
+    }
+
+    /// A policy's directives by name, without `frame-ancestors`, and its
+    /// `frame-ancestors`.
+    fn directives(csp: &str) -> (Vec<&str>, Option<&str>) {
+        let all: Vec<&str> = csp.split(';').map(str::trim).collect();
+        let framing = all
+            .iter()
+            .copied()
+            .find(|d| d.starts_with("frame-ancestors"));
+        let rest = all
+            .into_iter()
+            .filter(|d| !d.starts_with("frame-ancestors"))
+            .collect();
+        (rest, framing)
+    }
+
+    #[test]
+    fn the_embed_page_has_the_pages_csp_but_for_who_may_frame_it() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .unwrap_or(Path::new("."));
+        // A static host enforces the meta tags: the two pages carry one policy.
+        assert_eq!(
+            meta_policy(root, "embed.html"),
+            meta_policy(root, "index.html")
+        );
+        let page = content_security_policy(root).unwrap_or_default();
+        let embed = embed_content_security_policy(root).unwrap_or_default();
+        let (page_rest, page_framing) = directives(&page);
+        let (embed_rest, embed_framing) = directives(&embed);
+        assert!(!page_rest.is_empty());
+        assert_eq!(embed_rest, page_rest);
+        assert_eq!(page_framing, Some("frame-ancestors 'none'"));
+        assert_eq!(embed_framing, Some(EMBED_FRAME_ANCESTORS));
+        // No wildcard host and no plain-http origin beyond this machine.
+        for source in EMBED_FRAME_ANCESTORS.split_whitespace().skip(1) {
+            assert!(
+                matches!(source, "'self'" | "https:")
+                    || source.starts_with("http://127.0.0.1:")
+                    || source.starts_with("http://localhost:"),
+                "{source}"
+            );
+        }
     }
 
     /// A fresh site: `dir` under the system's temporary folder, with one
@@ -815,6 +933,76 @@ mod tests {
         let mut s = connect(addr);
         write!(s, "GET /a.js HTTP/1.0\r\n\r\n").unwrap_or_default();
         assert_eq!(response(&mut s, false).0, 200);
+        std::fs::remove_dir_all(dir).unwrap_or_default();
+    }
+
+    #[test]
+    fn only_the_embed_page_may_be_framed_by_other_sites_and_it_gets_no_serial_or_usb() {
+        let (addr, dir) = serve_scratch("embed");
+        for (file, text) in [
+            ("index.html", "<!doctype html><title>page</title>\n"),
+            ("embed.html", "<!doctype html><title>embed</title>\n"),
+            (
+                "web/embed.html",
+                "<!doctype html><title>not the embed</title>\n",
+            ),
+        ] {
+            let path = dir.join(file);
+            std::fs::create_dir_all(path.parent().unwrap_or(&dir)).unwrap_or_default();
+            std::fs::write(path, text).unwrap_or_default();
+        }
+        let mut s = connect(addr);
+        let mut policies = |path: &str| {
+            let (status, headers, _) = get(&mut s, path);
+            (
+                status,
+                header(&headers, "content-security-policy").to_string(),
+                header(&headers, "permissions-policy").to_string(),
+            )
+        };
+        let (status, page_csp, page_permissions) = policies("/");
+        assert_eq!(status, 200);
+        let (page_rest, page_framing) = directives(&page_csp);
+        assert_eq!(page_framing, Some("frame-ancestors 'none'"));
+        // The embed page, however it is asked for.
+        for path in [
+            "/embed.html",
+            "/embed.html?plot=velocity",
+            "//embed.html",
+            "/embed.html#v=2&phi_deg=90",
+        ] {
+            let (status, csp, permissions) = policies(path);
+            assert_eq!(status, 200, "{path}");
+            let (rest, framing) = directives(&csp);
+            assert_eq!(framing, Some(EMBED_FRAME_ANCESTORS), "{path}: {csp}");
+            assert_eq!(rest, page_rest, "{path}: the rest of the CSP is the page's");
+            let entries: Vec<&str> = permissions.split(", ").collect();
+            assert!(entries.contains(&"serial=()"), "{path}: {permissions}");
+            assert!(entries.contains(&"usb=()"), "{path}: {permissions}");
+            assert!(!permissions.contains("(self)"), "{path}: {permissions}");
+            // Everything else it is denied, the page is denied too.
+            for entry in page_permissions.split(", ") {
+                if !entry.starts_with("serial=") && !entry.starts_with("usb=") {
+                    assert!(entries.contains(&entry), "{path}: {entry} in {permissions}");
+                }
+            }
+        }
+        // Every other reply: framed by no one; serial and USB for this origin.
+        for (path, want) in [
+            ("/index.html", 200),
+            ("/a.js", 200),
+            ("/web/embed.html", 200),
+            ("/embed.htm", 404),
+        ] {
+            let (status, csp, permissions) = policies(path);
+            assert_eq!(status, want, "{path}");
+            assert_eq!(csp, page_csp, "{path}");
+            assert_eq!(permissions, page_permissions, "{path}");
+            assert!(
+                permissions.contains("serial=(self)") && permissions.contains("usb=(self)"),
+                "{path}: {permissions}"
+            );
+        }
         std::fs::remove_dir_all(dir).unwrap_or_default();
     }
 

@@ -43,6 +43,7 @@ pub fn build(root: &Path, dir: &Path) -> Result<PathBuf> {
             .arg(fresh.join("pkg"))
             .arg(&wasm))?;
         copy(&root.join("index.html"), &fresh.join("index.html"))?;
+        copy(&root.join("embed.html"), &fresh.join("embed.html"))?;
         copy_tree(&root.join("web"), &fresh.join("web"))?;
         let uplot = root.join("node_modules/uplot");
         for (from, to) in [
