@@ -465,6 +465,9 @@ function markFig6() {
 }
 
 function wire() {
+  $('skip-to-params').addEventListener('click', () => {
+    $('controls').querySelector('input, select, button')?.focus();
+  });
   $('play').addEventListener('click', () => setPlaying(!playing));
   $('speed').addEventListener('change', (e) => {
     speed = Number(e.target.value);

@@ -297,12 +297,23 @@ test('only the parameters that matter now are shown, with a switch for all of th
   assert.equal(await visible('amp_deg'), false);
   assert.equal(await visible('k2'), true);
   // Fewer stops for the keyboard before the controller menu than the 37 of
-  // a page that showed everything.
-  const before = await page.evaluate(() => {
-    const all = [...document.querySelectorAll('button, input, select, summary, a[href]')].filter((e) => e.offsetParent !== null && !e.disabled);
-    return all.indexOf(document.getElementById('param-ctrl'));
-  });
-  assert.ok(before > 0 && before < 30, `${before} stops before the controller menu`);
+  // a page that showed everything: the first stop skips the toolbar to the
+  // parameters, and from there the menu is a few stops on.
+  await page.keyboard.press('Tab');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'skip-to-params');
+  await page.keyboard.press('Enter');
+  const from = await page.evaluate(() => document.activeElement.id);
+  const before = await page.evaluate((start) => {
+    const all = [...document.querySelectorAll('button, input, select, summary, a[href]')].filter((e) => (e.offsetParent !== null || e.classList.contains('skip-link')) && !e.disabled);
+    return all.indexOf(document.getElementById('param-ctrl')) - all.indexOf(document.getElementById(start));
+  }, from);
+  assert.ok(before > 0 && before < 30, `${before} stops from the parameters to the controller menu`);
+  let presses = 2;
+  while ((await page.evaluate(() => document.activeElement.id)) !== 'param-ctrl' && presses < 40) {
+    await page.keyboard.press('Tab');
+    presses += 1;
+  }
+  assert.ok(presses < 30, `${presses} key presses to the controller menu`);
   // PID chosen: its gains appear, the twisting law's go.
   await page.selectOption('#param-ctrl', 'pid');
   assert.equal(await visible('kp'), true);
