@@ -18,6 +18,7 @@ import { setupRigPanel } from './rig-panel.js';
 import { LessonPanel, parseLessonFragment, setupPresets } from './lessons.js';
 import { Presentation } from './present.js';
 import { registerOffline } from './offline.js';
+import { setupIdentify } from './identify.js';
 
 const $ = (id) => document.getElementById(id);
 const status = $('status');
@@ -568,6 +569,12 @@ async function main() {
   await yieldTask();
   setupRigPanel({ getLink: () => sim.link(), download });
   setupEmbedDialog({ getLink: () => sim.link() });
+  setupIdentify({
+    pool,
+    open: (link) => {
+      location.hash = link;
+    },
+  });
   setupCalibration({
     pool,
     getLink: () => sim.link(),

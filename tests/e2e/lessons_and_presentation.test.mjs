@@ -202,3 +202,48 @@ test('the drawing’s text keeps its CSS size on a high-density screen, with a s
   await page.close();
   await context?.close();
 });
+
+test('the page identifies recordings in a worker to the numbers bowden identify prints, and opens them', async () => {
+  const { mkdtempSync, writeFileSync, readFileSync } = await import('node:fs');
+  const { tmpdir } = await import('node:os');
+  const dir = mkdtempSync(join(tmpdir(), 'bowden-identify-'));
+  const told = (phi) => `v=2&model=rigid&exp=ident&dur_s=17&jitter_ms=0&phi_deg=${phi}`;
+  const paths = [90, 270].map((phi) => {
+    const path = join(dir, `run${phi}.csv`);
+    writeFileSync(path, cli(['run', '--link', `${told(phi)}&mu=0.15&f0_n=8&visc0_nms_per_rad=0.01&visc1_nms_per_rad=0.02`, '--format', 'csv']));
+    return path;
+  });
+  const want = JSON.parse(cli(['identify', ...paths.map((p, i) => `${p}#${told([90, 270][i])}`), '--format', 'json']));
+  const { page, errors } = await open();
+  await page.click('#identify');
+  await page.setInputFiles(
+    '#identify-files',
+    paths.map((p, i) => ({ name: `run${[90, 270][i]}.csv`, mimeType: 'text/csv', buffer: readFileSync(p) })),
+  );
+  await page.waitForSelector('#identify-start:not([disabled])');
+  // Each file's link comes from its first line; say instead only what an
+  // experimenter knows: not the friction.
+  const links = page.locator('#identify-list input[type="text"]');
+  assert.equal(await links.count(), 2);
+  assert.match(await links.nth(0).inputValue(), /mu=0\.15/);
+  for (const i of [0, 1]) {
+    await links.nth(i).fill(told([90, 270][i]));
+    await links.nth(i).dispatchEvent('change');
+  }
+  await page.click('#identify-start');
+  await page.waitForSelector('#identify-panel[data-result]', { timeout: 20000 });
+  const got = JSON.parse(await page.getAttribute('#identify-panel', 'data-result'));
+  assert.deepEqual(got, want);
+  assert.ok(Math.abs(got.params.mu - 0.15) < 0.015, JSON.stringify(got.params));
+  assert.match(await page.textContent('#identify-table'), /not identified by these recordings/);
+  await page.locator('#identify-panel').screenshot({ path: join(ARTIFACTS, 'identify.png') });
+  await page.click('#identify-open');
+  await page.waitForFunction((l) => location.hash === `#${l}`, want.link);
+  assert.equal(await page.textContent('#digest'), JSON.parse(cli(['run', '--link', want.link])).digest);
+  // A file that is not a recording says which column it lacks.
+  await page.setInputFiles('#identify-files', { name: 'bad.csv', mimeType: 'text/csv', buffer: Buffer.from('t_s,theta_deg\n0,0\n') });
+  await page.waitForFunction(() => document.getElementById('identify-status').textContent.includes('no column tau_cmd_nm or tau_nm'));
+  assert.equal(await page.isDisabled('#identify-start'), true);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -99,8 +99,9 @@ enum Command {
     /// Identify the plant's friction and inertia from recorded runs (CSV of `bowden run` or of the rig).
     ///
     /// Each FILE may carry what is known of its run after `#` as a link
-    /// (`run90.csv#v=2&exp=ident&dur_s=17&phi_deg=90`); what is neither given
-    /// there nor fitted takes the defaults. Recordings at two or more bends
+    /// (`run90.csv#v=2&exp=ident&dur_s=17&phi_deg=90`); without one, the link
+    /// the file's first line names (`bowden run --format csv` writes it) is
+    /// used. What is neither given nor fitted takes the defaults. Recordings at two or more bends
     /// separate μ from F0 and b0 from b1 (docs/IDENTIFY.md).
     Identify {
         /// Recordings, each `FILE.csv` or `FILE.csv#LINK`.
@@ -333,8 +334,13 @@ fn identify_text(files: &[String], fit: &[String], format: TableFormat) -> Resul
     use bowden_core::ident::{identify, parse_csv, scenario_of};
     let mut runs = Vec::with_capacity(files.len());
     for arg in files {
-        let (path, link) = arg.split_once('#').unwrap_or((arg.as_str(), "v=2"));
+        let (path, given) = match arg.split_once('#') {
+            Some((path, link)) => (path, Some(link)),
+            None => (arg.as_str(), None),
+        };
         let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+        // Without a `#link`, the one the file's first line names, else the defaults.
+        let link = given.unwrap_or_else(|| bowden_core::ident::link_in_csv(&text).unwrap_or("v=2"));
         let data = parse_csv(path, &text).map_err(|e| e.to_string())?;
         let scenario = scenario_of(path, link)?;
         runs.push((path, data, scenario));
@@ -346,27 +352,7 @@ fn identify_text(files: &[String], fit: &[String], format: TableFormat) -> Resul
         .collect();
     let id = identify(&runs, &keys).map_err(|e| e.to_string())?;
     Ok(match format {
-        TableFormat::Json => {
-            let params: serde_json::Map<String, serde_json::Value> = id
-                .params
-                .iter()
-                .map(|(k, v)| (k.clone(), serde_json::json!(v)))
-                .collect();
-            let ci95: serde_json::Map<String, serde_json::Value> = id
-                .ci95
-                .iter()
-                .map(|(k, v)| (k.clone(), serde_json::json!(v)))
-                .collect();
-            json(&serde_json::json!({
-                "params": params,
-                "ci95": ci95,
-                "residual_rms_deg": id.residual_rms_deg,
-                "equation_rms_nm": id.equation_rms_nm,
-                "rows": id.rows,
-                "unidentified": id.unidentified,
-                "link": id.link,
-            }))
-        }
+        TableFormat::Json => json(&bowden_core::ident::to_json(&id)),
         TableFormat::Md => {
             let mut out =
                 String::from("| parameter | identified | 95 % interval |\n|---|---:|---|\n");

@@ -616,6 +616,48 @@ fn intervals(
         .collect()
 }
 
+/// What `bowden identify --format json` prints and the page shows:
+/// `{params: {key: value}, ci95: {key: [lo, hi]}, residual_rms_deg,
+/// equation_rms_nm, rows, unidentified, link}`; a non-finite number is null.
+#[cfg(feature = "serde")]
+pub fn to_json(id: &Identified) -> serde_json::Value {
+    let finite = |v: f64| {
+        if v.is_finite() {
+            serde_json::json!(v)
+        } else {
+            serde_json::Value::Null
+        }
+    };
+    let params: serde_json::Map<String, serde_json::Value> = id
+        .params
+        .iter()
+        .map(|(k, v)| (k.clone(), finite(*v)))
+        .collect();
+    let ci95: serde_json::Map<String, serde_json::Value> = id
+        .ci95
+        .iter()
+        .map(|(k, [lo, hi])| (k.clone(), serde_json::json!([finite(*lo), finite(*hi)])))
+        .collect();
+    serde_json::json!({
+        "params": params,
+        "ci95": ci95,
+        "residual_rms_deg": finite(id.residual_rms_deg),
+        "equation_rms_nm": finite(id.equation_rms_nm),
+        "rows": id.rows,
+        "unidentified": id.unidentified,
+        "link": id.link,
+    })
+}
+
+/// The link a recording says it was made with: the `--link` of the first
+/// line `bowden run --format csv` writes (`# bowden run --link '…'`), if
+/// there is one.
+pub fn link_in_csv(text: &str) -> Option<&str> {
+    let first = text.lines().next()?;
+    let rest = first.strip_prefix("# bowden run --link '")?;
+    rest.split_once('\'').map(|(link, _)| link)
+}
+
 /// The scenario of a recording's `#link` (strict), for messages that name
 /// the file.
 pub fn scenario_of(file: &str, link_text: &str) -> Result<Scenario, String> {

@@ -306,6 +306,80 @@ pub fn calibration_finish(
     Ok(text)
 }
 
+/// One recording for [`identify`].
+#[derive(serde::Deserialize)]
+struct Recorded {
+    name: String,
+    text: String,
+    /// What is known of its run; empty: the link in its first line, if it
+    /// has one, else the defaults.
+    #[serde(default)]
+    link: String,
+}
+
+/// Identifies `keys` (empty: the default set) from `files`
+/// (`[{name, text, link}]`), as `bowden identify --format json` prints it.
+#[wasm_bindgen]
+pub fn identify(files: JsValue, keys: Vec<String>) -> Result<JsValue, JsError> {
+    use bowden_core::ident;
+    let files: Vec<Recorded> =
+        serde_wasm_bindgen::from_value(files).map_err(|e| JsError::new(&e.to_string()))?;
+    let mut runs = Vec::with_capacity(files.len());
+    for f in &files {
+        let data = ident::parse_csv(&f.name, &f.text).map_err(|e| JsError::new(&e.to_string()))?;
+        let link = if f.link.trim().is_empty() {
+            ident::link_in_csv(&f.text).unwrap_or("v=2")
+        } else {
+            f.link.trim()
+        };
+        let scenario = ident::scenario_of(&f.name, link).map_err(|e| JsError::new(&e))?;
+        runs.push((f.name.as_str(), data, scenario));
+    }
+    let keys: Vec<&str> = if keys.is_empty() {
+        ident::DEFAULT_FIT.to_vec()
+    } else {
+        keys.iter().map(String::as_str).collect()
+    };
+    let id = ident::identify(&runs, &keys).map_err(|e| JsError::new(&e.to_string()))?;
+    to_js(&ident::to_json(&id))
+}
+
+/// What `identify` can fit, and what it fits by default:
+/// `{fittable: [key], default: [key]}`.
+#[wasm_bindgen(js_name = identifiable)]
+pub fn identifiable() -> Result<JsValue, JsError> {
+    to_js(&serde_json::json!({
+        "fittable": bowden_core::ident::FITTABLE,
+        "default": bowden_core::ident::DEFAULT_FIT,
+    }))
+}
+
+/// A recording's time and angle, as `identify` reads them (for plotting
+/// it against its re-simulation): `{t: Float64Array, thetaDeg:
+/// Float64Array, link}`, `link` the one its first line names, or null.
+#[wasm_bindgen(js_name = identifyRecording)]
+pub fn identify_recording_columns(name: &str, text: &str) -> Result<JsValue, JsError> {
+    use bowden_core::ident;
+    let d = ident::parse_csv(name, text).map_err(|e| JsError::new(&e.to_string()))?;
+    let deg: Vec<f64> = d
+        .theta_rad
+        .iter()
+        .map(|r| bowden_core::math::rad_to_deg(*r))
+        .collect();
+    let out = js_sys::Object::new();
+    let set = |k: &str, v: JsValue| js_sys::Reflect::set(&out, &k.into(), &v);
+    set("t", Float64Array::from(d.t_s.as_slice()).into())
+        .and_then(|_| set("thetaDeg", Float64Array::from(deg.as_slice()).into()))
+        .and_then(|_| {
+            set(
+                "link",
+                ident::link_in_csv(text).map_or(JsValue::NULL, JsValue::from),
+            )
+        })
+        .map_err(|_| JsError::new("cannot build the recording object"))?;
+    Ok(out.into())
+}
+
 /// The lessons, in the page's order:
 /// `[{id, title, summary, steps: [title]}]`.
 #[wasm_bindgen]
