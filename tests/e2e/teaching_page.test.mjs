@@ -617,3 +617,26 @@ test('a calibration can be cancelled, and a bad or costly one is refused before 
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('before Connect, the hardware panel says how to wire, which bitrate, which browsers and what Linux needs', async () => {
+  const { page, errors } = await open();
+  const help = page.locator('#rig-help');
+  assert.equal(await help.getAttribute('open'), '');
+  const text = await help.textContent();
+  for (const needle of ['120 Ω', '1 Mbit/s', 'Chrome', 'dialout', 'candleLight', 'input-signal timeout']) {
+    assert.ok(text.includes(needle), `no ${needle}`);
+  }
+  // Its link lands on the wiring section of the rendered hardware docs.
+  const href = await help.locator('a').getAttribute('href');
+  const docs = await browserPage(page, new URL(href, page.url()).toString());
+  assert.equal(await docs.locator('#wiring').count(), 1);
+  await docs.close();
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+async function browserPage(from, url) {
+  const p = await from.context().newPage();
+  await goto(p, url);
+  return p;
+}
