@@ -196,7 +196,7 @@ export function setupRigPanel({ getLink, download }) {
     transport = $('rig-transport').value;
     const adapter = settings.adapter();
     connectedLink = getLink();
-    const msg = { type: 'open', link: connectedLink, periodMs: 5, options: settings.values(), adapter: adapter.name };
+    const msg = { type: 'open', link: connectedLink, options: settings.values(), adapter: adapter.name };
     if (transport === 'virtual') {
       msg.transport = 'virtual';
     } else {

@@ -1,11 +1,12 @@
 // The hardware loop's worker. It owns the serial port (or the virtual rig)
-// and runs the 200 Hz loop on the schedule of pacer.js. It only moves bytes
-// between the port and bowden_wasm and reports what the core decided: the
-// controller, the observer, the state machine and every safety rule are the
-// Rust RigSession's.
+// and runs the 200 Hz loop on pacer.js's timer. It only moves bytes between
+// the port and bowden_wasm and reports what the core decided: the
+// controller, the observer, the state machine, every safety rule and the
+// loop's pacing (when to wake, for a period or the watchdog, and what to
+// skip) are Rust's RigSession and Pacing.
 
-import init, { recordingColumns, Rig, rigAdapters, VirtualRig } from '../pkg/bowden_wasm.js';
-import { Pacer } from './pacer.js';
+import init, { Due, Pacing, recordingColumns, Rig, rigAdapters, VirtualRig } from '../pkg/bowden_wasm.js';
+import { Timer } from './pacer.js';
 
 let wasmMemory = null;
 const ready = init().then((exports) => {
@@ -17,7 +18,8 @@ let port = null;
 let reader = null;
 let writer = null;
 const inbox = [];
-let pacer = null;
+let pacing = null;
+const timer = new Timer();
 // A run requested and waiting for the next period: its message's
 // { resolve, reject }.
 let startRequest = null;
@@ -87,11 +89,15 @@ function lost(why) {
   status({ event: 'disconnected', detail: why });
 }
 
-/** One period, which started at `startMs` (performance.now()). */
-function step(startMs) {
-  const s = (startMs - t0) / 1000;
+/**
+ * What has arrived by `s`: the port's bytes, or the virtual rig's. They are
+ * handed over at `s`, as bowden drive hands over what it read when it woke:
+ * whatever the session sends in answer goes out now, and its watchdog runs
+ * from now, not from when the bytes came in.
+ */
+function take(s) {
   if (inbox.length) {
-    for (const { bytes, at } of inbox) rig.receive(bytes, at);
+    for (const bytes of inbox) rig.receive(bytes, s);
     inbox.length = 0;
   }
   if (virtualRig) {
@@ -99,8 +105,11 @@ function step(startMs) {
     const back = virtualRig.takeOutput();
     if (back) rig.receive(back, s);
   }
+}
+
+/** One period, which started at `s`. */
+function step(s) {
   if (!startRequest || !begin(s)) rig.tick(s);
-  flush();
   if (tick % 10 === 0) status({ jitter: jitterStats() });
   tick += 1;
 }
@@ -131,20 +140,43 @@ function cancelStart(why) {
   startRequest = null;
 }
 
-/** The run's period statistics, and the worker's wasm memory. */
+/** The run's period statistics, the timer's own, and the worker's wasm memory. */
 function jitterStats() {
-  return { ...(pacer?.stats() ?? {}), wasmBytes: wasmMemory?.buffer.byteLength ?? 0 };
+  const stats = pacing?.stats() ?? {};
+  const periodMs = (rig?.periodSecs() ?? 0) * 1000;
+  return {
+    ...stats,
+    maxStepMs: timer.maxCallMs,
+    spinShare: stats.n > 0 ? timer.waitedMs / (stats.n * periodMs) : 0,
+    wasmBytes: wasmMemory?.buffer.byteLength ?? 0,
+  };
 }
 
-function guarded(startMs) {
-  if (!rig || closing) return;
+/** Sets the timer for when the pacing says: the next period, or the watchdog. */
+function loop() {
+  if (!rig || !pacing || closing) return;
+  timer.at(t0 + pacing.wakeAt(rig.watchdogDeadline()) * 1000, wake);
+}
+
+/** Woken at `tMs` (performance.now()): the pacing says what for. */
+function wake(tMs) {
+  if (!rig || !pacing || closing) return;
+  const s = (tMs - t0) / 1000;
   try {
-    step(startMs);
+    take(s);
+    const due = pacing.due(s, rig.watchdogDeadline(), rig.isRunning());
+    if (due === Due.Period) step(s);
+    else if (due === Due.Watchdog) rig.watch(s);
+    // What the session answered, whatever the wake-up was for (as bowden
+    // drive writes it after every wake-up).
+    flush();
   } catch (err) {
     // The loop ends with the motor off; Connect starts a new one.
-    pacer?.stop();
+    timer.stop();
     emergency(err);
+    return;
   }
+  loop();
 }
 
 /** Any failure in the worker: stop the motor first, then report. */
@@ -167,7 +199,7 @@ async function readLoop() {
     for (;;) {
       const { value, done } = await reader.read();
       if (done) break;
-      if (value?.length) inbox.push({ bytes: value, at: now() });
+      if (value?.length) inbox.push(value);
     }
   } catch (err) {
     // NetworkError: the device was unplugged. Other errors: the line broke.
@@ -197,8 +229,9 @@ async function openSerial(m) {
 async function close() {
   closing = true;
   cancelStart('the adapter was closed before the run started');
-  pacer?.stop();
-  pacer = null;
+  timer.stop();
+  pacing?.free();
+  pacing = null;
   // Disconnecting mid-run is an exit like any other: motor off first,
   // written before the port is let go, and the last rows to the page.
   if (rig) {
@@ -248,9 +281,10 @@ const handlers = {
     posted = 0;
     rig.connect(now());
     flush();
-    // The statistics are the run's: periods while torque commands are sent.
-    pacer = new Pacer({ periodMs: m.periodMs ?? 5, step: guarded, measuring: () => rig?.isRunning() ?? false });
-    pacer.start();
+    // The scenario's period; the statistics are the run's (periods while
+    // torque commands are sent).
+    pacing = new Pacing(rig.periodSecs(), now());
+    loop();
     status({ event: 'opened' });
   },
   arm() {
@@ -260,10 +294,11 @@ const handlers = {
     flush();
   },
   start() {
-    if (!pacer) throw new Error('connect first');
+    if (!pacing) throw new Error('connect first');
     // The period statistics are the run's.
-    pacer.resetStats();
-    // The run starts at the start of the next period, on the pacer's grid,
+    pacing.resetStats(now());
+    timer.resetStats();
+    // The run starts at the start of the next period, on the pacing's grid,
     // so that its t = 0 and every later sample are whole periods apart.
     // Started when this message came, its first period could be any
     // fraction of h: a run one sample longer, a controller's first step

@@ -34,7 +34,7 @@ class FakePort extends EventTarget {
     });
     this.writable = new WritableStream({
       write: (chunk) => {
-        channel.postMessage({ type: 'written', bytes: Array.from(chunk), plugged: this.plugged });
+        channel.postMessage({ type: 'written', bytes: Array.from(chunk), plugged: this.plugged, at: performance.now() });
         if (!this.plugged) throw new DOMException('The device has been lost.', 'NetworkError');
         this.rig.receive(chunk, now());
         // A real adapter answers within a fraction of a millisecond.
@@ -71,4 +71,5 @@ Object.defineProperty(navigator, 'serial', { value: serial, configurable: true }
 channel.addEventListener('message', (e) => {
   if (e.data.type === 'unplug') port.unplug();
   if (e.data.type === 'garbage') port.garbage(e.data.bytes);
+  if (e.data.type === 'drop') port.rig.dropReplies(e.data.count);
 });

@@ -5,7 +5,6 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { REGRID_MS } from '../../web/pacer.js';
 import { ARTIFACTS, BASE_URL, collectErrors, goto, launch } from './browser.mjs';
 
 const HERE = new URL('.', import.meta.url).pathname;
@@ -94,7 +93,7 @@ test('connect, arm and step to 60 degrees through Web Serial', async () => {
   const samples = Number(await page.getAttribute('#rig-panel', 'data-samples'));
   const { t, durS, hS } = await storedRun(page);
   assert.equal(t.length, samples, 'the recording holds every sample the page showed');
-  // The schedule (web/pacer.js): the run starts at the start of a period,
+  // The schedule (bowden_rig's Pacing): the run starts at the start of a period,
   // t = 0, and sample k is stamped with its period's start, k·h + L_k, L_k
   // being how far the grid has moved by then: a late period moves it, and
   // none is cut short (one late by under REGRID_MS keeps the grid, so the
@@ -112,6 +111,7 @@ test('connect, arm and step to 60 degrees through Web Serial', async () => {
   assert.equal(t[0], 0, "the first sample is the run's t = 0");
   assert.ok(samples <= onTime && samples <= expected && samples >= expected - 1, what);
   // The first period included, which a start off the grid cut short.
+  const REGRID_MS = 1000 * (await page.evaluate(async () => (await import('./pkg/bowden_wasm.js')).Pacing.regridSecs()));
   const shortest = Math.min(...t.slice(1).map((x, i) => x - t[i]));
   assert.ok(shortest >= hS - REGRID_MS / 1000 - 1e-9, `a period of ${(shortest * 1000).toFixed(3)} ms`);
   const written = await page.evaluate(() => window.__written.map((w) => String.fromCharCode(...w.bytes)).join(''));
@@ -391,6 +391,39 @@ test("the rig inputs carry the rig table's ranges and defaults, and the adapter 
   await page.click('.rig-setup summary');
   await page.selectOption('#rig-param-feedback', 'secondary');
   assert.equal(await page.isVisible('#rig-param-secondary_encoder_id'), true);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("at a period longer than the watchdog, the worker wakes at the watchdog's deadline: motor off 15 ms after the unanswered request", async () => {
+  const page = await browser.context.newPage();
+  const errors = collectErrors(page);
+  // h = 30 ms: twice the 15 ms watchdog, and under the virtual motor's own
+  // 50 ms input timeout by as much again.
+  await goto(page, `${BASE_URL}#v=2&h_ms=30&dur_s=3`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.evaluate(() => {
+    window.__written = [];
+    new BroadcastChannel('bowden-fake-serial').addEventListener('message', (e) => {
+      if (e.data.type === 'written') window.__written.push(e.data);
+    });
+  });
+  // Armed, the session reads state 2 (0x9C) every period and awaits it.
+  await connectAndArm(page);
+  await page.waitForTimeout(300);
+  const k = await page.evaluate(() => window.__written.length);
+  await page.evaluate(() => new BroadcastChannel('bowden-fake-serial').postMessage({ type: 'drop', count: 1000 }));
+  await stateIs(page, 'idle', 5000);
+  assert.match(await page.textContent('#rig-status'), /Stopped: watchdog: a request went 15 ms/);
+  const { gap, what } = await page.evaluate((from) => {
+    const w = window.__written.slice(from).map((x) => ({ text: String.fromCharCode(...x.bytes), at: x.at }));
+    const off = w.findIndex((x) => x.text.includes('t14188000000000000000'));
+    const torque = w.slice(0, off).findLastIndex((x) => x.text.includes('t14189C'));
+    return { gap: off > 0 && torque >= 0 ? w[off].at - w[torque].at : null, what: JSON.stringify(w.slice(Math.max(0, torque - 1), off + 1)) };
+  }, k);
+  // The next period would have come 30 ms after the request; the watchdog's
+  // own wake-up comes at 15.
+  assert.ok(gap !== null && gap >= 14 && gap < 25, `motor off ${gap} ms after the last request: ${what}`);
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -3,7 +3,8 @@
 //! rate (200 Hz by default).
 //!
 //! It connects, arms, waits for the armed state, starts the experiment (a
-//! step or a sine) and ticks on a drift-free [`Schedule`]: each period reads
+//! step or a sine) and ticks on `bowden_rig`'s [`Pacing`], the page's
+//! policy too: each period reads
 //! whatever the port has, gives it to the session, ticks, and writes what
 //! the session answers. It runs until the session is Idle again: the
 //! experiment ended after `dur_s`, or a safety stop. Ctrl-C (or SIGTERM,
@@ -31,10 +32,10 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use bowden_core::math::rad_to_deg;
+use bowden_rig::pacing::{Due, Pacing};
 use bowden_rig::{RigConfig, RigSession, SessionState, StopReason};
 
 use crate::rig_args::{adapters_help, RigFlags};
-use crate::schedule::Schedule;
 use crate::serial_link::SerialLink;
 use crate::signals::Interrupt;
 use crate::ScenarioArgs;
@@ -146,11 +147,11 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
     let interrupt = Interrupt::install()?;
 
     let start = Instant::now();
-    let mut schedule = Schedule::new(scenario.h_secs());
+    let mut pacing = Pacing::new(scenario.h_secs(), 0.0);
     let ending = run(
         &mut session,
         &mut link,
-        &mut schedule,
+        &mut pacing,
         &interrupt,
         &mut out,
         start,
@@ -159,7 +160,7 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
     link.drain().ok();
     out.append(session.recording());
 
-    println!("{}", summary(&session, &schedule, &ending));
+    println!("{}", summary(&session, &pacing, &ending));
     if let Some(e) = &out.error {
         eprintln!("bowden: cannot write {}: {e}", args.out.display());
         return Ok(ExitCode::FAILURE);
@@ -197,7 +198,7 @@ fn port_failed(
 fn run(
     session: &mut RigSession,
     link: &mut SerialLink,
-    schedule: &mut Schedule,
+    pacing: &mut Pacing,
     interrupt: &Interrupt,
     out: &mut CsvOut,
     start: Instant,
@@ -213,10 +214,9 @@ fn run(
     let mut stopping = false;
     loop {
         // Wake for the next period, or sooner for the watchdog when a
-        // period is longer than it (h_ms > watchdog_ms).
-        let tick_at = schedule.deadline_secs();
-        let watch_at = session.watchdog_deadline().filter(|w| *w < tick_at);
-        let deadline = start + Duration::from_secs_f64(watch_at.unwrap_or(tick_at).max(0.0));
+        // period is longer than it (h_ms > watchdog_ms): the pacing says.
+        let wake = pacing.wake_secs(session.watchdog_deadline());
+        let deadline = start + Duration::from_secs_f64(wake.max(0.0));
         if let Some(wait) = deadline.checked_duration_since(Instant::now()) {
             std::thread::sleep(wait);
         }
@@ -227,20 +227,21 @@ fn run(
         {
             return port_failed(session, link, now, e);
         }
-        let woke_to_watch = watch_at.is_some() && now < tick_at;
-        if woke_to_watch {
-            session.watch(now);
-        } else {
-            schedule.arrived(now);
-            if interrupt.is_set() && !stopping {
-                stopping = true;
-                eprintln!("bowden: interrupted: sending motor off");
-                session.stop(now);
-            } else if session.state() == SessionState::Armed {
-                // Starting sends the first torque command, this period's.
-                session.start(now).ok();
-            } else {
-                session.tick(now);
+        let measuring = session.state() == SessionState::Running;
+        match pacing.due(now, session.watchdog_deadline(), measuring) {
+            Due::Early => {}
+            Due::Watchdog => session.watch(now),
+            Due::Period { .. } => {
+                if interrupt.is_set() && !stopping {
+                    stopping = true;
+                    eprintln!("bowden: interrupted: sending motor off");
+                    session.stop(now);
+                } else if session.state() == SessionState::Armed {
+                    // Starting sends the first torque command, this period's.
+                    session.start(now).ok();
+                } else {
+                    session.tick(now);
+                }
             }
         }
         if let Err(e) = send(session, link) {
@@ -262,7 +263,7 @@ fn send(session: &mut RigSession, link: &mut SerialLink) -> std::io::Result<()> 
 }
 
 /// `drive: N samples, final angle X°, <why it stopped>, period jitter p99 P ms, max J ms (…)`.
-fn summary(session: &RigSession, schedule: &Schedule, ending: &Ending) -> String {
+fn summary(session: &RigSession, pacing: &Pacing, ending: &Ending) -> String {
     let r = session.recording();
     let angle = r
         .theta_rad
@@ -274,14 +275,15 @@ fn summary(session: &RigSession, schedule: &Schedule, ending: &Ending) -> String
         (Ending::Idle, None) => "stopped".to_string(),
     };
     let stats = session.stats();
+    let periods = pacing.stats();
     format!(
         "drive: {} samples, final angle {angle}, {reason}, period jitter p99 {:.2} ms, max {:.2} ms \
          ({} periods skipped, {} late starts moved the grid; {} replies, {} garbage bytes)",
         r.len(),
-        schedule.p99_jitter_secs().unwrap_or(0.0) * 1e3,
-        schedule.max_jitter_secs() * 1e3,
-        schedule.skipped(),
-        schedule.regridded(),
+        periods.p99_jitter_secs.unwrap_or(0.0) * 1e3,
+        periods.max_jitter_secs * 1e3,
+        periods.skipped,
+        periods.regridded,
         stats.replies,
         stats.garbage_bytes,
     )

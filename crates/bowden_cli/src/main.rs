@@ -17,7 +17,6 @@ mod report;
 mod rig_args;
 #[cfg(unix)]
 mod rig_log;
-mod schedule;
 mod serial_link;
 mod serve_rig;
 mod signals;

@@ -81,6 +81,7 @@ pub mod error;
 pub mod frame;
 mod hex;
 pub mod lk;
+pub mod pacing;
 pub mod params;
 pub mod secondary_encoder;
 pub mod session;
@@ -94,6 +95,7 @@ pub use bitrate::Bitrate;
 pub use error::{ErrorKind, Garbage};
 pub use frame::{CanFrame, ExtendedId, Id, StandardId};
 pub use lk::{EncoderUnwrapper, LkCommand, LkReply, MotorId, MotorModel};
+pub use pacing::{Due, Pacing, PacingStats};
 pub use params::{RigParam, RigParamKind, RigParamSpec, RIG_PARAMS};
 pub use session::{
     ConfigError, Feedback, FeedbackSource, InputTimeoutCheck, LinkStats, OptionsError, Recording,

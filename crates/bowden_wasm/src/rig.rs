@@ -171,6 +171,25 @@ impl Rig {
         self.session.tick(now_secs);
     }
 
+    /// The control period h of the scenario, s: what the worker paces.
+    #[wasm_bindgen(js_name = periodSecs)]
+    pub fn period_secs(&self) -> f64 {
+        self.scenario.h_secs()
+    }
+
+    /// When the watchdog stops the session if no valid reply comes first,
+    /// in the caller's time; `undefined` when nothing is awaited.
+    #[wasm_bindgen(js_name = watchdogDeadline)]
+    pub fn watchdog_deadline(&self) -> Option<f64> {
+        self.session.watchdog_deadline()
+    }
+
+    /// The watchdog alone, between periods (at its deadline): stops with
+    /// motor off if a request has gone unanswered for its time.
+    pub fn watch(&mut self, now_secs: f64) {
+        self.session.watch(now_secs);
+    }
+
     /// The bytes to write to the port now, if any.
     #[wasm_bindgen(js_name = takeOutput)]
     pub fn take_output(&mut self) -> Option<Vec<u8>> {
@@ -416,5 +435,91 @@ impl Recording {
             &self.recording.to_trajectory(),
             &scenario(link)?,
         ))
+    }
+}
+
+/// What a wake-up of the worker's loop is for (`bowden_rig::pacing::Due`).
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Due {
+    /// Nothing yet: wait until `wakeAt()`.
+    Early = 0,
+    /// A control period starts now (missed ones were skipped).
+    Period = 1,
+    /// Only the watchdog: call `Rig.watch(now)`.
+    Watchdog = 2,
+}
+
+/// The loop's pacing policy (`bowden_rig::Pacing`), the one `bowden drive`
+/// runs: the worker's timer wakes at `wakeAt()` and asks `due()` what for.
+/// Times are the caller's seconds.
+#[wasm_bindgen]
+pub struct Pacing {
+    pacing: bowden_rig::Pacing,
+}
+
+#[wasm_bindgen]
+impl Pacing {
+    /// A grid of period `period_secs` whose first period starts one period
+    /// after `now_secs`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(period_secs: f64, now_secs: f64) -> Result<Pacing, JsError> {
+        if !(period_secs.is_finite() && period_secs > 0.0) {
+            return Err(JsError::new(&format!(
+                "the period must be a positive number of seconds, not {period_secs}"
+            )));
+        }
+        Ok(Pacing {
+            pacing: bowden_rig::Pacing::new(period_secs, now_secs),
+        })
+    }
+
+    /// Lateness under this keeps the grid, s (`bowden_rig::pacing::REGRID_SECS`).
+    #[wasm_bindgen(js_name = regridSecs)]
+    pub fn regrid_secs() -> f64 {
+        bowden_rig::pacing::REGRID_SECS
+    }
+
+    /// When to wake: the next period, or the watchdog's deadline if sooner.
+    #[wasm_bindgen(js_name = wakeAt)]
+    pub fn wake_at(&self, watchdog_secs: Option<f64>) -> f64 {
+        self.pacing.wake_secs(watchdog_secs)
+    }
+
+    /// Woken at `now_secs`: what for. A period moves the grid on, and is
+    /// counted in the statistics if `measuring`.
+    pub fn due(&mut self, now_secs: f64, watchdog_secs: Option<f64>, measuring: bool) -> Due {
+        match self.pacing.due(now_secs, watchdog_secs, measuring) {
+            bowden_rig::Due::Early => Due::Early,
+            bowden_rig::Due::Period { .. } => Due::Period,
+            bowden_rig::Due::Watchdog => Due::Watchdog,
+        }
+    }
+
+    /// Statistics from `now_secs` on (a run's start).
+    #[wasm_bindgen(js_name = resetStats)]
+    pub fn reset_stats(&mut self, now_secs: f64) {
+        self.pacing.reset_stats(now_secs);
+    }
+
+    /// The measured periods: `{n, p99Ms, maxPeriodMs, maxJitterMs, skipped,
+    /// regridded, worst: [{ms, atMs}]}` (p99Ms null before the first).
+    pub fn stats(&self) -> Result<JsValue, JsError> {
+        let s = self.pacing.stats();
+        let ms = |secs: f64| secs * 1e3;
+        let worst: Vec<serde_json::Value> = s
+            .worst
+            .iter()
+            .map(|w| serde_json::json!({ "ms": ms(w.secs), "atMs": ms(w.at_secs) }))
+            .collect();
+        to_js(&serde_json::json!({
+            "n": s.periods,
+            "p99Ms": s.p99_jitter_secs.map(ms),
+            "maxPeriodMs": ms(s.max_period_secs),
+            "maxJitterMs": ms(s.max_jitter_secs),
+            "skipped": s.skipped,
+            "regridded": s.regridded,
+            "worst": worst,
+        }))
     }
 }
