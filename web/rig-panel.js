@@ -257,9 +257,7 @@ export function setupRigPanel({ getLink, download }) {
       const li = document.createElement('li');
       li.textContent = `#${run.id} · ${run.started.replace('T', ' ').slice(0, 19)} · ${run.samples} samples · ${run.transport}`;
       const show = button('Show', async () => {
-        const rows = await store.rows(run.id);
-        const rec = Recording.fromCsv(recordingCsv(rows));
-        showRecording(rec, run.link);
+        showRecording(Recording.fromRows(await store.rows(run.id)), run.link);
       });
       const csv = button('CSV', async () => download(`bowden-rig-run-${run.id}.csv`, recordingCsv(await store.rows(run.id)), 'text/csv'));
       const del = button('Delete', async () => {

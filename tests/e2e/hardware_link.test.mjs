@@ -146,6 +146,9 @@ test('unplugging mid-run writes motor off, says so, and keeps the recording', as
   const first = await page.textContent('#rig-recordings li');
   const kept = Number(/(\d+) samples/.exec(first)?.[1]);
   assert.ok(kept >= samples - 8 && kept > 50, `${first} (saw ${samples})`);
+  // Shown from its stored rows (Recording.fromRows): every sample plotted.
+  await page.click('#rig-recordings li button:has-text("Show")');
+  await page.waitForFunction((n) => document.getElementById('plot-rig').dataset.points === String(n), kept);
   await page.close();
 });
 

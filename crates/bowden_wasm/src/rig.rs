@@ -356,11 +356,9 @@ impl VirtualRig {
     }
 }
 
-/// The recording CSV of flat rows in `bowden_rig::Recording::COLUMNS` order
-/// (SI, as the worker streams them), exactly as `Rig.csv()` writes it: so a
-/// recording kept in the browser exports the same bytes as the live one.
-#[wasm_bindgen(js_name = recordingCsv)]
-pub fn recording_csv(rows: &[f64]) -> Result<String, JsError> {
+/// A recording of flat rows in `bowden_rig::Recording::COLUMNS` order (SI,
+/// as the worker streams them and the page stores them).
+fn from_rows(rows: &[f64]) -> Result<bowden_rig::Recording, JsError> {
     let n = bowden_rig::Recording::COLUMNS.len();
     if !rows.len().is_multiple_of(n) {
         return Err(JsError::new(&format!(
@@ -384,7 +382,15 @@ pub fn recording_csv(rows: &[f64]) -> Result<String, JsError> {
             temperature_c: v(9),
         });
     }
-    Ok(r.to_csv())
+    Ok(r)
+}
+
+/// The recording CSV of flat rows in `bowden_rig::Recording::COLUMNS` order
+/// (SI, as the worker streams them), exactly as `Rig.csv()` writes it: so a
+/// recording kept in the browser exports the same bytes as the live one.
+#[wasm_bindgen(js_name = recordingCsv)]
+pub fn recording_csv(rows: &[f64]) -> Result<String, JsError> {
+    Ok(from_rows(rows)?.to_csv())
 }
 
 /// The recording's column names, in the order the worker streams them.
@@ -410,6 +416,13 @@ impl Recording {
         bowden_rig::Recording::from_csv(text)
             .map(|recording| Recording { recording })
             .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// A recording of flat rows in `recordingColumns()` order, as the page
+    /// stores them: shown without a round trip through CSV.
+    #[wasm_bindgen(js_name = fromRows)]
+    pub fn from_rows(rows: &[f64]) -> Result<Recording, JsError> {
+        from_rows(rows).map(|recording| Recording { recording })
     }
 
     /// The number of samples.

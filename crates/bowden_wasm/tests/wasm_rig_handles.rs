@@ -57,6 +57,26 @@ fn rig_and_virtual_rig_step_to_sixty_degrees_in_wasm() {
         // The CSV reads back to the same samples.
         let back = Recording::from_csv(&rig.csv()).unwrap();
         assert_eq!(back.len(), rig.len());
+        // Flat rows, as the page stores them, make the same recording
+        // without a CSV.
+        let columns = bowden_wasm::recording_columns();
+        let cols: Vec<Vec<f64>> = columns
+            .iter()
+            .map(|c| rig.column(c, 0).unwrap().to_vec())
+            .collect();
+        let rows: Vec<f64> = (0..rig.len())
+            .flat_map(|i| cols.iter().map(move |c| c[i]))
+            .collect();
+        let shown = Recording::from_rows(&rows).unwrap();
+        assert_eq!(shown.len(), rig.len(), "{adapter}");
+        for c in &columns {
+            assert_eq!(
+                shown.column(c).unwrap().to_vec(),
+                rig.column(c, 0).unwrap().to_vec(),
+                "{adapter}: {c}"
+            );
+        }
+        assert_eq!(bowden_wasm::recording_csv(&rows).unwrap(), rig.csv());
     }
 }
 
@@ -127,5 +147,9 @@ fn a_bad_adapter_motor_id_link_or_csv_is_an_error_that_names_it() {
     assert_eq!(
         message(Recording::from_csv(&format!("{CSV_HEADER}\n1,2,3\n"))),
         "line 2: expected 10 finite numbers separated by commas"
+    );
+    assert_eq!(
+        message(Recording::from_rows(&[0.0; 11])),
+        "11 values is not a whole number of 10-column rows"
     );
 }
