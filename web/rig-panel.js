@@ -31,6 +31,8 @@ export function setupRigPanel({ getLink, download }) {
   let live = null;
   let sim = null;
   let state = 'closed';
+  // The session's last report (bowden_rig's Snapshot), null when closed.
+  let snapshot = null;
   let connectedLink = null;
   let transport = 'virtual';
   let lastStatus = null;
@@ -51,15 +53,18 @@ export function setupRigPanel({ getLink, download }) {
     status.classList.toggle('alarm', alarm);
   }
 
+  /** Renders the session's snapshot: the calls it takes now, how it stopped. */
   function buttons() {
     const open = state !== 'closed';
+    const can = snapshot?.actions ?? {};
     $('rig-connect').disabled = open;
     $('rig-disconnect').disabled = !open;
-    $('rig-arm').disabled = state !== 'connected' && state !== 'idle';
-    $('rig-run').disabled = state !== 'armed';
-    $('rig-stop').disabled = !['arming', 'armed', 'running', 'stopping'].includes(state);
+    $('rig-arm').disabled = !can.arm;
+    $('rig-run').disabled = !can.start;
+    $('rig-stop').disabled = !can.stop;
     $('rig-faults').hidden = !(open && transport === 'virtual');
     $('rig-panel').dataset.state = state;
+    $('rig-panel').dataset.stopKind = snapshot?.stop?.kind ?? '';
   }
 
   function beginLive() {
@@ -146,17 +151,19 @@ export function setupRigPanel({ getLink, download }) {
   function onState(m) {
     const before = state;
     state = m.state;
+    snapshot = m.snapshot;
     lastStatus = m;
+    const stop = snapshot?.stop;
     buttons();
     const jitter = m.jitter?.n > 0 ? `, period jitter p99 ${m.jitter.p99Ms.toFixed(2)} ms (max period ${m.jitter.maxPeriodMs.toFixed(1)} ms)` : '';
     const stats = m.stats ? `; ${m.stats.replies} replies, ${m.stats.garbage_bytes} garbage bytes` : '';
     if (m.event === 'disconnected') lostDetail = m.detail;
     if (state === 'running') lastStop = null;
-    if (m.event === 'disconnected' || (state === 'idle' && /disconnect/i.test(m.stopReason ?? ''))) {
+    if (m.event === 'disconnected' || (state === 'idle' && stop?.kind === 'disconnect')) {
       lastStop = { text: `The device disconnected (${lostDetail ?? 'unknown cause'}). Motor off was sent; the session is idle. The recording (${m.samples} samples) is kept.`, alarm: true };
       say(lastStop.text, true);
-    } else if (m.stopReason && state === 'idle') {
-      lastStop = { text: `Stopped: ${m.stopReason}. Motor off was sent. ${m.samples} samples recorded${stats}.`, alarm: m.stopIsFault };
+    } else if (stop && state === 'idle') {
+      lastStop = { text: `Stopped: ${stop.reason}. Motor off was sent. ${m.samples} samples recorded${stats}.`, alarm: stop.kind === 'fault' };
       say(lastStop.text, lastStop.alarm);
     } else if (state === 'closed' && before !== 'closed' && lastStop) {
       // How the last run ended stays on screen.

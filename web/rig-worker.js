@@ -42,8 +42,8 @@ function status(extra = {}) {
   const msg = {
     type: 'state',
     state: rig ? rig.state() : 'closed',
-    stopReason: rig?.stopReason() ?? null,
-    stopIsFault: rig?.stopIsFault() ?? false,
+    // The session's own report: the calls it takes, how it stopped.
+    snapshot: rig ? rig.snapshot() : null,
     stats: rig ? rig.stats() : null,
     samples: n,
     ...extra,
@@ -288,8 +288,7 @@ const handlers = {
     status({ event: 'opened' });
   },
   arm() {
-    // After a run the adapter is closed: open it again first.
-    if (rig.state() === 'idle') rig.connect(now());
+    // After a run the session opens the adapter again itself.
     rig.arm(now());
     flush();
   },

@@ -132,6 +132,9 @@ test('unplugging mid-run writes motor off, says so, and keeps the recording', as
   await page.evaluate(() => new BroadcastChannel('bowden-fake-serial').postMessage({ type: 'unplug' }));
   await page.waitForFunction(() => /disconnected/.test(document.getElementById('rig-status').textContent), null, { timeout: 5000 });
   assert.match(await page.textContent('#rig-status'), /Motor off was sent.*recording \(\d+ samples\) is kept/);
+  // The session's snapshot: a disconnect, after which it takes no Arm.
+  assert.equal(await page.getAttribute('#rig-panel', 'data-stop-kind'), 'disconnect');
+  assert.equal(await page.isDisabled('#rig-arm'), true, 'after Unplug, Arm is disabled');
   const after = await page.evaluate(() =>
     window.__written.filter((w) => !w.plugged).map((w) => String.fromCharCode(...w.bytes)).join(''),
   );
@@ -183,6 +186,7 @@ test('STOP and the Escape key each stop a run with motor off', async () => {
     assert.match(await page.textContent('#rig-status'), /Stopped: .*request.*Motor off was sent/i, how);
     // A stop the user asked for is not an alarm.
     assert.equal(await page.evaluate(() => document.getElementById('rig-status').classList.contains('alarm')), false, how);
+    assert.equal(await page.getAttribute('#rig-panel', 'data-stop-kind'), 'request', how);
   }
   assert.deepEqual(errors, []);
   await page.close();
@@ -323,6 +327,10 @@ test('a velocity limit set in the page stops the motor when the step exceeds it'
   await stateIs(page, 'idle', 8000);
   const text = await page.textContent('#rig-status');
   assert.match(text, /Stopped: .*velocity.*Motor off was sent/i);
+  // A fault, as the session says: an alarm, and arming again is allowed.
+  assert.equal(await page.getAttribute('#rig-panel', 'data-stop-kind'), 'fault');
+  assert.equal(await page.evaluate(() => document.getElementById('rig-status').classList.contains('alarm')), true);
+  assert.equal(await page.isDisabled('#rig-arm'), false);
   const before = await assertMotorOffSince(page, k, 'velocity limit');
   assert.match(before, /t1418A1/, 'the run sent torque before the limit stopped it');
   await page.close();

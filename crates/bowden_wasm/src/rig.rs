@@ -209,6 +209,30 @@ impl Rig {
         self.session.state() == SessionState::Running
     }
 
+    /// What the page renders: `{state, actions: {connect, arm, start,
+    /// stop}, stop: {kind, reason} | null, counts: {periods, framesSent,
+    /// framesReceived, replies, garbageBytes, adapterErrors, ignoredFrames}}`,
+    /// `kind` being `finished`, `request`, `disconnect` or `fault`.
+    pub fn snapshot(&self) -> Result<JsValue, JsError> {
+        let s = self.session.snapshot();
+        let a = s.actions;
+        let c = s.counts;
+        to_js(&serde_json::json!({
+            "state": s.state.to_string(),
+            "actions": { "connect": a.connect, "arm": a.arm, "start": a.start, "stop": a.stop },
+            "stop": s.stop.map(|r| serde_json::json!({ "kind": r.kind().name(), "reason": r.to_string() })),
+            "counts": {
+                "periods": c.periods,
+                "framesSent": c.frames_sent,
+                "framesReceived": c.frames_received,
+                "replies": c.replies,
+                "garbageBytes": c.garbage_bytes,
+                "adapterErrors": c.adapter_errors,
+                "ignoredFrames": c.ignored_frames,
+            },
+        }))
+    }
+
     /// Why the last run ended, if it did.
     #[wasm_bindgen(js_name = stopReason)]
     pub fn stop_reason(&self) -> Option<String> {

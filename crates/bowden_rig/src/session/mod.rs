@@ -41,12 +41,14 @@ mod config;
 mod feedback;
 mod options;
 mod recording;
+mod snapshot;
 mod state;
 
 pub use config::{ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig, MAX_WATCHDOG_MS};
 pub use feedback::{Feedback, LinkStats};
 pub use options::{OptionsError, RigOptions, RigParamError, RigValue};
 pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
+pub use snapshot::{Actions, Counts, Snapshot, StopKind};
 pub use state::{SessionError, SessionState, StopReason};
 
 use alloc::vec::Vec;
@@ -163,6 +165,10 @@ pub struct RigSession {
     /// The same for the secondary encoder's frames.
     secondary_awaiting_since: Option<f64>,
     periods: u64,
+    /// Control periods ticked, for the snapshot.
+    ticks: u64,
+    /// Frames sent, for the snapshot.
+    frames_sent: u64,
     off_sent: u32,
     run: Option<Run>,
     recording: Recording,
@@ -206,6 +212,8 @@ impl RigSession {
             awaiting_since: None,
             secondary_awaiting_since: None,
             periods: 0,
+            ticks: 0,
+            frames_sent: 0,
             off_sent: 0,
             run: None,
             recording: Recording::default(),
@@ -218,6 +226,31 @@ impl RigSession {
     /// Where the session is.
     pub fn state(&self) -> SessionState {
         self.state
+    }
+
+    /// The calls it takes now.
+    pub fn actions(&self) -> Actions {
+        Actions::of(self.state, self.stop_reason)
+    }
+
+    /// Its state, the calls it takes now, how its last run stopped and its
+    /// counts: what a UI renders.
+    pub fn snapshot(&self) -> Snapshot {
+        let s = self.stats;
+        Snapshot {
+            state: self.state,
+            actions: self.actions(),
+            stop: self.stop_reason,
+            counts: Counts {
+                periods: self.ticks,
+                frames_sent: self.frames_sent,
+                frames_received: s.frames,
+                replies: s.replies,
+                garbage_bytes: s.garbage_bytes,
+                adapter_errors: s.adapter_errors,
+                ignored_frames: s.ignored_frames,
+            },
+        }
     }
 
     /// Why the last run stopped, until the next `connect()`.
@@ -304,8 +337,19 @@ impl RigSession {
     /// the pause, reads state 1, and goes on only if the input-timeout flag
     /// is set (then cleared); otherwise it stops with
     /// [`StopReason::NoInputTimeout`].
+    ///
+    /// From Idle after a run that did not end in a disconnect, it opens the
+    /// adapter again first (a run closes it when it ends).
     pub fn arm(&mut self, now_secs: f64) -> Result<(), SessionError> {
-        self.expect(SessionState::Connected, "arm")?;
+        if !self.actions().arm {
+            return Err(SessionError {
+                action: "arm",
+                state: self.state,
+            });
+        }
+        if self.state == SessionState::Idle {
+            self.connect(now_secs)?;
+        }
         self.reset_feedback();
         match self.config.input_timeout_check {
             InputTimeoutCheck::Skipped => self.preflight = Preflight::Ready,
@@ -366,6 +410,7 @@ impl RigSession {
 
     /// One control period; call it every `h` seconds.
     pub fn tick(&mut self, now_secs: f64) {
+        self.ticks += 1;
         match self.state {
             SessionState::Idle | SessionState::Connected => {}
             SessionState::Arming => {
@@ -479,6 +524,7 @@ impl RigSession {
     }
 
     fn send(&mut self, command: LkCommand) {
+        self.frames_sent += 1;
         let frame = command.to_frame(self.config.motor_id);
         self.out
             .extend_from_slice(&self.adapter.frame_bytes(&frame));
