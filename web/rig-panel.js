@@ -3,6 +3,7 @@
 // recordings kept in IndexedDB. The worker owns the port and runs the loop;
 // this file moves messages and draws. It decides nothing about the motor.
 
+import { periodHistogram, setupCanConsole } from './rig-console.js';
 import { recordingColumns, recordingCsv, Recording, Sim } from '../pkg/bowden_wasm.js';
 import { envelope } from './envelope.js';
 import { toDegrees } from './format.js';
@@ -61,7 +62,9 @@ export function setupRigPanel({ getLink, download }) {
     $('rig-disconnect').disabled = !open;
     $('rig-arm').disabled = !can.arm;
     $('rig-run').disabled = !can.start;
-    $('rig-stop').disabled = !can.stop;
+    // STOP is there whenever a device is connected, whatever the session
+    // does: it sends motor off (Escape does the same).
+    $('rig-stop').disabled = !open && !can.stop;
     $('rig-faults').hidden = !(open && transport === 'virtual');
     $('rig-panel').dataset.state = state;
     $('rig-panel').dataset.stopKind = snapshot?.stop?.kind ?? '';
@@ -149,6 +152,8 @@ export function setupRigPanel({ getLink, download }) {
   }
 
   function onState(m) {
+    if (m.frames) canConsole.add(m.frames);
+    if (m.jitter?.histogram) periodHistogram(m.jitter);
     const before = state;
     state = m.state;
     snapshot = m.snapshot;
@@ -232,6 +237,7 @@ export function setupRigPanel({ getLink, download }) {
   }
 
   const stop = () => worker.postMessage({ type: 'stop' });
+  const canConsole = setupCanConsole(download);
 
   $('rig-connect').addEventListener('click', connect);
   $('rig-disconnect').addEventListener('click', () => worker.postMessage({ type: 'close' }));

@@ -26,6 +26,8 @@ let startRequest = null;
 let t0 = 0;
 let tick = 0;
 let posted = 0;
+// The raw CAN console: the number of the last frame posted.
+let framesPosted = -1;
 let columns = [];
 let closing = false;
 
@@ -48,6 +50,11 @@ function status(extra = {}) {
     samples: n,
     ...extra,
   };
+  const frames = rig ? rig.frames(framesPosted) : [];
+  if (frames.length > 0) {
+    msg.frames = frames;
+    framesPosted = frames[frames.length - 1].seq;
+  }
   let transfer = [];
   if (n > posted) {
     const cols = Object.fromEntries(columns.map((c) => [c, rig.column(c, posted)]));
@@ -146,6 +153,8 @@ function jitterStats() {
   const periodMs = (rig?.periodSecs() ?? 0) * 1000;
   return {
     ...stats,
+    // |period − h| in 0.5 ms bins up to 10 ms, the last holding the rest.
+    histogram: pacing ? Array.from(pacing.histogram(0.5, 20)) : [],
     maxStepMs: timer.maxCallMs,
     spinShare: stats.n > 0 ? timer.waitedMs / (stats.n * periodMs) : 0,
     wasmBytes: wasmMemory?.buffer.byteLength ?? 0,
@@ -279,6 +288,7 @@ const handlers = {
     t0 = performance.now();
     tick = 0;
     posted = 0;
+    framesPosted = -1;
     rig.connect(now());
     flush();
     // The scenario's period; the statistics are the run's (periods while

@@ -440,3 +440,43 @@ test("at a period longer than the watchdog, the worker wakes at the watchdog's d
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('STOP stays enabled while connected; the raw CAN console shows the frames in words, pauses and exports; the period histogram counts the run', async () => {
+  const { page, errors } = await open();
+  assert.equal(await page.isDisabled('#rig-stop'), true, 'nothing to stop before Connect');
+  assert.match(await page.textContent('#rig-stop'), /STOP\s*Esc/);
+  await page.click('#rig-console summary');
+  await connectAndArm(page);
+  assert.equal(await page.isDisabled('#rig-stop'), false, 'STOP is there once connected');
+  await page.click('#rig-run');
+  await stateIs(page, 'running');
+  await stateIs(page, 'idle', 10000);
+  // The console holds the last 200 frames, newest first, each in hex and in words.
+  await page.waitForFunction(() => Number(document.getElementById('rig-console').dataset.frames) === 200);
+  const rows = await page.$$eval('#rig-console-rows tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+  assert.equal(rows.length, 200);
+  const torque = rows.find((r) => r[1] === '→ bus' && r[2].startsWith('141#A1'));
+  assert.ok(torque, 'a torque command was sent');
+  assert.match(torque[3], /^motor 1 ← torque iqControl -?\d+ \(-?[\d.]+ A, -?[\d.]+ N·m at the output\)$/);
+  const off = rows.find((r) => r[2] === '141#8000000000000000');
+  assert.equal(off[3], 'motor 1 ← motor off');
+  assert.ok(rows.some((r) => r[1] === '← bus' && /^motor 1 → (torque reply|state 1|state 2)/.test(r[3])), 'replies are read');
+  // Paused, it holds still while frames keep coming.
+  await page.check('#rig-console-pause');
+  const frozen = await page.textContent('#rig-console-rows');
+  await page.click('#rig-arm');
+  await page.waitForTimeout(400);
+  assert.equal(await page.textContent('#rig-console-rows'), frozen);
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#rig-console-export')]);
+  assert.equal(download.suggestedFilename(), 'bowden-can-frames.csv');
+  const csv = readFileSync(await download.path(), 'utf8').trim().split('\n');
+  assert.equal(csv[0], 'seq,t_s,dir,frame,meaning');
+  assert.equal(csv.length, 201);
+  // The histogram counts every period of the run, and says how many deadlines it missed.
+  const periods = Number(await page.getAttribute('#rig-histogram', 'data-periods'));
+  assert.ok(periods >= 500, `${periods} periods`);
+  assert.match(await page.textContent('#rig-missed'), new RegExp(`^${periods} periods, \\d+ missed deadlines?, p99 [\\d.]+ ms late$`));
+  await page.locator('#rig-panel').screenshot({ path: join(ARTIFACTS, 'rig-console.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});

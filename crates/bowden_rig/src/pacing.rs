@@ -205,6 +205,20 @@ impl Pacing {
         }
     }
 
+    /// The measured periods' `|period − h|` in `bins` bins of
+    /// `width_secs` each, from 0; the last bin also holds every longer one.
+    /// What the page's loop-period histogram draws.
+    pub fn histogram(&self, width_secs: f64, bins: usize) -> Vec<u32> {
+        let mut out = vec![0u32; bins.max(1)];
+        let last = out.len() - 1;
+        for (i, &count) in self.histogram.iter().enumerate() {
+            // The fine bin's lower edge decides where it goes.
+            let at = (i as f64 * BIN_SECS / width_secs) as usize;
+            out[at.min(last)] += count;
+        }
+        out
+    }
+
     /// The statistics of the measured periods.
     pub fn stats(&self) -> PacingStats {
         let mut s = self.stats.clone();

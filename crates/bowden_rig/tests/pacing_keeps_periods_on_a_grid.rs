@@ -166,3 +166,24 @@ fn the_watchdog_deadline_is_15_ms_in_time_at_h_ms_0_1_and_50() {
     assert!(close(at, 0.015), "{at}");
     assert_eq!((periods, watches), (0, 1));
 }
+
+#[test]
+fn the_histogram_counts_each_measured_period_in_its_bin_of_lateness() {
+    use bowden_rig::Pacing;
+    // h = 5 ms; periods of 5, 6.2 and 7.7 ms: |period − h| of 0, 1.2 and 2.7 ms.
+    let mut p = Pacing::new(0.005, 0.0);
+    let mut t = 0.005;
+    let _ = p.due(t, None, true);
+    for late in [0.0, 0.0012, 0.0027] {
+        t += 0.005 + late;
+        let _ = p.due(t, None, true);
+    }
+    let h = p.histogram(0.0005, 10);
+    assert_eq!(h.iter().sum::<u32>(), p.stats().periods as u32);
+    assert_eq!(h[0], 1, "{h:?}");
+    assert_eq!(h[2], 1, "{h:?}");
+    assert_eq!(h[5], 1, "{h:?}");
+    // In bins of 1 ms, the second and last holds 1.2 ms and everything longer.
+    let coarse = p.histogram(0.001, 2);
+    assert_eq!(coarse, vec![1, 2]);
+}

@@ -209,6 +209,29 @@ impl Rig {
         self.session.state() == SessionState::Running
     }
 
+    /// The frames on the bus after number `after` (every one kept, the last
+    /// 200, for a negative `after`), oldest first: `[{seq, t, dir: "tx" |
+    /// "rx", frame: "141#A1…" (candump's form), meaning}]`, `meaning` the
+    /// LK command or reply in words (`bowden_rig::lk::describe`).
+    pub fn frames(&self, after: f64) -> Result<JsValue, JsError> {
+        use bowden_rig::session::Direction;
+        let after = (after >= 0.0).then_some(after as u64);
+        let list: Vec<serde_json::Value> = self
+            .session
+            .frames_since(after)
+            .map(|f| {
+                serde_json::json!({
+                    "seq": f.seq,
+                    "t": f.t_secs,
+                    "dir": match f.dir { Direction::Sent => "tx", Direction::Received => "rx" },
+                    "frame": f.frame.to_string(),
+                    "meaning": bowden_rig::lk::describe(&f.frame),
+                })
+            })
+            .collect();
+        to_js(&list)
+    }
+
     /// What the page renders: `{state, actions: {connect, arm, start,
     /// stop}, stop: {kind, reason} | null, counts: {periods, framesSent,
     /// framesReceived, replies, garbageBytes, adapterErrors, ignoredFrames}}`,
@@ -537,6 +560,12 @@ impl Pacing {
     #[wasm_bindgen(js_name = resetStats)]
     pub fn reset_stats(&mut self, now_secs: f64) {
         self.pacing.reset_stats(now_secs);
+    }
+
+    /// The measured periods' `|period − h|` in `bins` bins of `width_ms`
+    /// each, from 0 (the last holds every longer one).
+    pub fn histogram(&self, width_ms: f64, bins: usize) -> Vec<u32> {
+        self.pacing.histogram(width_ms * 1e-3, bins.min(1000))
     }
 
     /// The measured periods: `{n, p99Ms, maxPeriodMs, maxJitterMs, skipped,

@@ -39,6 +39,7 @@
 
 mod config;
 mod feedback;
+mod frame_log;
 mod options;
 mod recording;
 mod snapshot;
@@ -46,6 +47,7 @@ mod state;
 
 pub use config::{ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig, MAX_WATCHDOG_MS};
 pub use feedback::{Feedback, LinkStats};
+pub use frame_log::{Direction, FrameLog, LoggedFrame, FRAME_LOG_LEN};
 pub use options::{OptionsError, RigOptions, RigParamError, RigValue};
 pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
 pub use snapshot::{Actions, Counts, Snapshot, StopKind};
@@ -170,6 +172,10 @@ pub struct RigSession {
     /// Frames sent, for the snapshot.
     frames_sent: u64,
     off_sent: u32,
+    /// The last frames on the bus, both ways, for the raw CAN console.
+    frame_log: FrameLog,
+    /// The time of the latest call that gave one, s: when a frame is sent.
+    clock_secs: f64,
     run: Option<Run>,
     recording: Recording,
     stats: LinkStats,
@@ -215,6 +221,8 @@ impl RigSession {
             ticks: 0,
             frames_sent: 0,
             off_sent: 0,
+            frame_log: FrameLog::default(),
+            clock_secs: 0.0,
             run: None,
             recording: Recording::default(),
             stats: LinkStats::default(),
@@ -318,6 +326,7 @@ impl RigSession {
 
     /// Idle → Connected: opens the adapter at the configured bitrate.
     pub fn connect(&mut self, _now_secs: f64) -> Result<(), SessionError> {
+        self.clock_secs = _now_secs;
         self.expect(SessionState::Idle, "connect")?;
         self.stop_reason = None;
         self.out
@@ -341,6 +350,7 @@ impl RigSession {
     /// From Idle after a run that did not end in a disconnect, it opens the
     /// adapter again first (a run closes it when it ends).
     pub fn arm(&mut self, now_secs: f64) -> Result<(), SessionError> {
+        self.clock_secs = now_secs;
         if !self.actions().arm {
             return Err(SessionError {
                 action: "arm",
@@ -368,6 +378,7 @@ impl RigSession {
     /// Armed → Running: builds the control loop at the measured angle and
     /// sends the first torque command, at t = 0.
     pub fn start(&mut self, now_secs: f64) -> Result<(), SessionError> {
+        self.clock_secs = now_secs;
         self.expect(SessionState::Armed, "start")?;
         let y0 = self.feedback().map_or(0.0, |f| f.theta_rad);
         self.run = Some(Run {
@@ -392,12 +403,14 @@ impl RigSession {
     /// Idle once the motor echoes (or after `off_attempts` frames). Nothing
     /// happens when Idle.
     pub fn stop(&mut self, _now_secs: f64) {
+        self.clock_secs = _now_secs;
         self.begin_stop(StopReason::Requested);
     }
 
     /// Sends motor off (0x80), closes the adapter and goes Idle at once,
     /// from any state but Idle: for when the port is about to go away.
     pub fn disconnect(&mut self, _now_secs: f64) {
+        self.clock_secs = _now_secs;
         if self.state == SessionState::Idle {
             return;
         }
@@ -410,6 +423,7 @@ impl RigSession {
 
     /// One control period; call it every `h` seconds.
     pub fn tick(&mut self, now_secs: f64) {
+        self.clock_secs = now_secs;
         self.ticks += 1;
         match self.state {
             SessionState::Idle | SessionState::Connected => {}
@@ -466,13 +480,21 @@ impl RigSession {
     /// request has gone unanswered for the watchdog's time. Sends nothing
     /// otherwise.
     pub fn watch(&mut self, now_secs: f64) {
+        self.clock_secs = now_secs;
         if self.is_armed() {
             self.watchdog_expired(now_secs);
         }
     }
 
+    /// The frames logged after sequence number `after` (all that are kept,
+    /// the last [`FRAME_LOG_LEN`], with `None`), oldest first.
+    pub fn frames_since(&self, after: Option<u64>) -> impl Iterator<Item = &LoggedFrame> {
+        self.frame_log.since(after)
+    }
+
     /// Bytes read from the serial port, in any chunking.
     pub fn receive(&mut self, bytes: &[u8], now_secs: f64) {
+        self.clock_secs = now_secs;
         for event in self.adapter.decode(bytes) {
             match event {
                 LinkEvent::Frame(frame) => self.receive_frame(&frame, now_secs),
@@ -486,7 +508,9 @@ impl RigSession {
 
     /// One frame from the bus, already decoded.
     pub fn receive_frame(&mut self, frame: &CanFrame, now_secs: f64) {
+        self.clock_secs = now_secs;
         self.stats.frames += 1;
+        self.frame_log.push(now_secs, Direction::Received, *frame);
         if let FeedbackSource::SecondaryEncoder { id, .. } = self.config.feedback {
             if frame.standard_id() == Some(id) {
                 match SecondaryEncoderFrame::from_frame(frame) {
@@ -526,6 +550,7 @@ impl RigSession {
     fn send(&mut self, command: LkCommand) {
         self.frames_sent += 1;
         let frame = command.to_frame(self.config.motor_id);
+        self.frame_log.push(self.clock_secs, Direction::Sent, frame);
         self.out
             .extend_from_slice(&self.adapter.frame_bytes(&frame));
     }
