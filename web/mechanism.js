@@ -45,7 +45,9 @@ export class Mechanism {
     // keeps its CSS size down to a canvas of 480 px, then shrinks with it
     // so that labels stay inside the drawing.
     const perCss = 960 / Math.max(480, Math.min(w, 960));
-    this.textScale = perCss * (this.presenting ? 1.45 : 1);
+    // Presenting makes the labels larger where the drawing has the room
+    // (a projector's width); on a phone they keep the size that fits.
+    this.textScale = perCss * (this.presenting && w >= 700 ? 1.45 : 1);
     // The main labels' size in CSS pixels, for tests and for the curious.
     this.canvas.dataset.labelPx = ((14 * this.textScale * w) / 960).toFixed(1);
     const h = Math.round((w * 380) / 960);

@@ -247,3 +247,20 @@ test('the page identifies recordings in a worker to the numbers bowden identify 
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+for (const viewport of [{ width: 390, height: 844 }, { width: 1024, height: 768 }, { width: 1920, height: 1080 }]) {
+  test(`presenting at ${viewport.width}×${viewport.height}, nothing runs off the side of the page`, async () => {
+    const { page, errors } = await open('#lesson=headline&step=2', viewport);
+    await page.click('#present');
+    await page.waitForFunction(() => document.documentElement.dataset.present === 'true');
+    await page.waitForTimeout(300);
+    const over = await page.evaluate(() => ({
+      scroll: document.documentElement.scrollWidth - innerWidth,
+      wide: [...document.querySelectorAll('body *')].filter((e) => e.getBoundingClientRect().right > innerWidth + 1).map((e) => e.id || e.className).slice(0, 5),
+    }));
+    assert.ok(over.scroll <= 0 && over.wide.length === 0, JSON.stringify(over));
+    await page.screenshot({ path: join(ARTIFACTS, `present-${viewport.width}x${viewport.height}.png`) });
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+}
