@@ -55,7 +55,9 @@ test('after one visit the page works offline: the wasm loads, a run gives the CL
       const p = await context.newPage();
       const errs = collectErrors(p);
       // The network is gone, for the worker too: what it lacks fails.
-      await goto(p, `${BASE_URL}web/icon.svg`);
+      // (An HTML page with its icon: an image opened as a page makes the
+      // browser ask for /favicon.ico, which the build has not, whenever it likes.)
+      await goto(p, `${BASE_URL}docs/index.html`);
       const probe = await p.evaluate(() => fetch('build.json?not-cached', { cache: 'no-store' }).then(() => 'answered', () => 'failed'));
       assert.equal(probe, 'failed', 'the network still answered the service worker');
       errs.length = 0;
