@@ -327,8 +327,19 @@ function loadLesson(link) {
 }
 
 /** Opens a preset: its link, then the card that shows it. */
+/**
+ * Opens `fragment` (a link or a lesson's) as a new history entry, at once.
+ * Not through `location.hash`: its hashchange comes a task later, and the
+ * address follower, due from an edit just before, could put the old link
+ * back first and lose the new one.
+ */
+function openFragment(fragment) {
+  history.pushState(null, '', `#${fragment}`);
+  if (loadFromUrl()) simulate();
+}
+
 function openPreset(preset) {
-  location.hash = preset.link;
+  openFragment(preset.link);
   const target = $(preset.focus);
   target?.closest('.card')?.scrollIntoView({ behavior: 'smooth', block: 'start' });
   if (preset.focus === 'plot-fig6') setTimeout(computeFig6, 0);
@@ -551,13 +562,7 @@ async function main() {
     pool,
     stepLink: lessonLink,
     load: loadLesson,
-    go: (fragment) => {
-      if (fragmentOf(location) === fragment) {
-        if (loadFromUrl()) simulate();
-      } else {
-        location.hash = fragment;
-      }
-    },
+    go: openFragment,
   });
   setupPresets(presets(), openPreset);
   presentation = new Presentation({ rebuild: rebuildPlots, mechanism });
@@ -569,20 +574,8 @@ async function main() {
   await yieldTask();
   setupRigPanel({ getLink: () => sim.link(), download });
   setupEmbedDialog({ getLink: () => sim.link() });
-  setupIdentify({
-    pool,
-    open: (link) => {
-      location.hash = link;
-    },
-  });
-  setupCalibration({
-    pool,
-    getLink: () => sim.link(),
-    get: (key) => sim.get(key),
-    open: (link) => {
-      location.hash = link;
-    },
-  });
+  setupIdentify({ pool, open: openFragment });
+  setupCalibration({ pool, getLink: () => sim.link(), get: (key) => sim.get(key), open: openFragment });
   document.body.dataset.ready = 'true';
   // After the page is up: the worker then caches this build for offline use.
   registerOffline();

@@ -69,6 +69,7 @@ export class Mechanism {
     ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
     ctx.setTransform(this.scale, 0, 0, this.scale, 0, 0);
     const fg = cssVar('--fg');
+    const halo = cssVar('--card');
     const muted = cssVar('--fg-muted');
     const main = { x: 190, y: 190 };
     const sec = { x: 740, y: 190 };
@@ -154,23 +155,23 @@ export class Mechanism {
     ctx.fillStyle = fg;
     ctx.font = this.font(600, 14);
     ctx.textAlign = 'left';
-    text(ctx, `θs = ${frame.thetaSDeg.toFixed(1)}°`, sec.x + r + 28, sec.y - 40);
+    text(ctx, halo, `θs = ${frame.thetaSDeg.toFixed(1)}°`, sec.x + r + 28, sec.y - 40);
     ctx.fillStyle = muted;
     ctx.font = this.font(400, 13);
-    text(ctx, `θd = ${frame.refDeg.toFixed(1)}°`, sec.x + r + 28, sec.y - 40 + 20 * this.textScale);
+    text(ctx, halo, `θd = ${frame.refDeg.toFixed(1)}°`, sec.x + r + 28, sec.y - 40 + 20 * this.textScale);
     ctx.textAlign = 'center';
     ctx.fillText(`θm = ${frame.thetaMDeg.toFixed(1)}°`, main.x, main.y + r + 36);
     ctx.fillText(`τa = ${frame.tauNm.toFixed(2)} N·m`, main.x, main.y + r + 36 + 18 * this.textScale);
     ctx.fillStyle = fg;
     ctx.font = this.font(600, 14);
-    text(ctx, `φ = ${frame.phiDeg.toFixed(0)}° per sheath`, (main.x + sec.x) / 2, 8 + 14 * this.textScale);
+    text(ctx, halo, `φ = ${frame.phiDeg.toFixed(0)}° per sheath`, (main.x + sec.x) / 2, 8 + 14 * this.textScale);
     ctx.fillStyle = muted;
     ctx.font = this.font(400, 12);
     const pullIn = frame.tension.pull[0];
     const pullOut = frame.tension.pull.at(-1);
     const capstan = `pulling cable: F_in ${pullIn.toFixed(1)} N → F_out ${pullOut.toFixed(1)} N, by the capstan law (1)`;
     const short = `F_in ${pullIn.toFixed(1)} N → F_out ${pullOut.toFixed(1)} N (1)`;
-    text(ctx, ctx.measureText(capstan).width < 940 ? capstan : short, (main.x + sec.x) / 2, 22 + 18 * this.textScale);
+    text(ctx, halo, ctx.measureText(capstan).width < 940 ? capstan : short, (main.x + sec.x) / 2, 22 + 18 * this.textScale);
     ctx.textAlign = 'left';
     ctx.fillText(`t = ${frame.tSecs.toFixed(3)} s`, 12, 366);
     this.drawLegend(maxT);
@@ -237,15 +238,16 @@ export class Mechanism {
 }
 
 /**
- * fillText on a halo of the card's colour (legible where a bent sheath runs
- * under it), moved sideways as needed to stay inside the 960-wide drawing.
+ * fillText on a halo of colour `halo` (the card's, read once per frame), so
+ * that it is legible where a bent sheath runs under it, moved sideways as
+ * needed to stay inside the 960-wide drawing.
  */
-function text(ctx, s, x, y) {
+function text(ctx, halo, s, x, y) {
   const w = ctx.measureText(s).width;
   const left = ctx.textAlign === 'center' ? x - w / 2 : ctx.textAlign === 'right' ? x - w : x;
   const shift = Math.min(0, 954 - (left + w)) + Math.max(0, 6 - left);
   ctx.save();
-  ctx.strokeStyle = cssVar('--card');
+  ctx.strokeStyle = halo;
   ctx.lineWidth = 4;
   ctx.lineJoin = 'round';
   ctx.strokeText(s, x + shift, y);

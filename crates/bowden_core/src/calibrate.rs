@@ -899,18 +899,23 @@ pub fn calibrate(
     finish(base, options, fits)
 }
 
+/// A number for JSON: itself, or null when it is not finite (as the CLI's
+/// JSON and the page's show a missing value).
+#[cfg(feature = "serde")]
+pub(crate) fn finite_json(v: f64) -> serde_json::Value {
+    if v.is_finite() {
+        serde_json::json!(v)
+    } else {
+        serde_json::Value::Null
+    }
+}
+
 /// The calibration as JSON: `params`, `training`, `held_out`, `infeasible`,
 /// `trends`, and the fit's cost, digest and link. What `bowden calibrate
 /// --format json` prints and the page shows; a non-finite number is null.
 #[cfg(feature = "serde")]
 pub fn to_json(c: &Calibration) -> serde_json::Value {
-    let finite = |v: f64| {
-        if v.is_finite() {
-            serde_json::json!(v)
-        } else {
-            serde_json::Value::Null
-        }
-    };
+    let finite = finite_json;
     let group = |role| {
         c.observations
             .iter()

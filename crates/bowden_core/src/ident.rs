@@ -357,22 +357,50 @@ fn rows_of(d: &RunData) -> Vec<Row> {
     out
 }
 
-/// The equation residual of one row, N·m, for the plant `p`.
-fn residual(p: &PlantParams, inertia: f64, load_gain: f64, row: &Row) -> f64 {
-    let tc = p.static_coulomb_nm();
-    let ts = p.stiction_ratio * tc;
-    let level = stribeck(
-        tc,
-        ts,
-        1.0 / p.stribeck_rad_s,
-        stribeck_cut(p.stiction_ratio),
-        row.v,
-    );
-    inertia * row.a
-        + load_gain * p.load_torque(row.theta)
-        + p.viscous() * row.v
-        + crate::math::sign(row.v) * level
-        - row.tau
+/// The coefficients of the equation for one plant: what every row of a
+/// recording shares, made once per evaluation, not per row.
+struct Equation {
+    p: PlantParams,
+    inertia: f64,
+    load_gain: f64,
+    viscous: f64,
+    coulomb: f64,
+    breakaway: f64,
+    per_stribeck: f64,
+    cut: f64,
+}
+
+impl Equation {
+    fn of(s: &Scenario) -> Self {
+        let p = PlantParams::from_scenario(s);
+        let coulomb = p.static_coulomb_nm();
+        Self {
+            inertia: effective_inertia(p.im_kgm2, p.is_kgm2, p.rm_m, p.rs_m, p.mu, p.phi_rad),
+            load_gain: p.rm_m / p.rs_m * p.capstan_gain(),
+            viscous: p.viscous(),
+            coulomb,
+            breakaway: p.stiction_ratio * coulomb,
+            per_stribeck: 1.0 / p.stribeck_rad_s,
+            cut: stribeck_cut(p.stiction_ratio),
+            p,
+        }
+    }
+
+    /// The residual of one row, N·m.
+    fn residual(&self, row: &Row) -> f64 {
+        let level = stribeck(
+            self.coulomb,
+            self.breakaway,
+            self.per_stribeck,
+            self.cut,
+            row.v,
+        );
+        self.inertia * row.a
+            + self.load_gain * self.p.load_torque(row.theta)
+            + self.viscous * row.v
+            + crate::math::sign(row.v) * level
+            - row.tau
+    }
 }
 
 /// The bounds of a fitted key, from the parameter table: a log scale where
@@ -466,12 +494,10 @@ pub fn identify(
     let residuals = |values: &[f64]| -> Vec<f64> {
         let mut out = Vec::new();
         for (s, rs) in with(values).iter().zip(&rows) {
-            let p = PlantParams::from_scenario(s);
-            let inertia = effective_inertia(p.im_kgm2, p.is_kgm2, p.rm_m, p.rs_m, p.mu, p.phi_rad);
-            let load_gain = p.rm_m / p.rs_m * p.capstan_gain();
+            let eq = Equation::of(s);
             // Each recording weighs the same whatever its length.
             let w = 1.0 / libm::sqrt(rs.len() as f64);
-            out.extend(rs.iter().map(|r| w * residual(&p, inertia, load_gain, r)));
+            out.extend(rs.iter().map(|r| w * eq.residual(r)));
         }
         out
     };
@@ -621,13 +647,7 @@ fn intervals(
 /// equation_rms_nm, rows, unidentified, link}`; a non-finite number is null.
 #[cfg(feature = "serde")]
 pub fn to_json(id: &Identified) -> serde_json::Value {
-    let finite = |v: f64| {
-        if v.is_finite() {
-            serde_json::json!(v)
-        } else {
-            serde_json::Value::Null
-        }
-    };
+    let finite = crate::calibrate::finite_json;
     let params: serde_json::Map<String, serde_json::Value> = id
         .params
         .iter()
