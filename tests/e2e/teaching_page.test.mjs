@@ -640,3 +640,22 @@ async function browserPage(from, url) {
   await goto(p, url);
   return p;
 }
+
+test('the dev server, seen from the browser: the page may use serial and USB and no one may frame it; a path out of the site is not served', async () => {
+  const page = await shared.browser.context.newPage();
+  const errors = collectErrors(page);
+  const response = await goto(page, BASE_URL);
+  const h = response.headers();
+  assert.equal(h['referrer-policy'], 'no-referrer');
+  assert.match(h['permissions-policy'], /serial=\(self\), usb=\(self\)/);
+  assert.match(h['content-security-policy'], /frame-ancestors 'none'$/);
+  assert.equal(h['x-content-type-options'], 'nosniff');
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+  // Encoded dots reach the server as they are; it must not climb out of the site.
+  const statuses = await page.evaluate(async () =>
+    Promise.all(['%2e%2e/Cargo.toml', 'web/%2e%2e/%2e%2e/Cargo.toml', '..%2fCargo.toml'].map((p) => fetch(p).then((r) => r.status))),
+  );
+  for (const s of statuses) assert.ok(s === 404 || s === 400, `${statuses}`);
+  assert.deepEqual(errors.filter((e) => !/status of 40[04]/.test(e)), []);
+  await page.close();
+});

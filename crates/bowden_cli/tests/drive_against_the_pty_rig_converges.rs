@@ -410,10 +410,10 @@ fn a_motor_without_its_input_timeout_is_refused_at_arming_unless_skipped() {
 }
 
 #[test]
-fn a_stalled_drive_leaves_the_motor_to_its_own_timeout_and_then_stops_on_the_flag() {
+fn a_stalled_drive_leaves_the_motor_to_its_own_timeout_and_on_resuming_stops_with_motor_off() {
     // SIGSTOP for 300 ms: before, a whole stall of open loop at the last
     // torque. The motor's timeout drops the torque after 50 ms; when drive
-    // resumes, its next state-1 read finds the flag and it stops.
+    // resumes, it stops (on the flag or its watchdog) with motor off.
     let rig = Rig::spawn("slcan");
     let out = out_path("stalled.csv");
     let drive = drive_command(&rig, "slcan", &out, "v=2&dur_s=5")
@@ -441,7 +441,13 @@ fn a_stalled_drive_leaves_the_motor_to_its_own_timeout_and_then_stops_on_the_fla
     let done = drive.wait_with_output().expect("drive ends");
     let summary = String::from_utf8_lossy(&done.stdout);
     assert_eq!(done.status.code(), Some(1), "{summary}");
-    assert!(summary.contains("motor error"), "{summary}");
+    // On resuming, whichever it sees first stops it: the state-1 read with
+    // the motor's timeout flag, or its own watchdog, 300 ms overdue. Which
+    // comes first depends on what the port had buffered at the stall.
+    assert!(
+        summary.contains("motor error: input-signal timeout") || summary.contains("watchdog"),
+        "{summary}"
+    );
     let log = rig.wait_for(": motor off", Duration::from_secs(1));
     assert!(log.iter().any(|l| l.ends_with(": motor off")), "{log:?}");
 }
