@@ -1,16 +1,19 @@
-// The hardware panel: connect (virtual rig or Web Serial), arm, run, stop,
-// the live plot with the simulated run drawn over it, metrics, and the
-// recordings kept in IndexedDB. The worker owns the port and runs the loop;
-// this file moves messages and draws. It decides nothing about the motor.
+// The hardware panel: connect (virtual rig or Web Serial), arm, run or jog,
+// stop. The worker owns the port and runs the loop; the session's snapshot
+// says which calls it takes. This file wires the panel's parts together:
+// the live plot (rig-live.js), the status line (rig-status.js), the jog
+// (rig-jog.js), the stored recordings (rig-recordings.js), the settings
+// (rig-settings.js) and the CAN console and period histogram
+// (rig-console.js). It decides nothing about the motor.
 
 import { periodHistogram, setupCanConsole } from './rig-console.js';
-import { recordingColumns, recordingCsv, Recording, Sim } from '../pkg/bowden_wasm.js';
-import { envelope } from './envelope.js';
-import { toDegrees } from './format.js';
+import { recordingColumns, Recording } from '../pkg/bowden_wasm.js';
 import { showMetrics } from './panels.js';
-import { timePlot } from './plots.js';
-import { openStore } from './recording-store.js';
+import { rigJog } from './rig-jog.js';
+import { livePlot } from './rig-live.js';
+import { rigRecordings } from './rig-recordings.js';
 import { buildRigSettings } from './rig-settings.js';
+import { rigStatus } from './rig-status.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -18,41 +21,25 @@ export function setupRigPanel({ getLink, download }) {
   const worker = new Worker(new URL('./rig-worker.js', import.meta.url), { type: 'module' });
   // For the benchmark script, which reads the loop's period statistics.
   window.__bowdenRigWorker = worker;
+  const send = (msg) => worker.postMessage(msg);
   const columns = recordingColumns();
-  const ncols = columns.length;
   const settings = buildRigSettings($('rig-panel'));
-  const status = $('rig-status');
-  const plot = timePlot($('plot-rig'), 'angle (deg)', [
-    { label: 'θd', color: '--ref', dash: [6, 4] },
-    { label: 'θ measured (rig)', color: '--theta', width: 2 },
-    { label: 'θs simulated, same settings', color: '--accent', dash: [3, 3] },
-  ]);
-  let store = null;
-  let runId = null;
-  let live = null;
-  let sim = null;
+  const statusEl = $('rig-status');
+  const say = (text, alarm = false) => {
+    statusEl.textContent = text;
+    statusEl.classList.toggle('alarm', alarm);
+  };
+  const plot = livePlot($('plot-rig'), columns);
+  const status = rigStatus(say);
+  const jog = rigJog(send, () => begin('jog'));
+  const canConsole = setupCanConsole(download);
+  const recordings = rigRecordings({ list: $('rig-recordings'), ncols: columns.length, say, show: showRecording, download });
   let state = 'closed';
   // The session's last report (bowden_rig's Snapshot), null when closed.
   let snapshot = null;
   let connectedLink = null;
   let transport = 'virtual';
   let lastStatus = null;
-  let lostDetail = null;
-  let lastSaid = 0;
-  // What the page said when the last run ended, kept for when it closes.
-  let lastStop = null;
-
-  openStore()
-    .then((s) => {
-      store = s;
-      return refreshList();
-    })
-    .catch((err) => say(`Recordings cannot be kept in this browser: ${err?.message ?? err}`, true));
-
-  function say(text, alarm = false) {
-    status.textContent = text;
-    status.classList.toggle('alarm', alarm);
-  }
 
   /** Renders the session's snapshot: the calls it takes now, how it stopped. */
   function buttons() {
@@ -68,86 +55,16 @@ export function setupRigPanel({ getLink, download }) {
     $('rig-faults').hidden = !(open && transport === 'virtual');
     $('rig-panel').dataset.state = state;
     $('rig-panel').dataset.stopKind = snapshot?.stop?.kind ?? '';
-  }
-
-  function beginLive() {
-    live = Object.fromEntries(columns.map((c) => [c, []]));
-    plotted = { t: [], ref: [], theta: [], sim: [] };
-    sim = new Sim();
-    sim.loadLink(connectedLink);
-    sim.run();
-    simTheta = toDegrees(sim.column('theta_s_rad'));
-    const simT = sim.column('t_s');
-    simH = simT.length > 1 ? simT[1] - simT[0] : 0;
-  }
-
-  const DEG = 180 / Math.PI;
-  let plotted = null;
-  let simTheta = null;
-  let simH = 0;
-
-  /** Appends the samples not yet plotted (in degrees) and redraws. */
-  function drawLive() {
-    if (!live) return;
-    for (let i = plotted.t.length; i < live.t_s.length; i++) {
-      plotted.t.push(live.t_s[i]);
-      plotted.ref.push(live.ref_rad[i] * DEG);
-      plotted.theta.push(live.theta_rad[i] * DEG);
-      // The simulated run at the recording's own times: a period that
-      // started late moved the rig's grid, so sample i is not always at i·h.
-      const j = simH > 0 ? Math.round(live.t_s[i] / simH) : -1;
-      plotted.sim.push(j >= 0 && j < simTheta.length ? simTheta[j] : null);
-    }
-    const series = [plotted.ref, plotted.theta, plotted.sim];
-    // While the loop runs, two points a pixel: the same picture, for a
-    // fraction of the drawing on the cores the loop shares.
-    plot.setData(state === 'running' ? envelope(plotted.t, series, Math.max(100, Math.round(plot.width))) : [plotted.t, ...series]);
-    $('plot-rig').dataset.points = String(plotted.t.length);
-  }
-
-  // The plot redraws at most 4 times a second and the store takes a batch
-  // 4 times a second: the page's main thread shares two cores with the loop.
-  let drawQueued = false;
-  let pending = [];
-  let saveTimer = null;
-
-  function queueDraw() {
-    if (drawQueued) return;
-    drawQueued = true;
-    setTimeout(() => {
-      drawQueued = false;
-      drawLive();
-    }, 250);
-  }
-
-  /**
-   * Stores the rows received since the last save. `leaving`: the page is
-   * going away, so they are stashed synchronously too (recording-store.js).
-   */
-  function save({ leaving = false } = {}) {
-    clearTimeout(saveTimer);
-    saveTimer = null;
-    if (!store || runId === null) return Promise.resolve();
-    let stored = Promise.resolve();
-    if (pending.length > 0) {
-      const rows = Float64Array.from(pending.flat());
-      pending = [];
-      stored = store
-        .append(runId, rows, ncols)
-        .catch((err) => say(`The recording could not be stored in this browser: ${err?.message ?? err}. This page keeps the rows and tries again with the next ones and when it closes.`, true));
-    }
-    // After append: the stash holds every batch not committed yet.
-    if (leaving) store.stash(runId);
-    return stored;
+    jog.render(snapshot);
   }
 
   function onSamples({ from, cols }) {
-    if (!live) beginLive();
+    plot.add(cols);
     const n = cols[columns[0]].length;
-    for (const c of columns) for (const v of cols[c]) live[c].push(v);
-    for (let i = 0; i < n; i++) pending.push(columns.map((c) => cols[c][i]));
-    if (saveTimer === null) saveTimer = setTimeout(save, 250);
-    queueDraw();
+    const rows = [];
+    for (let i = 0; i < n; i++) rows.push(columns.map((c) => cols[c][i]));
+    recordings.add(rows);
+    plot.queueDraw();
     $('rig-panel').dataset.samples = String(from + n);
   }
 
@@ -158,31 +75,13 @@ export function setupRigPanel({ getLink, download }) {
     state = m.state;
     snapshot = m.snapshot;
     lastStatus = m;
-    const stop = snapshot?.stop;
+    plot.running = state === 'running';
     buttons();
-    const jitter = m.jitter?.n > 0 ? `, period jitter p99 ${m.jitter.p99Ms.toFixed(2)} ms (max period ${m.jitter.maxPeriodMs.toFixed(1)} ms)` : '';
-    const stats = m.stats ? `; ${m.stats.replies} replies, ${m.stats.garbage_bytes} garbage bytes` : '';
-    if (m.event === 'disconnected') lostDetail = m.detail;
-    if (state === 'running') lastStop = null;
-    if (m.event === 'disconnected' || (state === 'idle' && stop?.kind === 'disconnect')) {
-      lastStop = { text: `The device disconnected (${lostDetail ?? 'unknown cause'}). Motor off was sent; the session is idle. The recording (${m.samples} samples) is kept.`, alarm: true };
-      say(lastStop.text, true);
-    } else if (stop && state === 'idle') {
-      lastStop = { text: `Stopped: ${stop.reason}. Motor off was sent. ${m.samples} samples recorded${stats}.`, alarm: stop.kind === 'fault' };
-      say(lastStop.text, lastStop.alarm);
-    } else if (state === 'closed' && before !== 'closed' && lastStop) {
-      // How the last run ended stays on screen.
-      say(`${lastStop.text} The adapter is closed.`, lastStop.alarm);
-    } else if (before !== state || performance.now() - lastSaid > 500) {
-      // Routine updates at 2 Hz: every repaint of the page costs the loop's
-      // two cores something.
-      lastSaid = performance.now();
-      say(`State: ${state}${state === 'running' ? ` (${m.samples} samples)` : ''}${stats}${jitter}.`);
-    }
+    status.update(m, before);
     if (before === 'running' && state !== 'running') {
-      drawLive();
-      worker.postMessage({ type: 'metrics' });
-      save().then(refreshList);
+      plot.draw();
+      send({ type: 'metrics' });
+      recordings.finish();
     }
   }
 
@@ -192,19 +91,19 @@ export function setupRigPanel({ getLink, download }) {
       // New rows first: the state that comes with them may end the run.
       if (m.rows) onSamples(m.rows);
       onState(m);
-    }
-    else if (m.type === 'metrics' && m.metrics) showMetrics($('rig-metrics'), m.metrics);
+      // No metrics (a session already gone): the last ones stay.
+    } else if (m.type === 'metrics' && (m.metrics || m.jog)) showRunMetrics(m.metrics, m.jog);
     else if (m.type === 'csv') download('bowden-rig-run.csv', m.text, 'text/csv');
     else if (m.type === 'refused') say(`Refused (${m.request}): ${m.message}`, true);
     else if (m.type === 'error') say(m.message, true);
   });
   worker.addEventListener('error', (e) => {
     say(`The hardware worker failed: ${e.message}. Motor off was requested.`, true);
-    worker.postMessage({ type: 'stop' });
+    send({ type: 'stop' });
   });
 
   async function connect() {
-    lostDetail = null;
+    status.reset();
     transport = $('rig-transport').value;
     const adapter = settings.adapter();
     connectedLink = getLink();
@@ -227,25 +126,26 @@ export function setupRigPanel({ getLink, download }) {
       Object.assign(msg, { transport: 'serial', portInfo: port.getInfo() });
     }
     say('Connecting…');
-    worker.postMessage(msg);
+    send(msg);
   }
 
-  async function run() {
-    runId = store ? await store.begin({ link: connectedLink, transport }) : null;
-    beginLive();
-    worker.postMessage({ type: 'start' });
+  /** Starts a recorded run: the experiment, or (`jog`) a jog. */
+  async function begin(type) {
+    const isJog = type === 'jog';
+    await recordings.begin({ link: connectedLink, transport, jog: isJog });
+    plot.begin(connectedLink, { jog: isJog });
+    send({ type });
   }
 
-  const stop = () => worker.postMessage({ type: 'stop' });
-  const canConsole = setupCanConsole(download);
+  const stop = () => send({ type: 'stop' });
 
   $('rig-connect').addEventListener('click', connect);
-  $('rig-disconnect').addEventListener('click', () => worker.postMessage({ type: 'close' }));
-  $('rig-arm').addEventListener('click', () => worker.postMessage({ type: 'arm' }));
-  $('rig-run').addEventListener('click', run);
+  $('rig-disconnect').addEventListener('click', () => send({ type: 'close' }));
+  $('rig-arm').addEventListener('click', () => send({ type: 'arm' }));
+  $('rig-run').addEventListener('click', () => begin('start'));
   $('rig-stop').addEventListener('click', stop);
   for (const b of document.querySelectorAll('[data-fault]')) {
-    b.addEventListener('click', () => worker.postMessage({ type: 'fault', kind: b.dataset.fault }));
+    b.addEventListener('click', () => send({ type: 'fault', kind: b.dataset.fault }));
   }
   // The motor goes off whenever the page cannot watch it.
   document.addEventListener('keydown', (e) => {
@@ -255,49 +155,36 @@ export function setupRigPanel({ getLink, download }) {
   document.addEventListener('visibilitychange', () => {
     if (document.visibilityState !== 'hidden') return;
     stop();
-    save({ leaving: true });
+    recordings.save({ leaving: true });
   });
   window.addEventListener('pagehide', () => {
     stop();
-    save({ leaving: true });
+    recordings.save({ leaving: true });
   });
 
-  async function refreshList() {
-    if (!store) return;
-    const list = $('rig-recordings');
-    list.replaceChildren();
-    for (const run of await store.list()) {
-      const li = document.createElement('li');
-      li.textContent = `#${run.id} · ${run.started.replace('T', ' ').slice(0, 19)} · ${run.samples} samples · ${run.transport}`;
-      const show = button('Show', async () => {
-        showRecording(Recording.fromRows(await store.rows(run.id)), run.link);
-      });
-      const csv = button('CSV', async () => download(`bowden-rig-run-${run.id}.csv`, recordingCsv(await store.rows(run.id)), 'text/csv'));
-      const del = button('Delete', async () => {
-        await store.remove(run.id);
-        refreshList();
-      });
-      li.append(show, csv, del);
-      list.append(li);
-    }
+  /** The run's Table I metrics; a jog has none: it follows the user's targets. */
+  function showRunMetrics(metrics, isJog) {
+    const host = $('rig-metrics');
+    if (isJog) {
+      const row = document.createElement('div');
+      const dt = document.createElement('dt');
+      const dd = document.createElement('dd');
+      dt.textContent = 'Table I metrics';
+      dd.textContent = 'none: a jog follows your targets, not an experiment';
+      dd.dataset.metric = 'jog';
+      row.append(dt, dd);
+      host.replaceChildren(row);
+    } else showMetrics(host, metrics);
   }
 
-  function button(text, onClick) {
-    const b = document.createElement('button');
-    b.type = 'button';
-    b.className = 'secondary';
-    b.textContent = text;
-    b.addEventListener('click', onClick);
-    return b;
-  }
-
-  function showRecording(rec, link) {
+  function showRecording(rec, link, meta = {}) {
     connectedLink = link;
-    beginLive();
-    live = Object.fromEntries(columns.map((c) => [c, Array.from(rec.column(c))]));
-    drawLive();
-    showMetrics($('rig-metrics'), rec.metrics(link));
-    rec.free();
+    try {
+      plot.show(link, Object.fromEntries(columns.map((c) => [c, Array.from(rec.column(c))])), { jog: Boolean(meta.jog) });
+      showRunMetrics(meta.jog ? null : rec.metrics(link), meta.jog);
+    } finally {
+      rec.free();
+    }
   }
 
   $('rig-open').addEventListener('change', async (e) => {

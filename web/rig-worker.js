@@ -85,7 +85,8 @@ function flush() {
 }
 
 function postMetrics() {
-  post({ type: 'metrics', metrics: rig && !rig.isEmpty() ? rig.metrics() : null });
+  // A jog's metrics are null: it follows the user's targets.
+  post({ type: 'metrics', metrics: rig && !rig.isEmpty() ? rig.metrics() : null, jog: rig ? rig.snapshot().lastRunWasJog : false });
 }
 
 /** The device is gone: motor off is queued (and tried), the session idles. */
@@ -127,10 +128,11 @@ function step(s) {
  * reason and the period is an ordinary one.
  */
 function begin(s) {
-  const { resolve, reject } = startRequest;
+  const { resolve, reject, jog } = startRequest;
   startRequest = null;
   try {
-    rig.start(s);
+    if (jog) rig.startJog(s);
+    else rig.start(s);
   } catch (err) {
     reject(err);
     return false;
@@ -277,6 +279,24 @@ async function close() {
   status();
 }
 
+/**
+ * Requests a run (the experiment, or with `jog` a jog) at the start of the
+ * next period, on the pacing's grid, so that its t = 0 and every later
+ * sample are whole periods apart. Started when this message came, its first
+ * period could be any fraction of h: a run one sample longer, a
+ * controller's first step over the wrong h.
+ */
+function requestRun(jog) {
+  if (!pacing) throw new Error('connect first');
+  // The period statistics are the run's.
+  pacing.resetStats(now());
+  timer.resetStats();
+  cancelStart();
+  return new Promise((resolve, reject) => {
+    startRequest = { resolve, reject, jog };
+  });
+}
+
 const handlers = {
   async open(m) {
     await ready;
@@ -303,19 +323,23 @@ const handlers = {
     flush();
   },
   start() {
-    if (!pacing) throw new Error('connect first');
-    // The period statistics are the run's.
-    pacing.resetStats(now());
-    timer.resetStats();
-    // The run starts at the start of the next period, on the pacing's grid,
-    // so that its t = 0 and every later sample are whole periods apart.
-    // Started when this message came, its first period could be any
-    // fraction of h: a run one sample longer, a controller's first step
-    // over the wrong h.
-    cancelStart();
-    return new Promise((resolve, reject) => {
-      startRequest = { resolve, reject };
-    });
+    return requestRun(false);
+  },
+  /** A jog: a run whose reference is the user's live target. */
+  jog() {
+    return requestRun(true);
+  },
+  /** The jog's target, degrees; the session brings it inside the limits. */
+  target(m) {
+    if (!rig) throw new Error('connect first');
+    rig.setJogTargetDeg(Number(m.deg));
+    status();
+  },
+  /** The jog's target moved by whole jog steps. */
+  jogStep(m) {
+    if (!rig) throw new Error('connect first');
+    rig.stepJogTarget(Number(m.steps));
+    status();
   },
   stop() {
     // A Stop before the run began: it does not begin.

@@ -480,3 +480,118 @@ test('STOP stays enabled while connected; the raw CAN console shows the frames i
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+/** The newest stored run's rows as columns (name → array), and its record. */
+async function storedColumns(page) {
+  await page.waitForFunction(() => document.querySelectorAll('#rig-recordings li').length > 0);
+  return page.evaluate(async () => {
+    const [{ openStore }, { recordingColumns }] = await Promise.all([import('./web/recording-store.js'), import('./pkg/bowden_wasm.js')]);
+    const store = await openStore();
+    const [run] = await store.list();
+    const rows = await store.rows(run.id);
+    const names = recordingColumns();
+    const n = rows.length / names.length;
+    const cols = Object.fromEntries(names.map((c, j) => [c, Array.from({ length: n }, (_, i) => rows[i * names.length + j])]));
+    return { cols, run };
+  });
+}
+
+const DEG = 180 / Math.PI;
+
+/** Waits until the jog readout's target is `deg` (degrees made from radians: within 1e-9). */
+const targetIs = (page, deg) =>
+  page.waitForFunction((d) => Math.abs(Number(document.getElementById('rig-jog-readout').dataset.target) - d) < 1e-9, deg);
+
+test('jog: the slider and the step buttons move the arm to targets inside the limits, and STOP ends it with motor off', async () => {
+  const { page, errors } = await open();
+  await connectAndArm(page);
+  assert.equal(await page.isDisabled('#rig-jog-target'), true, 'no target before jogging');
+  await page.click('#rig-jog-start');
+  await page.waitForFunction(() => document.getElementById('rig-jog').dataset.jogging === 'true');
+  assert.equal(await page.getAttribute('#rig-panel', 'data-state'), 'running');
+  // The range is the soft limits (±180° by default) less the 10° margin,
+  // and the slider steps by the table's jog step.
+  const range = await page.evaluate(() => ['min', 'max', 'step'].map((k) => Number(document.getElementById('rig-jog-target')[k])));
+  [-170, 170, 10].forEach((want, i) => assert.ok(Math.abs(range[i] - want) < 1e-9, `min, max, step: ${range}`));
+  assert.equal(await page.textContent('#rig-jog-up'), '+10°');
+  // The slider: a target of 30°.
+  await page.locator('#rig-jog-target').fill('30');
+  await targetIs(page, 30);
+  await page.waitForTimeout(1500);
+  // Two steps up: 50°.
+  await page.click('#rig-jog-up');
+  await page.click('#rig-jog-up');
+  await targetIs(page, 50);
+  await page.waitForTimeout(1500);
+  // Far beyond the limit: the session brings it to 170°.
+  await page.evaluate(() => {
+    const s = document.getElementById('rig-jog-target');
+    s.max = '1000';
+    s.value = '1000';
+    s.dispatchEvent(new Event('input'));
+  });
+  await targetIs(page, 170);
+  const max = Number(await page.evaluate(() => document.getElementById('rig-jog-target').max));
+  assert.ok(Math.abs(max - 170) < 1e-9, `the range comes back from the session: max ${max}`);
+  await page.waitForTimeout(300);
+  const k = await page.evaluate(() => window.__written.length);
+  await page.click('#rig-stop');
+  await stateIs(page, 'idle');
+  await assertMotorOffSince(page, k, 'STOP while jogging');
+  assert.equal(await page.getAttribute('#rig-panel', 'data-stop-kind'), 'request');
+  // A jog has no Table I metrics.
+  await page.waitForSelector('#rig-metrics dd[data-metric="jog"]');
+  assert.equal(await page.$('#rig-metrics dd[data-metric="itae_deg_s"]'), null);
+
+  const { cols, run } = await storedColumns(page);
+  assert.equal(run.jog, true);
+  const ref = cols.ref_rad.map((r) => r * DEG);
+  const theta = cols.theta_rad.map((r) => r * DEG);
+  // The reference ramps at 60 deg/s (in time: a late period moves it
+  // further), never a step.
+  const speed = Math.max(...ref.slice(1).map((r, i) => Math.abs(r - ref[i]) / (cols.t_s[i + 1] - cols.t_s[i])));
+  assert.ok(speed <= 60 * (1 + 1e-9), `the reference moved at up to ${speed.toFixed(3)} deg/s`);
+  // Held at 30°, then at 50°: the arm got there (last sample of each hold).
+  const lastAt = (deg) => ref.findLastIndex((r) => Math.abs(r - deg) < 1e-9);
+  for (const deg of [30, 50]) {
+    const i = lastAt(deg);
+    assert.ok(i > 0, `the reference held ${deg}°`);
+    assert.ok(Math.abs(theta[i] - deg) < 1.5, `at ${deg}°: θ = ${theta[i].toFixed(2)}°`);
+  }
+  assert.ok(Math.max(...theta) < 175, `the arm stayed inside the limit: max ${Math.max(...theta).toFixed(1)}°`);
+  await page.locator('#rig-panel').screenshot({ path: join(ARTIFACTS, 'rig-jog.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("the simulated overlay starts from the recording's first measured angle", async () => {
+  const { page, errors } = await open();
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'idle', 10000);
+  // The recording as the arm would have it after a re-arm away from zero:
+  // every measured angle 37° lower.
+  const { cols } = await storedColumns(page);
+  const csv = await page.evaluate((columns) => {
+    return import('./pkg/bowden_wasm.js').then(({ recordingColumns, recordingCsv }) => {
+      const names = recordingColumns();
+      const shift = (-37 * Math.PI) / 180;
+      const n = columns.t_s.length;
+      const rows = new Float64Array(n * names.length);
+      for (let i = 0; i < n; i++) {
+        names.forEach((c, j) => {
+          rows[i * names.length + j] = columns[c][i] + (c === 'theta_rad' || c === 'theta_motor_rad' ? shift : 0);
+        });
+      }
+      return recordingCsv(rows);
+    });
+  }, cols);
+  await page.setInputFiles('#rig-open', { name: 'rearmed.csv', mimeType: 'text/csv', buffer: Buffer.from(csv) });
+  await page.waitForFunction(() => /rearmed\.csv/.test(document.getElementById('rig-status').textContent));
+  assert.match(await page.textContent('#rig-status'), /^Reopened rearmed\.csv/);
+  const sim0 = Number(await page.getAttribute('#plot-rig', 'data-sim0'));
+  const theta0 = cols.theta_rad[0] * DEG - 37;
+  assert.ok(Math.abs(sim0 - theta0) < 1e-9, `the simulation starts at ${sim0}°, the recording at ${theta0}°`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -62,16 +62,47 @@ pub trait Rows {
     fn rows() -> &'static [&'static RigParamSpec];
 }
 
-/// Every row: `bowden drive`.
+/// Every row but the page's jog (group `jog`): `bowden drive`, which runs
+/// experiments, not jogs.
 pub struct AllRows;
+
+const fn is_jog(spec: &RigParamSpec) -> bool {
+    let (a, b) = (spec.group.as_bytes(), b"jog");
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+const DRIVE_ROWS: usize = {
+    let mut n = 0;
+    let mut i = 0;
+    while i < RIG_PARAMS.len() {
+        if !is_jog(&RIG_PARAMS[i]) {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
+};
 
 impl Rows for AllRows {
     fn rows() -> &'static [&'static RigParamSpec] {
-        const ALL: [&RigParamSpec; RIG_PARAMS.len()] = {
-            let mut out = [&RIG_PARAMS[0]; RIG_PARAMS.len()];
-            let mut i = 0;
+        const ALL: [&RigParamSpec; DRIVE_ROWS] = {
+            let mut out = [&RIG_PARAMS[0]; DRIVE_ROWS];
+            let (mut i, mut n) = (0, 0);
             while i < RIG_PARAMS.len() {
-                out[i] = &RIG_PARAMS[i];
+                if !is_jog(&RIG_PARAMS[i]) {
+                    out[n] = &RIG_PARAMS[i];
+                    n += 1;
+                }
                 i += 1;
             }
             out

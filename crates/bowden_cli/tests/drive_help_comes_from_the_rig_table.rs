@@ -37,7 +37,9 @@ fn drive_help_shows_each_rig_setting_with_the_tables_default_and_range() {
     assert!(out.status.success());
     let help = String::from_utf8(out.stdout).expect("utf-8 help");
     let entries = entries(&help);
-    for spec in RIG_PARAMS {
+    // The page's jog rows are not drive's: it runs experiments, not jogs.
+    assert!(!help.contains("--jog"), "{help}");
+    for spec in RIG_PARAMS.iter().filter(|s| s.group != "jog") {
         let flag = format!("--{}", spec.key.replace('_', "-"));
         let Some((_, text)) = entries
             .iter()

@@ -39,10 +39,29 @@ impl Steps {
 /// controller, clamp) computes the torque, the row is recorded, and the plant
 /// integrates the held torque over the period's sub-steps.
 pub fn run(scenario: &Scenario) -> Trajectory {
+    run_with(scenario, AnyPlant::from_scenario(scenario))
+}
+
+/// Runs `scenario` from rest at `theta0_rad` instead of 0: the simulated
+/// twin of a rig run whose arm did not rest at zero when it started. The
+/// reference is the experiment's, as on the rig (a step goes to `ref_deg`
+/// from wherever the arm is). At 0 it is [`run`], bit for bit.
+///
+/// ```
+/// use bowden_core::{sim, Scenario};
+/// let s = Scenario::default();
+/// assert_eq!(sim::run_from(&s, 0.0).digest(), sim::run(&s).digest());
+/// let from = sim::run_from(&s, -0.5);
+/// assert_eq!(from.column("theta_s_rad").unwrap()[0], -0.5);
+/// ```
+pub fn run_from(scenario: &Scenario, theta0_rad: f64) -> Trajectory {
+    run_with(scenario, AnyPlant::at_rest(scenario, theta0_rad))
+}
+
+fn run_with(scenario: &Scenario, mut plant: AnyPlant) -> Trajectory {
     let steps = Steps::of(scenario);
     let h = scenario.h_secs();
     let experiment = Experiment::from_scenario(scenario);
-    let mut plant = AnyPlant::from_scenario(scenario);
     // `seed` and `cpr` are whole numbers within u32 by the parameter table.
     let mut encoder = Encoder::new(
         scenario.cpr as u32,

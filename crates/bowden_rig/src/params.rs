@@ -47,6 +47,10 @@ pub enum RigParam {
     SkipInputTimeoutCheck,
     /// See [`INPUT_TIMEOUT_PAUSE_MS`].
     InputTimeoutPauseMs,
+    /// See [`JOG_SPEED_DEG_S`].
+    JogSpeedDegS,
+    /// See [`JOG_STEP_DEG`].
+    JogStepDeg,
 }
 
 /// One option of a choice.
@@ -102,8 +106,10 @@ pub struct RigParamSpec {
     pub label: &'static str,
     /// The unit as shown to people, or `""`.
     pub unit: &'static str,
-    /// The group the page shows it in: `connection`, `limits`, `feedback`
-    /// or `preflight`.
+    /// The group the page shows it in: `connection`, `limits`, `feedback`,
+    /// `preflight` or `jog`. The `jog` rows set the page's jog
+    /// ([`RigSession::start_jog`](crate::RigSession::start_jog)); `bowden
+    /// drive` runs experiments, not jogs, and has no flags for them.
     pub group: &'static str,
     /// Allowed values and the default.
     pub kind: RigParamKind,
@@ -396,6 +402,30 @@ pub const INPUT_TIMEOUT_PAUSE_MS: RigParamSpec = RigParamSpec {
     matters_when: Some(("skip_input_timeout_check", "false")),
 };
 
+/// How fast the jog's reference moves to a new target.
+pub const JOG_SPEED_DEG_S: RigParamSpec = RigParamSpec {
+    id: RigParam::JogSpeedDegS,
+    key: "jog_speed_deg_s",
+    label: "Jog speed",
+    unit: "deg/s",
+    group: "jog",
+    kind: number(60.0, 1.0, 720.0, 1.0),
+    doc: "While jogging, the reference moves to a new target at this speed (a ramp, not a step), so a long move does not hit the torque limit at once.",
+    matters_when: None,
+};
+
+/// How far one jog button moves the target.
+pub const JOG_STEP_DEG: RigParamSpec = RigParamSpec {
+    id: RigParam::JogStepDeg,
+    key: "jog_step_deg",
+    label: "Jog step",
+    unit: "deg",
+    group: "jog",
+    kind: number(10.0, 0.1, 90.0, 0.1),
+    doc: "How far each jog button (and each arrow key on the jog slider) moves the target.",
+    matters_when: None,
+};
+
 /// Every rig setting, in the order they apply (a choice before the rows
 /// that matter only for one of its options).
 pub const RIG_PARAMS: &[RigParamSpec] = &[
@@ -410,4 +440,6 @@ pub const RIG_PARAMS: &[RigParamSpec] = &[
     SECONDARY_ENCODER_CPR,
     SKIP_INPUT_TIMEOUT_CHECK,
     INPUT_TIMEOUT_PAUSE_MS,
+    JOG_SPEED_DEG_S,
+    JOG_STEP_DEG,
 ];

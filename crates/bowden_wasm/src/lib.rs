@@ -523,6 +523,14 @@ impl Sim {
         self.metrics = Metrics::of(&self.trajectory, &self.scenario);
     }
 
+    /// Re-runs the current scenario from rest at `theta0_rad` instead of 0
+    /// (`sim::run_from`): the twin of a rig run whose arm started there.
+    #[wasm_bindgen(js_name = runFrom)]
+    pub fn run_from(&mut self, theta0_rad: f64) {
+        self.trajectory = bowden_core::sim::run_from(&self.scenario, theta0_rad);
+        self.metrics = Metrics::of(&self.trajectory, &self.scenario);
+    }
+
     /// The number of samples in the last run.
     #[wasm_bindgen(getter)]
     pub fn len(&self) -> usize {

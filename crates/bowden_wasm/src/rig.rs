@@ -2,6 +2,7 @@
 //! virtual rig at the other end of the wire, and recordings read back from
 //! CSV. Conversions only; the loop's logic and its safety live in the crate.
 
+use bowden_core::math::{deg_to_rad, rad_to_deg};
 use bowden_core::{link, Metrics, Scenario};
 use bowden_rig::lk::ErrorFlags;
 use bowden_rig::{
@@ -151,6 +152,35 @@ impl Rig {
             .map_err(|e| JsError::new(&e.to_string()))
     }
 
+    /// Jogs instead: the reference is a live target, which starts at the
+    /// measured angle (`RigSession::start_jog`).
+    #[wasm_bindgen(js_name = startJog)]
+    pub fn start_jog(&mut self, now_secs: f64) -> Result<(), JsError> {
+        self.session
+            .start_jog(now_secs)
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Sets the jog's target, degrees relative to the angle at arming,
+    /// brought inside the angle limits; returns the target set, degrees.
+    #[wasm_bindgen(js_name = setJogTargetDeg)]
+    pub fn set_jog_target_deg(&mut self, target_deg: f64) -> Result<f64, JsError> {
+        self.session
+            .set_jog_target(deg_to_rad(target_deg))
+            .map(rad_to_deg)
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Moves the jog's target by `steps` of the rig table's jog step;
+    /// returns the target set, degrees.
+    #[wasm_bindgen(js_name = stepJogTarget)]
+    pub fn step_jog_target(&mut self, steps: f64) -> Result<f64, JsError> {
+        self.session
+            .step_jog_target(steps)
+            .map(rad_to_deg)
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
     /// Stops: motor off, then idle.
     pub fn stop(&mut self, now_secs: f64) {
         self.session.stop(now_secs);
@@ -242,8 +272,20 @@ impl Rig {
         let c = s.counts;
         to_js(&serde_json::json!({
             "state": s.state.to_string(),
-            "actions": { "connect": a.connect, "arm": a.arm, "start": a.start, "stop": a.stop },
+            "actions": {
+                "connect": a.connect, "arm": a.arm, "start": a.start, "stop": a.stop,
+                "jog": a.jog, "target": a.target,
+            },
             "stop": s.stop.map(|r| serde_json::json!({ "kind": r.kind().name(), "reason": r.to_string() })),
+            // Degrees, as the page shows them.
+            "jog": s.jog.map(|j| serde_json::json!({
+                "targetDeg": rad_to_deg(j.target_rad),
+                "refDeg": rad_to_deg(j.ref_rad),
+                "minDeg": rad_to_deg(j.min_rad),
+                "maxDeg": rad_to_deg(j.max_rad),
+                "stepDeg": rad_to_deg(j.step_rad),
+            })),
+            "lastRunWasJog": self.session.last_run_was_jog(),
             "counts": {
                 "periods": c.periods,
                 "framesSent": c.frames_sent,
@@ -291,8 +333,13 @@ impl Rig {
         self.session.recording().to_csv()
     }
 
-    /// The Table-I metrics of the recording, computed as for a simulation.
+    /// The Table-I metrics of the recording, computed as for a simulation;
+    /// `null` for a jog, which follows the user's targets, not an
+    /// experiment.
     pub fn metrics(&self) -> Result<JsValue, JsError> {
+        if self.session.last_run_was_jog() {
+            return Ok(JsValue::NULL);
+        }
         to_js(&Metrics::of(
             &self.session.recording().to_trajectory(),
             &self.scenario,
@@ -399,7 +446,7 @@ impl VirtualRig {
     /// The secondary angle of the plant, deg.
     #[wasm_bindgen(js_name = angleDeg)]
     pub fn angle_deg(&self) -> f64 {
-        bowden_core::math::rad_to_deg(self.rig.angle_rad())
+        rad_to_deg(self.rig.angle_rad())
     }
 }
 

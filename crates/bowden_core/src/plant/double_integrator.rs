@@ -35,6 +35,14 @@ impl DoubleIntegrator {
             omega: 0.0,
         }
     }
+
+    /// At rest at `theta_rad`.
+    pub fn at_rest(params: PlantParams, theta_rad: f64) -> Self {
+        Self {
+            theta: theta_rad,
+            ..Self::new(params)
+        }
+    }
 }
 
 impl Plant for DoubleIntegrator {

@@ -67,6 +67,20 @@ impl AnyPlant {
         }
     }
 
+    /// The plant `scenario.model`, at rest with the secondary at
+    /// `theta_s_rad` (the cables unstretched): where a rig run that did not
+    /// start at zero starts.
+    pub fn at_rest(scenario: &Scenario, theta_s_rad: f64) -> Self {
+        let p = PlantParams::from_scenario(scenario);
+        match scenario.model {
+            ModelKind::TwoMass => Self::TwoMass(TwoMass::at_rest(p, theta_s_rad)),
+            ModelKind::Rigid => Self::Rigid(Rigid::at_rest(p, theta_s_rad)),
+            ModelKind::DoubleIntegrator => {
+                Self::DoubleIntegrator(DoubleIntegrator::at_rest(p, theta_s_rad))
+            }
+        }
+    }
+
     fn inner(&self) -> &dyn Plant {
         match self {
             Self::TwoMass(p) => p,

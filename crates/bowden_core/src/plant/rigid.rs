@@ -55,6 +55,14 @@ impl Rigid {
         }
     }
 
+    /// At rest at `theta_rad`.
+    pub fn at_rest(params: PlantParams, theta_rad: f64) -> Self {
+        Self {
+            theta: theta_rad,
+            ..Self::new(params)
+        }
+    }
+
     /// The sub-step's coefficients for `dt`, made when dt changes.
     fn prepare(&mut self, dt: f64) {
         if self.dt != dt {

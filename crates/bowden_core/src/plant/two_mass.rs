@@ -80,6 +80,15 @@ impl TwoMass {
         }
     }
 
+    /// At rest with the secondary at `theta_s_rad` and the cables at
+    /// pretension, unstretched: the main pulley at θs / ρ.
+    pub fn at_rest(params: PlantParams, theta_s_rad: f64) -> Self {
+        let mut plant = Self::new(params);
+        plant.theta_s = theta_s_rad;
+        plant.theta_m = theta_s_rad / plant.rho;
+        plant
+    }
+
     /// The torque the cables transmit to the secondary, N·m (last sub-step).
     pub fn cable_torque_nm(&self) -> f64 {
         self.tau_c

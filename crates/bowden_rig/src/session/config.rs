@@ -9,8 +9,8 @@ use crate::bitrate::Bitrate;
 use crate::frame::StandardId;
 use crate::lk::{MotorId, MotorModel};
 use crate::params::{
-    RigParamSpec, ANGLE_LIMIT_DEG, INPUT_TIMEOUT_PAUSE_MS, RIG_PARAMS, SECONDARY_ENCODER_CPR,
-    TORQUE_LIMIT_NM, VELOCITY_LIMIT_DEG_S, WATCHDOG_MS,
+    RigParamSpec, ANGLE_LIMIT_DEG, INPUT_TIMEOUT_PAUSE_MS, JOG_SPEED_DEG_S, JOG_STEP_DEG,
+    RIG_PARAMS, SECONDARY_ENCODER_CPR, TORQUE_LIMIT_NM, VELOCITY_LIMIT_DEG_S, WATCHDOG_MS,
 };
 use crate::secondary_encoder::SecondaryEncoderFrame;
 
@@ -95,6 +95,11 @@ pub struct RigConfig {
     /// The pre-flight of arming that proves the motor stops by itself when
     /// its host dies (its input-signal timeout, errorState bit 7).
     pub input_timeout_check: InputTimeoutCheck,
+    /// While jogging, the reference ramps to a new target at this speed,
+    /// rad/s.
+    pub jog_speed_rad_s: f64,
+    /// One jog step, rad.
+    pub jog_step_rad: f64,
 }
 
 /// Whether arming first proves that the motor's own input-signal timeout is
@@ -149,6 +154,8 @@ impl Default for RigConfig {
             state1_every: 20,
             off_attempts: 3,
             input_timeout_check: InputTimeoutCheck::DEFAULT,
+            jog_speed_rad_s: 0.0,
+            jog_step_rad: 0.0,
         };
         for spec in RIG_PARAMS {
             super::options::apply_value(&mut c, spec, spec.default_value());
@@ -191,6 +198,8 @@ impl RigConfig {
         in_range(&ANGLE_LIMIT_DEG, self.angle_max_rad, rad)?;
         in_range(&VELOCITY_LIMIT_DEG_S, self.velocity_limit_rad_s, rad)?;
         in_range(&WATCHDOG_MS, self.watchdog_ms, 1.0)?;
+        in_range(&JOG_SPEED_DEG_S, self.jog_speed_rad_s, rad)?;
+        in_range(&JOG_STEP_DEG, self.jog_step_rad, rad)?;
         if let InputTimeoutCheck::Required { pause_ms } = self.input_timeout_check {
             in_range(&INPUT_TIMEOUT_PAUSE_MS, pause_ms, 1.0)?;
         }

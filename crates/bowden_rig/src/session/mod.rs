@@ -40,6 +40,7 @@
 mod config;
 mod feedback;
 mod frame_log;
+mod jog;
 mod options;
 mod recording;
 mod snapshot;
@@ -48,6 +49,7 @@ mod state;
 pub use config::{ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig, MAX_WATCHDOG_MS};
 pub use feedback::{Feedback, LinkStats};
 pub use frame_log::{Direction, FrameLog, LoggedFrame, FRAME_LOG_LEN};
+pub use jog::{JogReport, JOG_MARGIN_RAD, JOG_MAX_S};
 pub use options::{OptionsError, RigOptions, RigParamError, RigValue};
 pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
 pub use snapshot::{Actions, Counts, Snapshot, StopKind};
@@ -59,6 +61,7 @@ use core::f64::consts::PI;
 use bowden_core::control_loop::ControlLoop;
 use bowden_core::experiment::Experiment;
 use bowden_core::{ExperimentKind, Scenario};
+use jog::Jog;
 
 use crate::adapter::{HostAdapter, LinkEvent};
 use crate::frame::CanFrame;
@@ -108,11 +111,20 @@ struct MotorReading {
     received_secs: f64,
 }
 
+/// Where a run's reference comes from.
+#[derive(Clone, Debug)]
+enum Source {
+    /// The scenario's experiment, for its duration.
+    Experiment(Experiment),
+    /// The user's live target (`start_jog()`), until stopped.
+    Jog(Jog),
+}
+
 /// The control loop of a run, from `start()` until it ends.
 #[derive(Clone, Debug)]
 struct Run {
     control: ControlLoop,
-    experiment: Experiment,
+    source: Source,
     t0_secs: f64,
 }
 
@@ -181,6 +193,7 @@ pub struct RigSession {
     stats: LinkStats,
     last_state1: Option<State1>,
     preflight: Preflight,
+    last_run_jog: bool,
 }
 
 impl RigSession {
@@ -228,6 +241,7 @@ impl RigSession {
             stats: LinkStats::default(),
             last_state1: None,
             preflight: Preflight::Ready,
+            last_run_jog: false,
         })
     }
 
@@ -238,7 +252,10 @@ impl RigSession {
 
     /// The calls it takes now.
     pub fn actions(&self) -> Actions {
-        Actions::of(self.state, self.stop_reason)
+        Actions {
+            target: self.jog().is_some() && self.state == SessionState::Running,
+            ..Actions::of(self.state, self.stop_reason)
+        }
     }
 
     /// Its state, the calls it takes now, how its last run stopped and its
@@ -249,6 +266,7 @@ impl RigSession {
             state: self.state,
             actions: self.actions(),
             stop: self.stop_reason,
+            jog: self.jog(),
             counts: Counts {
                 periods: self.ticks,
                 frames_sent: self.frames_sent,
@@ -380,23 +398,99 @@ impl RigSession {
     pub fn start(&mut self, now_secs: f64) -> Result<(), SessionError> {
         self.clock_secs = now_secs;
         self.expect(SessionState::Armed, "start")?;
+        let source = Source::Experiment(Experiment::from_scenario(&self.scenario));
+        self.begin_run(source, self.scenario.dur_s, now_secs);
+        Ok(())
+    }
+
+    /// Armed → Running, jogging: the reference is a live target
+    /// ([`set_jog_target`](Self::set_jog_target),
+    /// [`step_jog_target`](Self::step_jog_target)) that starts at the
+    /// measured angle, so nothing moves until the target does. The
+    /// controller, the observer, the clamp and every safety rule are a
+    /// run's; it ends on `stop()`, a fault, or after [`JOG_MAX_S`].
+    pub fn start_jog(&mut self, now_secs: f64) -> Result<(), SessionError> {
+        self.clock_secs = now_secs;
+        self.expect(SessionState::Armed, "jog")?;
         let y0 = self.feedback().map_or(0.0, |f| f.theta_rad);
+        let c = &self.config;
+        let jog = Jog::new(
+            y0,
+            c.angle_min_rad,
+            c.angle_max_rad,
+            c.jog_speed_rad_s,
+            c.jog_step_rad,
+        );
+        // A minute's room up front; a longer jog grows as it goes.
+        self.begin_run(Source::Jog(jog), 60.0, now_secs);
+        Ok(())
+    }
+
+    /// Sets the jog's target, rad (relative to the angle at arming),
+    /// brought inside the angle limits less [`JOG_MARGIN_RAD`]; returns the
+    /// target set. Refused unless jogging, and for a target that is not a
+    /// number.
+    pub fn set_jog_target(&mut self, target_rad: f64) -> Result<f64, SessionError> {
+        let state = self.state;
+        self.jog_mut()?.set_target(target_rad).ok_or(SessionError {
+            action: "jog to a target that is not a number",
+            state,
+        })
+    }
+
+    /// Moves the jog's target by `steps` jog steps (the rig table's
+    /// `jog_step_deg`; negative steps move down); returns the target set.
+    pub fn step_jog_target(&mut self, steps: f64) -> Result<f64, SessionError> {
+        let state = self.state;
+        self.jog_mut()?.step_target(steps).ok_or(SessionError {
+            action: "jog by a step count that is not a number",
+            state,
+        })
+    }
+
+    /// The jog in progress, if the session is jogging.
+    pub fn jog(&self) -> Option<JogReport> {
+        match &self.run.as_ref()?.source {
+            Source::Jog(jog) => Some(jog.report()),
+            Source::Experiment(_) => None,
+        }
+    }
+
+    /// Whether the current (or last) run is a jog: its recording follows
+    /// the user's targets, not an experiment, so it has no Table I metrics.
+    pub fn last_run_was_jog(&self) -> bool {
+        self.last_run_jog
+    }
+
+    fn jog_mut(&mut self) -> Result<&mut Jog, SessionError> {
+        let state = self.state;
+        match self.run.as_mut().map(|run| &mut run.source) {
+            Some(Source::Jog(jog)) if state == SessionState::Running => Ok(jog),
+            _ => Err(SessionError {
+                action: "set a jog target outside a jog",
+                state,
+            }),
+        }
+    }
+
+    fn begin_run(&mut self, source: Source, room_s: f64, now_secs: f64) {
+        let y0 = self.feedback().map_or(0.0, |f| f.theta_rad);
+        self.last_run_jog = matches!(source, Source::Jog(_));
         self.run = Some(Run {
             control: ControlLoop::from_scenario(&self.scenario, y0),
-            experiment: Experiment::from_scenario(&self.scenario),
+            source,
             t0_secs: now_secs,
         });
         self.recording.clear();
-        // Room for the whole run up front (it ends at dur_s), so the loop's
-        // memory does not grow as it records. dur_s is at most 60 s today;
-        // past the most rows a recording can be read back with, a run grows
-        // as it goes.
-        let periods = self.scenario.dur_s / self.scenario.h_secs();
+        // Room for the whole run up front (an experiment ends at dur_s), so
+        // the loop's memory does not grow as it records. dur_s is at most
+        // 60 s today; past the most rows a recording can be read back with,
+        // a run grows as it goes.
+        let periods = room_s / self.scenario.h_secs();
         self.recording
             .reserve((periods.min(MAX_CSV_ROWS as f64) as usize).saturating_add(2));
         self.state = SessionState::Running;
         self.control_period(now_secs);
-        Ok(())
     }
 
     /// Stops the motor (0x80) and ends the session: through Stopping, then
@@ -605,11 +699,18 @@ impl RigSession {
             return;
         };
         let t_s = now_secs - run.t0_secs;
-        if t_s > self.scenario.dur_s + 0.5 * h {
+        let end_s = match run.source {
+            Source::Experiment(_) => self.scenario.dur_s,
+            Source::Jog(_) => JOG_MAX_S,
+        };
+        if t_s > end_s + 0.5 * h {
             self.begin_stop(StopReason::Completed);
             return;
         }
-        let reference = run.experiment.reference(t_s);
+        let reference = match &mut run.source {
+            Source::Experiment(experiment) => experiment.reference(t_s),
+            Source::Jog(jog) => jog.reference(t_s),
+        };
         let out = run.control.step(feedback.theta_rad, reference);
         // A diverged controller or observer faults within this period: no
         // command from it goes out, motor off does.

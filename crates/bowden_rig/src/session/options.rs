@@ -352,5 +352,15 @@ pub(super) fn apply_value(c: &mut RigConfig, spec: &RigParamSpec, value: RigValu
                 c.input_timeout_check = InputTimeoutCheck::Required { pause_ms };
             }
         }
+        RigParam::JogSpeedDegS => {
+            if let Some(v) = number {
+                c.jog_speed_rad_s = deg_to_rad(v);
+            }
+        }
+        RigParam::JogStepDeg => {
+            if let Some(v) = number {
+                c.jog_step_rad = deg_to_rad(v);
+            }
+        }
     }
 }

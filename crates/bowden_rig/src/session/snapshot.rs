@@ -2,6 +2,7 @@
 //! it takes now, how its last run stopped and its counts. The page renders
 //! this and decides nothing.
 
+use super::jog::JogReport;
 use super::state::{SessionState, StopReason};
 
 /// What kind of stop a [`StopReason`] is, for a UI to render without
@@ -54,6 +55,10 @@ pub struct Actions {
     pub arm: bool,
     /// `start()`: run the experiment.
     pub start: bool,
+    /// `start_jog()`: run with a live target instead.
+    pub jog: bool,
+    /// `set_jog_target()` and `step_jog_target()`: jogging now.
+    pub target: bool,
     /// `stop()`: motor off.
     pub stop: bool,
 }
@@ -86,18 +91,24 @@ pub struct Snapshot {
     pub actions: Actions,
     /// How the last run stopped, until the next `connect()`.
     pub stop: Option<StopReason>,
+    /// The jog in progress: its target, its reference and the range.
+    pub jog: Option<JogReport>,
     /// Its counts.
     pub counts: Counts,
 }
 
 impl Actions {
-    /// What a session in `state`, last stopped for `stop`, takes.
+    /// What a session in `state`, last stopped for `stop`, takes (`target`
+    /// also needs a jog in progress: [`RigSession::actions`](crate::RigSession::actions)
+    /// knows; this says false).
     pub fn of(state: SessionState, stop: Option<StopReason>) -> Self {
         let rearm = stop.is_some_and(|r| r.kind() != StopKind::Disconnect);
         Self {
             connect: state == SessionState::Idle,
             arm: state == SessionState::Connected || (state == SessionState::Idle && rearm),
             start: state == SessionState::Armed,
+            jog: state == SessionState::Armed,
+            target: false,
             stop: state != SessionState::Idle,
         }
     }

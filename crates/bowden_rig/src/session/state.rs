@@ -155,7 +155,7 @@ impl fmt::Display for StopReason {
 /// A call made in a state that does not allow it. Nothing changes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SessionError {
-    /// What was asked: `"connect"`, `"arm"` or `"start"`.
+    /// What was asked: `"connect"`, `"arm"`, `"start"`, `"jog"`, …
     pub action: &'static str,
     /// The state the session was in.
     pub state: SessionState,
