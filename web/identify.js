@@ -45,38 +45,57 @@ export function setupIdentify({ pool, open }) {
     panel.scrollIntoView({ behavior: 'smooth', block: 'start' });
   });
 
+  /**
+   * Adds a recording (`text`, a CSV) to the set to identify from, with
+   * what is known of it as a link. Returns false, with the reason shown,
+   * when the core cannot read it.
+   */
+  function add(name, text, link) {
+    let recorded;
+    try {
+      recorded = identifyRecording(name, text);
+    } catch (err) {
+      status.textContent = err?.message ?? String(err);
+      status.classList.add('error');
+      return false;
+    }
+    const entry = { name, text, link: link ?? recorded.link ?? '', recorded };
+    files.push(entry);
+    const li = document.createElement('li');
+    const label = document.createElement('label');
+    const input = document.createElement('input');
+    input.type = 'text';
+    input.value = entry.link;
+    input.placeholder = 'v=2&exp=ident&dur_s=17&phi_deg=90';
+    input.setAttribute('aria-label', `What is known of ${name}: its link`);
+    input.addEventListener('change', () => {
+      entry.link = input.value.trim();
+    });
+    const remove = document.createElement('button');
+    remove.type = 'button';
+    remove.className = 'secondary';
+    remove.textContent = 'Remove';
+    remove.setAttribute('aria-label', `Remove ${name}`);
+    remove.addEventListener('click', () => {
+      files = files.filter((f) => f !== entry);
+      li.remove();
+      start.disabled = files.length === 0;
+    });
+    label.append(`${name} (${recorded.t.length} rows) `, input);
+    li.append(label, ' ', remove);
+    $('identify-list').append(li);
+    start.disabled = false;
+    return true;
+  }
+
   $('identify-files').addEventListener('change', async (e) => {
     files = [];
-    const list = $('identify-list');
-    list.replaceChildren();
+    $('identify-list').replaceChildren();
     status.textContent = '';
-    for (const file of e.target.files) {
-      const text = await file.text();
-      let recorded;
-      try {
-        recorded = identifyRecording(file.name, text);
-      } catch (err) {
-        status.textContent = err?.message ?? String(err);
-        status.classList.add('error');
-        continue;
-      }
-      const entry = { name: file.name, text, link: recorded.link ?? '', recorded };
-      files.push(entry);
-      const li = document.createElement('li');
-      const label = document.createElement('label');
-      const input = document.createElement('input');
-      input.type = 'text';
-      input.value = entry.link;
-      input.placeholder = 'v=2&exp=ident&dur_s=17&phi_deg=90';
-      input.setAttribute('aria-label', `What is known of ${file.name}: its link`);
-      input.addEventListener('change', () => {
-        entry.link = input.value.trim();
-      });
-      label.append(`${file.name} (${recorded.t.length} rows) `, input);
-      li.append(label);
-      list.append(li);
-    }
-    if (files.length > 0 && files.length === e.target.files.length) status.classList.remove('error');
+    status.classList.remove('error');
+    let read = 0;
+    for (const file of e.target.files) if (add(file.name, await file.text())) read += 1;
+    if (read > 0 && read === e.target.files.length) status.classList.remove('error');
     start.disabled = files.length === 0;
   });
 
@@ -104,6 +123,17 @@ export function setupIdentify({ pool, open }) {
   $('identify-open').addEventListener('click', () => {
     if (result) open(result.link);
   });
+
+  /**
+   * A stored rig recording (its CSV and the link it ran) joins the set,
+   * and the panel opens: a recording identified where it was made.
+   */
+  function addStored(name, text, link) {
+    panel.hidden = false;
+    status.classList.remove('error');
+    if (add(name, text, link)) status.textContent = `${name} added: ${files.length} recording${files.length === 1 ? '' : 's'} to identify from.`;
+    panel.scrollIntoView({ behavior: 'smooth', block: 'start' });
+  }
 
   function show(r, fit) {
     $('identify-result').hidden = false;
@@ -142,4 +172,5 @@ export function setupIdentify({ pool, open }) {
       s.free();
     }
   }
+  return { addStored };
 }

@@ -572,9 +572,9 @@ async function main() {
   performance.mark('bowden-first-plot');
   requestAnimationFrame(tick);
   await yieldTask();
-  setupRigPanel({ getLink: () => sim.link(), download });
+  const identify = setupIdentify({ pool, open: openFragment });
+  setupRigPanel({ getLink: () => sim.link(), download, identify: identify.addStored });
   setupEmbedDialog({ getLink: () => sim.link() });
-  setupIdentify({ pool, open: openFragment });
   setupCalibration({ pool, getLink: () => sim.link(), get: (key) => sim.get(key), open: openFragment });
   document.body.dataset.ready = 'true';
   // After the page is up: the worker then caches this build for offline use.

@@ -17,7 +17,12 @@ import { rigStatus } from './rig-status.js';
 
 const $ = (id) => document.getElementById(id);
 
-export function setupRigPanel({ getLink, download }) {
+/**
+ * `getLink()` is the page's link, `download(name, text, type)` saves a
+ * file, `identify(name, csv, link)` adds a stored recording to the
+ * identification panel.
+ */
+export function setupRigPanel({ getLink, download, identify }) {
   const worker = new Worker(new URL('./rig-worker.js', import.meta.url), { type: 'module' });
   // For the benchmark script, which reads the loop's period statistics.
   window.__bowdenRigWorker = worker;
@@ -33,7 +38,7 @@ export function setupRigPanel({ getLink, download }) {
   const status = rigStatus(say);
   const jog = rigJog(send, () => begin('jog'));
   const canConsole = setupCanConsole(download);
-  const recordings = rigRecordings({ list: $('rig-recordings'), ncols: columns.length, say, show: showRecording, download });
+  const recordings = rigRecordings({ list: $('rig-recordings'), ncols: columns.length, say, show: showRecording, download, identify });
   let state = 'closed';
   // The session's last report (bowden_rig's Snapshot), null when closed.
   let snapshot = null;

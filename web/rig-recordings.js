@@ -9,9 +9,10 @@ import { openStore } from './recording-store.js';
 /**
  * The store behind `list` (a <ul>). `say(text, alarm)` reports problems;
  * `show(recording, link)` displays a stored run; `download(name, text,
- * type)` saves a file.
+ * type)` saves a file; `identify(name, csv, link)` hands a stored run to
+ * the identification panel.
  */
-export function rigRecordings({ list, ncols, say, show, download }) {
+export function rigRecordings({ list, ncols, say, show, download, identify }) {
   let store = null;
   let runId = null;
   let pending = [];
@@ -52,12 +53,16 @@ export function rigRecordings({ list, ncols, say, show, download }) {
       const li = document.createElement('li');
       li.textContent = `#${run.id} · ${run.started.replace('T', ' ').slice(0, 19)} · ${run.samples} samples · ${run.transport}${run.jog ? ' · jog' : ''}`;
       const showButton = button('Show', async () => show(Recording.fromRows(await store.rows(run.id)), run.link, run));
-      const csv = button('CSV', async () => download(`bowden-rig-run-${run.id}.csv`, recordingCsv(await store.rows(run.id)), 'text/csv'));
+      const name = `bowden-rig-run-${run.id}.csv`;
+      const csv = button('CSV', async () => download(name, recordingCsv(await store.rows(run.id)), 'text/csv'));
+      // What is known of it is the link it ran: its φ, its experiment.
+      const ident = button('Identify', async () => identify(name, recordingCsv(await store.rows(run.id)), run.link));
+      ident.title = 'Identify friction and inertia from this recording (with any others added)';
       const del = button('Delete', async () => {
         await store.remove(run.id);
         refresh();
       });
-      li.append(showButton, csv, del);
+      li.append(showButton, csv, ident, del);
       list.append(li);
     }
   }

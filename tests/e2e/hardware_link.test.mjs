@@ -3,9 +3,11 @@
 // arm, step to 60°; unplug mid-run; garbage on the wire.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { ARTIFACTS, BASE_URL, collectErrors, goto, launch } from './browser.mjs';
+import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, launch } from './browser.mjs';
 
 const HERE = new URL('.', import.meta.url).pathname;
 let browser;
@@ -592,6 +594,37 @@ test("the simulated overlay starts from the recording's first measured angle", a
   const sim0 = Number(await page.getAttribute('#plot-rig', 'data-sim0'));
   const theta0 = cols.theta_rad[0] * DEG - 37;
   assert.ok(Math.abs(sim0 - theta0) < 1e-9, `the simulation starts at ${sim0}°, the recording at ${theta0}°`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a stored rig recording is identified from the Recordings list, to the numbers bowden identify prints for its CSV and link', async () => {
+  const { page, errors } = await open();
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'idle', 10000);
+  const { run } = await storedColumns(page);
+  // The CSV the Identify button hands over is the one its CSV button saves.
+  const csv = await page.evaluate(async (id) => {
+    const [{ openStore }, { recordingCsv }] = await Promise.all([import('./web/recording-store.js'), import('./pkg/bowden_wasm.js')]);
+    return recordingCsv(await (await openStore()).rows(id));
+  }, run.id);
+  const path = join(mkdtempSync(join(tmpdir(), 'bowden-rig-identify-')), `bowden-rig-run-${run.id}.csv`);
+  writeFileSync(path, csv);
+  const want = JSON.parse(execFileSync(CLI, ['identify', `${path}#${run.link}`, '--format', 'json'], { encoding: 'utf8' }));
+
+  await page.click('#rig-recordings li:first-child button:text-is("Identify")');
+  await page.waitForSelector('#identify-panel:not([hidden])');
+  assert.match(await page.textContent('#identify-status'), new RegExp(`bowden-rig-run-${run.id}\\.csv added: 1 recording`));
+  // What is known of it is the link it ran with.
+  assert.equal(await page.inputValue('#identify-list input[type="text"]'), run.link);
+  await page.click('#identify-start');
+  await page.waitForSelector('#identify-panel[data-result]', { timeout: 20000 });
+  assert.deepEqual(JSON.parse(await page.getAttribute('#identify-panel', 'data-result')), want);
+  assert.ok(Object.keys(want.params).length > 0);
+  // Removed, the set is empty and Identify is off.
+  await page.click('#identify-list button:text-is("Remove")');
+  assert.equal(await page.isDisabled('#identify-start'), true);
   assert.deepEqual(errors, []);
   await page.close();
 });
