@@ -102,7 +102,16 @@ impl Plant for Rigid {
     fn step_many(&mut self, tau_nm: f64, dt_secs: f64, count: usize) {
         self.prepare(dt_secs);
         for _ in 0..count {
+            let resting = self.omega == 0.0;
             self.substep(tau_nm, dt_secs);
+            // At rest and still stuck under the same held torque: every
+            // later sub-step of the period meets the same q (ω = 0, θ
+            // unchanged, the same τ) and sticks again, changing no bit
+            // (this one already made θ = −0 into +0). At 360° most periods
+            // end here.
+            if resting && self.omega == 0.0 {
+                break;
+            }
         }
     }
 
