@@ -137,7 +137,13 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
     let options = args.rig.options()?;
     let config = rig_config(&options)?;
     let mut session = RigSession::new(&scenario, config).map_err(|e| e.to_string())?;
-    let mut serial = options.adapter().serial;
+    let adapter = options.adapter();
+    let Some(mut serial) = adapter.serial else {
+        return Err(format!(
+            "--adapter {}: {} is a USB device, not a serial port, and `bowden drive` opens serial ports only; drive it from the page (WebUSB), or use an slcan or usbcana adapter (docs/HARDWARE.md)",
+            adapter.name, adapter.label
+        ));
+    };
     if let Some(stop_bits) = args.stop_bits {
         serial.stop_bits = stop_bits;
     }

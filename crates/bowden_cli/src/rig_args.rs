@@ -51,7 +51,10 @@ pub fn help(spec: &RigParamSpec) -> String {
 pub fn adapters_help() -> String {
     ADAPTERS
         .iter()
-        .map(|a| format!("{}: {}, {}", a.name, a.label, a.serial))
+        .map(|a| match a.serial {
+            Some(serial) => format!("{}: {}, {serial}", a.name, a.label),
+            None => format!("{}: {}, USB (not a serial port)", a.name, a.label),
+        })
         .collect::<Vec<_>>()
         .join("; ")
 }

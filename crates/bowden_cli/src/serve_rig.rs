@@ -45,6 +45,12 @@ pub fn serve(args: &RigArgs) -> Result<ExitCode, String> {
         ));
     }
     let (adapter, motor_id) = args.device.read()?;
+    if adapter.serial.is_none() {
+        return Err(format!(
+            "--adapter {}: a pty is a serial line, and {} is a USB device; the pty rig speaks slcan or usbcana",
+            adapter.name, adapter.label
+        ));
+    }
     let config = VirtualRigConfig {
         adapter: adapter.protocol,
         motor_id,

@@ -64,8 +64,12 @@ fn drive_help_shows_each_rig_setting_with_the_tables_default_and_range() {
         .find(|(first, _)| first.starts_with("--stop-bits"))
         .expect("--stop-bits");
     for a in ADAPTERS {
+        let line = match a.serial {
+            Some(serial) => serial.to_string(),
+            None => "USB (not a serial port)".to_string(),
+        };
         assert!(
-            stop_bits.contains(&format!("{}: {}, {}", a.name, a.label, a.serial)),
+            stop_bits.contains(&format!("{}: {}, {line}", a.name, a.label)),
             "{stop_bits}"
         );
     }

@@ -1,15 +1,19 @@
-//! The host's view of a serial USB-CAN adapter, whichever protocol it
-//! speaks: frames to bytes, bytes to [`LinkEvent`]s, and the open and close
-//! sequences.
+//! The host's view of a USB-CAN adapter, whichever protocol it speaks:
+//! frames to bytes, bytes to [`LinkEvent`]s, and the open and close
+//! sequences. SLCAN and USB-CAN-A are byte streams on a serial line; gs_usb
+//! is bulk transfers of whole host frames, set up by control requests
+//! ([`gsusb::GsUsbSetup`](crate::gsusb::GsUsbSetup)) before the session
+//! opens.
 
 use alloc::vec::Vec;
 
 use crate::bitrate::Bitrate;
 use crate::frame::CanFrame;
+use crate::gsusb::{CanError, GsUsbEvent, GsUsbHost, HOST_FRAME_LEN};
 use crate::slcan::{AdapterEvent, HostCommand, SlcanAdapterDecoder, SlcanBitrate};
 use crate::usbcana::{encode_frame, Settings, UsbCanADecoder, UsbCanAMessage};
 
-/// Which protocol the adapter on the serial port speaks.
+/// Which protocol the adapter speaks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
@@ -20,6 +24,9 @@ pub enum AdapterKind {
     /// The USB-CAN-A binary protocol (CH340 at 2 000 000 baud, 8N2 per
     /// `canusb.c`).
     UsbCanA,
+    /// gs_usb, candleLight's vendor protocol over USB bulk endpoints
+    /// (WebUSB in the page): one host frame per bulk transfer.
+    GsUsb,
 }
 
 /// What the adapter sent, reduced to what a host loop acts on.
@@ -27,10 +34,14 @@ pub enum AdapterKind {
 pub enum LinkEvent {
     /// A frame from the bus.
     Frame(CanFrame),
-    /// The last command succeeded (SLCAN `\r`, `z\r`, `Z\r`).
+    /// The last command succeeded (SLCAN `\r`, `z\r`, `Z\r`), or a frame sent
+    /// went out on the bus (a gs_usb echo).
     Ack,
     /// The last command failed (SLCAN BEL).
     Error,
+    /// The adapter reported an error on the bus, or lost frames (a gs_usb
+    /// CAN error frame or overflow).
+    BusError(CanError),
     /// Bytes that made no sense were skipped.
     Garbage {
         /// How many.
@@ -55,6 +66,7 @@ pub struct HostAdapter {
     kind: AdapterKind,
     slcan: SlcanAdapterDecoder,
     usbcana: UsbCanADecoder,
+    gsusb: GsUsbHost,
 }
 
 impl HostAdapter {
@@ -64,6 +76,7 @@ impl HostAdapter {
             kind,
             slcan: SlcanAdapterDecoder::new(),
             usbcana: UsbCanADecoder::new(),
+            gsusb: GsUsbHost::new(),
         }
     }
 
@@ -90,36 +103,52 @@ impl HostAdapter {
                 out
             }
             AdapterKind::UsbCanA => Settings::new(bitrate).encode().to_vec(),
+            // Its set-up is control requests, done before the session opens.
+            AdapterKind::GsUsb => Vec::new(),
         }
     }
 
     /// How many replies the open sequence draws: one per SLCAN line, none
-    /// for USB-CAN-A.
+    /// for USB-CAN-A and gs_usb.
     pub fn open_replies(&self) -> usize {
         match self.kind {
             AdapterKind::Slcan => 3,
-            AdapterKind::UsbCanA => 0,
+            AdapterKind::UsbCanA | AdapterKind::GsUsb => 0,
         }
     }
 
     /// The bytes that close the channel: `C\r` for SLCAN, nothing for
-    /// USB-CAN-A (it has no close command).
+    /// USB-CAN-A (it has no close command) and gs_usb (its MODE reset is a
+    /// control request, [`GsUsbSetup::reset`](crate::gsusb::GsUsbSetup::reset)).
     pub fn close_bytes(&self) -> Vec<u8> {
         match self.kind {
             AdapterKind::Slcan => HostCommand::Close.encode(),
-            AdapterKind::UsbCanA => Vec::new(),
+            AdapterKind::UsbCanA | AdapterKind::GsUsb => Vec::new(),
         }
     }
 
-    /// The bytes that send `frame`.
-    pub fn frame_bytes(&self, frame: &CanFrame) -> Vec<u8> {
+    /// The bytes that send `frame` (for gs_usb, a host frame with the next
+    /// echo id).
+    pub fn frame_bytes(&mut self, frame: &CanFrame) -> Vec<u8> {
         match self.kind {
             AdapterKind::Slcan => HostCommand::Transmit(*frame).encode(),
             AdapterKind::UsbCanA => encode_frame(frame),
+            AdapterKind::GsUsb => self.gsusb.encode(frame),
         }
     }
 
-    /// Decodes bytes from the adapter, in any chunking.
+    /// How the output is cut into transfers: `None` for a byte stream (a
+    /// serial line takes any chunking), `Some(n)` when each transfer must
+    /// be exactly `n` bytes (gs_usb: one host frame per bulk OUT).
+    pub fn out_transfer_len(&self) -> Option<usize> {
+        match self.kind {
+            AdapterKind::Slcan | AdapterKind::UsbCanA => None,
+            AdapterKind::GsUsb => Some(HOST_FRAME_LEN),
+        }
+    }
+
+    /// Decodes bytes from the adapter: in any chunking for a serial
+    /// protocol, one bulk IN transfer per call for gs_usb.
     pub fn decode(&mut self, bytes: &[u8]) -> Vec<LinkEvent> {
         match self.kind {
             AdapterKind::Slcan => self
@@ -144,6 +173,17 @@ impl HostAdapter {
                         LinkEvent::Other
                     }
                     Err(g) => LinkEvent::Garbage { bytes: g.bytes },
+                })
+                .collect(),
+            AdapterKind::GsUsb => self
+                .gsusb
+                .decode(bytes)
+                .into_iter()
+                .map(|event| match event {
+                    GsUsbEvent::Frame(frame) => LinkEvent::Frame(frame),
+                    GsUsbEvent::Echo { .. } => LinkEvent::Ack,
+                    GsUsbEvent::Error(error) => LinkEvent::BusError(error),
+                    GsUsbEvent::Garbage(g) => LinkEvent::Garbage { bytes: g.bytes },
                 })
                 .collect(),
         }

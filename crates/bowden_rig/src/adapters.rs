@@ -1,12 +1,14 @@
-//! The USB-CAN adapters Bowden Lab knows: each one's name, protocol, serial
-//! line settings and USB ids. `bowden drive` opens its port with these
-//! settings, and the page's worker opens Web Serial with the same ones
-//! (through wasm): no host restates them.
+//! The USB-CAN adapters Bowden Lab knows: each one's name, protocol, link
+//! (a serial line or USB itself), serial line settings, USB ids and setup
+//! notes. `bowden drive` opens its port with these settings, and the page's
+//! worker opens Web Serial (or WebUSB) with the same ones (through wasm),
+//! and shows the same notes: no host restates them.
 //!
-//! | adapter | protocol | line | why |
+//! | adapter | protocol | link | why |
 //! |---|---|---|---|
-//! | slcan | SLCAN | 115 200 baud, 8N1 | CANable is USB CDC-ACM: the firmware ignores the line coding, any rate works (it reports 115 200) |
-//! | usbcana | USB-CAN-A | 2 000 000 baud, 8N2 | the CH340's UART runs at 2 Mbaud; `canusb.c`, the Linux tool for this adapter, opens it with two stop bits |
+//! | slcan | SLCAN | serial, 115 200 baud, 8N1 | CANable is USB CDC-ACM: the firmware ignores the line coding, any rate works (it reports 115 200) |
+//! | usbcana | USB-CAN-A | serial, 2 000 000 baud, 8N2 | the CH340's UART runs at 2 Mbaud; `canusb.c`, the Linux tool for this adapter, opens it with two stop bits |
+//! | gsusb | gs_usb | USB (WebUSB) | candleLight firmware is a vendor-class USB device, not a serial port; its ids are the kernel's `gs_usb_table` |
 //!
 //! Two stop bits for USB-CAN-A, although python-can's `seeedstudio`
 //! interface opens it 8N1 and is reported to work: a UART receiver checks
@@ -111,6 +113,17 @@ pub struct UsbId {
     pub usb_product_id: u16,
 }
 
+/// How the host reaches an adapter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum AdapterLink {
+    /// A serial port (Web Serial, a tty, a COM port).
+    Serial,
+    /// USB transfers to the device itself (WebUSB, a USB library).
+    Usb,
+}
+
 /// One adapter of [`ADAPTERS`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -122,10 +135,16 @@ pub struct Adapter {
     pub label: &'static str,
     /// The protocol it speaks.
     pub protocol: AdapterKind,
-    /// How its serial port is opened.
-    pub serial: SerialSettings,
-    /// The USB ids it is known by (research note hardware.md, §2).
+    /// Whether it is a serial port or a USB device.
+    pub link: AdapterLink,
+    /// How its serial port is opened; `None` for a USB-only adapter.
+    pub serial: Option<SerialSettings>,
+    /// The USB ids it is known by (research note hardware.md, §2; for
+    /// gs_usb, the kernel's `gs_usb_table`).
     pub usb_ids: &'static [UsbId],
+    /// What to set up on each system before it works, a paragraph each;
+    /// text in backticks is a command or a file to type as it stands.
+    pub setup_help: &'static [&'static str],
 }
 
 impl Adapter {
@@ -135,7 +154,9 @@ impl Adapter {
     /// use bowden_rig::{Adapter, AdapterKind};
     /// let a = Adapter::find("usbcana").unwrap();
     /// assert_eq!(a.protocol, AdapterKind::UsbCanA);
-    /// assert_eq!((a.serial.baud_rate, a.serial.stop_bits), (2_000_000, 2));
+    /// let serial = a.serial.unwrap();
+    /// assert_eq!((serial.baud_rate, serial.stop_bits), (2_000_000, 2));
+    /// assert!(Adapter::find("gsusb").unwrap().serial.is_none());
     /// assert!(Adapter::find("gs_usb").is_none());
     /// ```
     pub fn find(name: &str) -> Option<&'static Adapter> {
@@ -157,7 +178,8 @@ pub const ADAPTERS: &[Adapter] = &[
         name: "slcan",
         label: "SLCAN: CANable and friends",
         protocol: AdapterKind::Slcan,
-        serial: SerialSettings::eight_n_one(115_200),
+        link: AdapterLink::Serial,
+        serial: Some(SerialSettings::eight_n_one(115_200)),
         usb_ids: &[
             // CANable 1.0 and 2.0 slcan firmware.
             UsbId {
@@ -169,18 +191,57 @@ pub const ADAPTERS: &[Adapter] = &[
                 usb_product_id: 0x117e,
             },
         ],
+        setup_help: SERIAL_HELP,
     },
     Adapter {
         name: "usbcana",
         label: "USB-CAN-A (CH340)",
         protocol: AdapterKind::UsbCanA,
-        serial: SerialSettings {
+        link: AdapterLink::Serial,
+        serial: Some(SerialSettings {
             stop_bits: 2,
             ..SerialSettings::eight_n_one(2_000_000)
-        },
+        }),
         usb_ids: &[UsbId {
             usb_vendor_id: 0x1a86,
             usb_product_id: 0x7523,
         }],
+        setup_help: SERIAL_HELP,
+    },
+    Adapter {
+        name: "gsusb",
+        label: "candleLight (WebUSB)",
+        protocol: AdapterKind::GsUsb,
+        link: AdapterLink::Usb,
+        serial: None,
+        usb_ids: &GS_USB_IDS,
+        setup_help: &[
+            "candleLight (gs_usb firmware) is a USB device, not a serial port: the page reaches it through WebUSB (Chrome, Edge or Opera on the desktop). No real candleLight adapter has been tried with Bowden Lab yet: the gs_usb path is tested against an emulated device only.",
+            "Linux: the kernel's gs_usb driver claims the adapter as a SocketCAN interface, and a browser cannot take it back. Unbind it for this session with `for d in /sys/bus/usb/drivers/gs_usb/*:*; do echo -n \"${d##*/}\" | sudo tee /sys/bus/usb/drivers/gs_usb/unbind; done`, or for good with `echo 'blacklist gs_usb' | sudo tee /etc/modprobe.d/bowden-no-gs_usb.conf` (that also gives up can0). The browser needs access to the device too: a udev rule such as `SUBSYSTEM==\"usb\", ATTR{idVendor}==\"1d50\", ATTR{idProduct}==\"606f\", TAG+=\"uaccess\"` in `/etc/udev/rules.d/70-candlelight.rules`, then `sudo udevadm control --reload` and plug it in again.",
+            "Windows: the firmware's WCID descriptors make Windows bind WinUSB by itself; no driver to install. Close other CAN programs that hold the adapter.",
+            "macOS: there is no driver for it, so nothing holds it; WebUSB opens it as it is.",
+        ],
     },
 ];
+
+/// The setup notes of the serial adapters.
+const SERIAL_HELP: &[&str] = &[
+    "Linux: your user must be in the group that owns the port (usually `dialout`; log in again after adding it). ModemManager may probe a new `ttyACM` for a few seconds: wait before connecting, or tell it to ignore the device.",
+];
+
+/// The kernel's `gs_usb_table` (drivers/net/can/usb/gs_usb.c), as filters.
+const GS_USB_IDS: [UsbId; crate::gsusb::USB_IDS.len()] = {
+    let mut out = [UsbId {
+        usb_vendor_id: 0,
+        usb_product_id: 0,
+    }; crate::gsusb::USB_IDS.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = UsbId {
+            usb_vendor_id: crate::gsusb::USB_IDS[i].0,
+            usb_product_id: crate::gsusb::USB_IDS[i].1,
+        };
+        i += 1;
+    }
+    out
+};

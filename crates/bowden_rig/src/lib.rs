@@ -6,7 +6,7 @@
 //! runs.
 //!
 //! ```text
-//! bytes <-> adapter codec (slcan | usbcana) <-> CanFrame <-> lk <-> RigSession
+//! bytes <-> adapter codec (slcan | usbcana | gsusb) <-> CanFrame <-> lk <-> RigSession
 //!                                                                   (safety, Recording)
 //! VirtualRig = emulated adapter + emulated LK motor + bowden_core plant
 //! ```
@@ -79,6 +79,7 @@ pub mod adapters;
 pub mod bitrate;
 pub mod error;
 pub mod frame;
+pub mod gsusb;
 mod hex;
 pub mod lk;
 pub mod pacing;
@@ -90,7 +91,7 @@ pub mod usbcana;
 pub mod virtual_rig;
 
 pub use adapter::{AdapterKind, HostAdapter, LinkEvent};
-pub use adapters::{Adapter, SerialSettings, ADAPTERS};
+pub use adapters::{Adapter, AdapterLink, SerialSettings, ADAPTERS};
 pub use bitrate::Bitrate;
 pub use error::{ErrorKind, Garbage};
 pub use frame::{CanFrame, ExtendedId, Id, StandardId};
@@ -98,8 +99,8 @@ pub use lk::{EncoderUnwrapper, LkCommand, LkReply, MotorId, MotorModel};
 pub use pacing::{Due, Pacing, PacingStats};
 pub use params::{RigParam, RigParamKind, RigParamSpec, RIG_PARAMS};
 pub use session::{
-    Actions, ConfigError, Counts, Feedback, FeedbackSource, InputTimeoutCheck, LinkStats,
-    OptionsError, Recording, RigConfig, RigOptions, RigParamError, RigSample, RigSession, RigValue,
-    SessionError, SessionState, Snapshot, StopKind, StopReason,
+    Actions, ConfigError, Counts, Feedback, FeedbackSource, InputTimeoutCheck, LinkFault,
+    LinkStats, OptionsError, Recording, RigConfig, RigOptions, RigParamError, RigSample,
+    RigSession, RigValue, SessionError, SessionState, Snapshot, StopKind, StopReason,
 };
 pub use virtual_rig::{VirtualRig, VirtualRigConfig};

@@ -75,7 +75,7 @@ fn the_adapter_choice_is_the_adapter_list() {
     assert_eq!(default, ADAPTERS[0].name);
     let mut o = RigOptions::default();
     o.set("adapter", "usbcana").unwrap();
-    assert_eq!(o.adapter().serial.baud_rate, 2_000_000);
+    assert_eq!(o.adapter().serial.map(|s| s.baud_rate), Some(2_000_000));
     assert_eq!(
         o.apply(RigConfig::default()).unwrap().adapter,
         AdapterKind::UsbCanA
@@ -137,7 +137,7 @@ fn a_value_outside_its_range_is_refused_with_the_key_the_value_and_the_range() {
     );
     assert_eq!(
         o.set("adapter", "gs_usb").unwrap_err().to_string(),
-        "`adapter`: `gs_usb` is not an option; allowed: slcan, usbcana"
+        "`adapter`: `gs_usb` is not an option; allowed: slcan, usbcana, gsusb"
     );
     let unknown = o.set("torque_nm", "1").unwrap_err().to_string();
     assert!(

@@ -13,7 +13,7 @@ use bowden_rig::{
 };
 use common::{armed, assert_exit, reply, state1_ok, state2, wrote, Bench, Wrote};
 
-const BOTH: [AdapterKind; 2] = [AdapterKind::Slcan, AdapterKind::UsbCanA];
+const BOTH: [AdapterKind; 3] = [AdapterKind::Slcan, AdapterKind::UsbCanA, AdapterKind::GsUsb];
 
 fn bench(scenario: &Scenario, adapter: AdapterKind, config: RigConfig) -> Bench {
     Bench::new(
@@ -227,7 +227,11 @@ fn a_disconnected_rig_trips_the_watchdog() {
         );
         // Nobody echoes: three motor-off frames, then the close.
         assert_exit(&b.session, adapter, &b.written);
-        assert_eq!(common::count(&b.written, &common::motor_off(adapter)), 3);
+        let offs = wrote(adapter, &b.written)
+            .into_iter()
+            .filter(|w| *w == Wrote::Command(LkCommand::MotorOff))
+            .count();
+        assert_eq!(offs, 3, "{adapter:?}");
     }
 }
 

@@ -25,6 +25,10 @@ fn open(rig: &mut VirtualRig, adapter: AdapterKind) {
     let bytes = match adapter {
         AdapterKind::Slcan => b"C\rS8\rO\r".to_vec(),
         AdapterKind::UsbCanA => Settings::new(Bitrate::Mbps1).encode().to_vec(),
+        AdapterKind::GsUsb => {
+            common::configure_gsusb(rig, 0.0).unwrap();
+            Vec::new()
+        }
     };
     rig.receive(&bytes, 0.0);
     rig.poll_output();
@@ -57,6 +61,13 @@ fn frames(adapter: AdapterKind, bytes: &[u8]) -> Vec<CanFrame> {
             .filter_map(|e| match e {
                 Ok(UsbCanAMessage::Frame(f)) => Some(f),
                 _ => None,
+            })
+            .collect(),
+        AdapterKind::GsUsb => bytes
+            .chunks(bowden_rig::gsusb::HOST_FRAME_LEN)
+            .filter_map(|hf| {
+                let hf = bowden_rig::gsusb::HostFrame::decode(hf).ok()?;
+                hf.is_received().then(|| hf.to_frame().ok()).flatten()
             })
             .collect(),
     }
@@ -172,7 +183,7 @@ fn usbcana_answers_only_with_frames_and_status() {
 
 #[test]
 fn the_motors_input_timeout_drops_the_torque_and_latches_bit_7_until_cleared() {
-    for adapter in [AdapterKind::Slcan, AdapterKind::UsbCanA] {
+    for adapter in [AdapterKind::Slcan, AdapterKind::UsbCanA, AdapterKind::GsUsb] {
         let mut r = rig(adapter);
         open(&mut r, adapter);
         ask(&mut r, adapter, torque(100), 1.0);
@@ -204,7 +215,7 @@ fn the_motors_input_timeout_drops_the_torque_and_latches_bit_7_until_cleared() {
 
 #[test]
 fn torque_acts_only_while_the_motor_is_on() {
-    for adapter in [AdapterKind::Slcan, AdapterKind::UsbCanA] {
+    for adapter in [AdapterKind::Slcan, AdapterKind::UsbCanA, AdapterKind::GsUsb] {
         let mut r = rig(adapter);
         open(&mut r, adapter);
         // On at power-up (V2.36 §5): torque acts.

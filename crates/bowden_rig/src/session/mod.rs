@@ -30,7 +30,9 @@
 //!   before any command computed from it goes out.
 //! - Error flags: state 1 (0x9A) is read every `state1_every` (20) periods;
 //!   any flag set, or the motor reporting itself off, stops.
-//! - An SLCAN error reply (BEL) while the motor is armed stops.
+//! - An SLCAN error reply (BEL) while the motor is armed stops; so does a
+//!   CAN error frame or an overflow from a gs_usb adapter, and a USB link
+//!   fault the host reports ([`RigSession::link_fault`]).
 //! - **Every exit** (`stop()`, `disconnect()`, a fault, the end of the run)
 //!   sends motor off (0x80), closes the adapter and ends
 //!   [`SessionState::Idle`], with a [`StopReason`]. `stop()` and faults pass
@@ -51,7 +53,7 @@ pub use frame_log::{Direction, FrameLog, LoggedFrame, FRAME_LOG_LEN};
 pub use options::{OptionsError, RigOptions, RigParamError, RigValue};
 pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
 pub use snapshot::{Actions, Counts, Snapshot, StopKind};
-pub use state::{SessionError, SessionState, StopReason};
+pub use state::{LinkFault, SessionError, SessionState, StopReason};
 
 use alloc::vec::Vec;
 use core::f64::consts::PI;
@@ -500,10 +502,27 @@ impl RigSession {
                 LinkEvent::Frame(frame) => self.receive_frame(&frame, now_secs),
                 LinkEvent::Ack => self.on_adapter_reply(false),
                 LinkEvent::Error => self.on_adapter_reply(true),
+                LinkEvent::BusError(error) => self.on_bus_error(error),
                 LinkEvent::Garbage { bytes } => self.stats.garbage_bytes += bytes,
                 LinkEvent::Other => {}
             }
         }
+    }
+
+    /// The host saw a USB transfer fail (a stall it cleared, a transfer
+    /// that did not complete in time): a fault, with motor off, from any
+    /// state but Idle.
+    pub fn link_fault(&mut self, fault: LinkFault, now_secs: f64) {
+        self.clock_secs = now_secs;
+        self.stats.adapter_errors += 1;
+        self.begin_stop(StopReason::LinkFault(fault));
+    }
+
+    /// The wire format of the adapter's transfers: `None` for a byte
+    /// stream, `Some(n)` when each write must be one transfer of exactly
+    /// `n` bytes (gs_usb's host frames).
+    pub fn out_transfer_len(&self) -> Option<usize> {
+        self.adapter.out_transfer_len()
     }
 
     /// One frame from the bus, already decoded.
@@ -641,6 +660,16 @@ impl RigSession {
             iq_a: feedback.iq_a,
             temperature_c: f64::from(feedback.temperature_c),
         });
+    }
+
+    fn on_bus_error(&mut self, error: crate::gsusb::CanError) {
+        if !error.is_fault() {
+            return;
+        }
+        self.stats.adapter_errors += 1;
+        if self.is_armed() {
+            self.begin_stop(StopReason::BusError(error));
+        }
     }
 
     fn on_adapter_reply(&mut self, error: bool) {

@@ -2,6 +2,7 @@
 
 use core::fmt;
 
+use crate::gsusb::CanError;
 use crate::lk::ErrorFlags;
 
 /// Where a session is.
@@ -93,6 +94,12 @@ pub enum StopReason {
     AdapterError,
     /// The adapter refused to set the bitrate or to open.
     AdapterRefusedOpen,
+    /// The adapter reported a CAN error (no acknowledgement, bus off, a
+    /// protocol violation) or lost received frames, while armed.
+    BusError(CanError),
+    /// The USB link between the host and the adapter failed: a stalled
+    /// endpoint or a transfer that did not complete in time.
+    LinkFault(LinkFault),
     /// Arming's pre-flight: the motor did not flag an input-signal timeout
     /// when commands paused, so it would keep its last command if the host
     /// died. Arming is refused.
@@ -144,9 +151,56 @@ impl fmt::Display for StopReason {
             Self::SecondaryFault => f.write_str("the secondary encoder reported a fault"),
             Self::AdapterError => f.write_str("the adapter answered with an error"),
             Self::AdapterRefusedOpen => f.write_str("the adapter refused to open the channel"),
+            Self::BusError(e) => write!(f, "the adapter reported a CAN bus error: {e}"),
+            Self::LinkFault(fault) => write!(f, "the USB link to the adapter failed: {fault}"),
             Self::NoInputTimeout { pause_ms } => write!(
                 f,
                 "pre-flight: the motor did not flag an input-signal timeout in a {pause_ms} ms pause of commands, so it would keep its last torque if this host died; enable its input-signal timeout (shorter than {pause_ms} ms) in the motor's configuration (docs/HARDWARE.md), or arm without the check"
+            ),
+        }
+    }
+}
+
+/// A failure of a USB transfer that the host saw (the session cannot see
+/// transfers: the host that moves them reports it with
+/// [`RigSession::link_fault`](super::RigSession::link_fault)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LinkFault {
+    /// An endpoint answered STALL; the host cleared the halt.
+    Stalled {
+        /// The endpoint's number.
+        endpoint: u8,
+        /// True for an IN endpoint.
+        inbound: bool,
+    },
+    /// A transfer did not complete within its bound.
+    TimedOut {
+        /// The endpoint's number.
+        endpoint: u8,
+        /// True for an IN endpoint.
+        inbound: bool,
+        /// The bound, ms.
+        ms: u32,
+    },
+}
+
+impl fmt::Display for LinkFault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let way = |inbound: bool| if inbound { "IN" } else { "OUT" };
+        match *self {
+            Self::Stalled { endpoint, inbound } => write!(
+                f,
+                "endpoint {endpoint} {} stalled (the halt was cleared)",
+                way(inbound)
+            ),
+            Self::TimedOut {
+                endpoint,
+                inbound,
+                ms,
+            } => write!(
+                f,
+                "a transfer on endpoint {endpoint} {} did not complete in {ms} ms",
+                way(inbound)
             ),
         }
     }

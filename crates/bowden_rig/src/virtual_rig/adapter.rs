@@ -3,10 +3,12 @@
 
 use alloc::vec::Vec;
 
+use super::gsusb::EmulatedGsUsb;
 use super::SlcanFlavor;
 use crate::adapter::AdapterKind;
 use crate::bitrate::Bitrate;
 use crate::frame::CanFrame;
+use crate::gsusb::BtConst;
 use crate::slcan::{AdapterEvent, HostCommand, SlcanHostDecoder, SlcanStatus};
 use crate::usbcana::{encode_frame, Mode, Settings, UsbCanADecoder, UsbCanAMessage};
 
@@ -26,14 +28,21 @@ pub(super) struct EmulatedAdapter {
     bus_bitrate: Bitrate,
     slcan: SlcanHostDecoder,
     usbcana: UsbCanADecoder,
+    pub(super) gsusb: EmulatedGsUsb,
     bitrate: Option<Bitrate>,
     channel: Channel,
     timestamps: bool,
 }
 
 impl EmulatedAdapter {
-    pub(super) fn new(kind: AdapterKind, flavor: SlcanFlavor, bus_bitrate: Bitrate) -> Self {
+    pub(super) fn new(
+        kind: AdapterKind,
+        flavor: SlcanFlavor,
+        bus_bitrate: Bitrate,
+        gsusb: BtConst,
+    ) -> Self {
         Self {
+            gsusb: EmulatedGsUsb::new(gsusb, bus_bitrate),
             kind,
             flavor,
             bus_bitrate,
@@ -47,6 +56,9 @@ impl EmulatedAdapter {
 
     /// True when frames pass between the host and the bus.
     pub(super) fn is_open(&self) -> bool {
+        if self.kind == AdapterKind::GsUsb {
+            return self.gsusb.is_open();
+        }
         matches!(self.channel, Channel::Open(_)) && self.bitrate == Some(self.bus_bitrate)
     }
 
@@ -87,15 +99,17 @@ impl EmulatedAdapter {
                     }
                 }
             }
+            AdapterKind::GsUsb => self.gsusb.bulk_out(bytes, to_bus, to_host),
         }
     }
 
     /// Passes a frame from the bus to the host, if the channel listens.
-    pub(super) fn deliver(&self, frame: &CanFrame, now_secs: f64, to_host: &mut Vec<u8>) {
+    pub(super) fn deliver(&mut self, frame: &CanFrame, now_secs: f64, to_host: &mut Vec<u8>) {
         if !self.is_open() {
             return;
         }
         match (self.kind, self.channel) {
+            (AdapterKind::GsUsb, _) => self.gsusb.deliver(frame, to_host),
             (AdapterKind::Slcan, _) => {
                 let timestamp_ms = self.timestamps.then(|| timestamp_ms(now_secs));
                 AdapterEvent::Frame {

@@ -3,6 +3,7 @@
 use crate::adapter::AdapterKind;
 use crate::bitrate::Bitrate;
 use crate::frame::StandardId;
+use crate::gsusb::BtConst;
 use crate::lk::{MotorId, MotorModel, ReplyIdBase};
 
 /// How the emulated SLCAN adapter acknowledges a transmitted frame.
@@ -36,6 +37,9 @@ pub struct VirtualRigConfig {
     pub slcan_flavor: SlcanFlavor,
     /// The motor's bitrate; frames sent at another rate are lost.
     pub bus_bitrate: Bitrate,
+    /// What the emulated gs_usb device answers to BT_CONST: its CAN clock
+    /// and bit-timing limits (candleLight's 48 MHz bxCAN by default).
+    pub gsusb_bt_const: BtConst,
     /// The emulated motor's ID.
     pub motor_id: MotorId,
     /// Where it replies: V2.36's `0x180 + ID` or V2.35's `0x140 + ID`.
@@ -66,6 +70,7 @@ impl Default for VirtualRigConfig {
             adapter: AdapterKind::Slcan,
             slcan_flavor: SlcanFlavor::Lawicel,
             bus_bitrate: Bitrate::Mbps1,
+            gsusb_bt_const: BtConst::CANDLELIGHT,
             motor_id: MotorId::default(),
             reply_id_base: ReplyIdBase::V236,
             motor: MotorModel::MG4005E_I10,

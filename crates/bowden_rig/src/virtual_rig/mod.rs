@@ -5,7 +5,8 @@
 //!
 //! A [`VirtualRig`] takes the bytes a host writes, with the time they were
 //! written, integrates the plant up to that time in its fixed sub-steps,
-//! lets the emulated adapter answer (SLCAN acks or nothing for USB-CAN-A),
+//! lets the emulated adapter answer (SLCAN acks, nothing for USB-CAN-A,
+//! echoes for gs_usb, whose control requests go to [`VirtualRig::control`]),
 //! lets the emulated motor act on every frame that reaches the bus, and
 //! queues the motor's replies, encoded by the adapter, within the same call.
 //! It never reads a clock, so a run is a pure function of its inputs.
@@ -29,10 +30,12 @@
 
 mod adapter;
 mod config;
+mod gsusb;
 mod motor;
 mod thermal;
 
 pub use config::{SecondaryNode, SlcanFlavor, VirtualRigConfig};
+pub use gsusb::Stall;
 
 use alloc::vec::Vec;
 use core::f64::consts::PI;
@@ -41,6 +44,7 @@ use bowden_core::plant::{AnyPlant, Plant};
 use bowden_core::Scenario;
 
 use crate::frame::CanFrame;
+use crate::gsusb::{Direction, Request};
 use crate::lk::ErrorFlags;
 use crate::secondary_encoder::{SecondaryEncoderFrame, SecondaryFlags};
 use adapter::EmulatedAdapter;
@@ -82,7 +86,12 @@ impl VirtualRig {
             plant: AnyPlant::from_scenario(scenario),
             dt_secs: if dt.is_finite() && dt > 0.0 { dt } else { 1e-4 },
             steps: 0,
-            adapter: EmulatedAdapter::new(config.adapter, config.slcan_flavor, config.bus_bitrate),
+            adapter: EmulatedAdapter::new(
+                config.adapter,
+                config.slcan_flavor,
+                config.bus_bitrate,
+                config.gsusb_bt_const,
+            ),
             motor: EmulatedMotor::new(&config),
             secondary_sequence: 0,
             out: Vec::new(),
@@ -141,6 +150,37 @@ impl VirtualRig {
         }
     }
 
+    /// A gs_usb control transfer at `now_secs` (the emulated adapter must
+    /// be [`AdapterKind::GsUsb`](crate::AdapterKind::GsUsb)): the bytes an
+    /// IN transfer reads (at most `length`), nothing for OUT, or a stall
+    /// for a request it refuses, malformed data, another adapter kind, or a
+    /// rig that is unplugged.
+    pub fn control(
+        &mut self,
+        direction: Direction,
+        request: u8,
+        data: &[u8],
+        length: usize,
+        now_secs: f64,
+    ) -> Result<Vec<u8>, Stall> {
+        self.advance(now_secs);
+        if !self.connected || self.config.adapter != crate::AdapterKind::GsUsb {
+            return Err(Stall);
+        }
+        self.adapter.gsusb.control(direction, request, data, length)
+    }
+
+    /// Fault: the emulated gs_usb device stalls `request` from now on.
+    pub fn refuse_control(&mut self, request: Request) {
+        self.adapter.gsusb.refuse(request);
+    }
+
+    /// Fault: the emulated gs_usb device's next frame to the host carries
+    /// `GS_CAN_FLAG_OVERFLOW` (it lost received frames).
+    pub fn overflow(&mut self) {
+        self.adapter.gsusb.overflow();
+    }
+
     /// Fault: the motor acts on the next `n` commands but does not reply.
     pub fn drop_replies(&mut self, n: u32) {
         self.motor.drop_replies = self.motor.drop_replies.saturating_add(n);
@@ -175,6 +215,7 @@ impl VirtualRig {
                 self.config.adapter,
                 self.config.slcan_flavor,
                 self.config.bus_bitrate,
+                self.config.gsusb_bt_const,
             );
         }
     }

@@ -19,11 +19,42 @@ pub struct Bench {
     pub written: Vec<u8>,
 }
 
+/// Runs the gs_usb set-up against the emulated device's control endpoint,
+/// as the page's worker does over WebUSB.
+pub fn configure_gsusb(
+    rig: &mut VirtualRig,
+    now: f64,
+) -> Result<bowden_rig::gsusb::GsUsbSetup, bowden_rig::gsusb::GsUsbError> {
+    use bowden_rig::gsusb::{ControlOutcome, GsUsbInterface, GsUsbSetup};
+    let iface = GsUsbInterface {
+        number: 0,
+        endpoint_in: 1,
+        endpoint_out: 2,
+    };
+    let mut setup = GsUsbSetup::new(iface, bowden_rig::Bitrate::Mbps1);
+    let mut transfer = Some(setup.first());
+    while let Some(t) = transfer {
+        let answer = rig.control(t.direction, t.request as u8, &t.data, t.length.into(), now);
+        let outcome = match &answer {
+            Ok(bytes) => ControlOutcome::Done(bytes),
+            Err(_) => ControlOutcome::Failed("stall"),
+        };
+        transfer = setup.next(outcome)?;
+    }
+    Ok(setup)
+}
+
 impl Bench {
+    /// A session and a rig; a gs_usb rig is set up first (its control
+    /// requests come before any bulk transfer).
     pub fn new(scenario: &Scenario, config: RigConfig, rig: VirtualRigConfig) -> Self {
+        let mut rig = VirtualRig::new(scenario, rig);
+        if rig.config().adapter == AdapterKind::GsUsb {
+            configure_gsusb(&mut rig, 0.0).unwrap();
+        }
         Self {
             session: RigSession::new(scenario, config).unwrap(),
-            rig: VirtualRig::new(scenario, rig),
+            rig,
             now: 0.0,
             h: scenario.h_secs(),
             written: Vec::new(),
@@ -185,6 +216,14 @@ pub fn wrote(adapter: AdapterKind, bytes: &[u8]) -> Vec<Wrote> {
                 _ => Wrote::Other,
             })
             .collect(),
+        AdapterKind::GsUsb => bytes
+            .chunks(bowden_rig::gsusb::HOST_FRAME_LEN)
+            .map(|hf| {
+                bowden_rig::gsusb::HostFrame::decode(hf)
+                    .and_then(|hf| hf.to_frame())
+                    .map_or(Wrote::Other, command)
+            })
+            .collect(),
     }
 }
 
@@ -194,8 +233,10 @@ pub fn wrote(adapter: AdapterKind, bytes: &[u8]) -> Vec<Wrote> {
 pub fn assert_exit(session: &RigSession, adapter: AdapterKind, bytes: &[u8]) {
     assert_eq!(session.state(), SessionState::Idle);
     let off = motor_off(adapter);
+    // A gs_usb host frame carries its echo id: its commands are compared
+    // decoded, below.
     assert!(
-        count(bytes, &off) >= 1,
+        adapter == AdapterKind::GsUsb || count(bytes, &off) >= 1,
         "no motor-off in {:?}",
         String::from_utf8_lossy(bytes)
     );
@@ -218,6 +259,11 @@ pub fn assert_exit(session: &RigSession, adapter: AdapterKind, bytes: &[u8]) {
                 .iter()
                 .all(|c| *c == Wrote::Command(LkCommand::MotorOff)));
             assert!(bytes.ends_with(&off));
+        }
+        AdapterKind::GsUsb => {
+            assert!(after
+                .iter()
+                .all(|c| *c == Wrote::Command(LkCommand::MotorOff)));
         }
     }
 }
