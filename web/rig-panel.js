@@ -1,4 +1,4 @@
-// The hardware panel: connect (virtual rig or Web Serial), arm, run, stop,
+// The hardware panel: connect (virtual rig, Web Serial or WebUSB), arm, run, stop,
 // the live plot with the simulated run drawn over it, metrics, and the
 // recordings kept in IndexedDB. The worker owns the port and runs the loop;
 // this file moves messages and draws. It decides nothing about the motor.
@@ -36,6 +36,7 @@ export function setupRigPanel({ getLink, download }) {
   let snapshot = null;
   let connectedLink = null;
   let transport = 'virtual';
+  let recordedVia = 'virtual';
   let lastStatus = null;
   let lostDetail = null;
   let lastSaid = 0;
@@ -163,6 +164,7 @@ export function setupRigPanel({ getLink, download }) {
     const jitter = m.jitter?.n > 0 ? `, period jitter p99 ${m.jitter.p99Ms.toFixed(2)} ms (max period ${m.jitter.maxPeriodMs.toFixed(1)} ms)` : '';
     const stats = m.stats ? `; ${m.stats.replies} replies, ${m.stats.garbage_bytes} garbage bytes` : '';
     if (m.event === 'disconnected') lostDetail = m.detail;
+    if (m.event === 'opened' && m.setup) $('rig-panel').dataset.setup = m.setup;
     if (state === 'running') lastStop = null;
     if (m.event === 'disconnected' || (state === 'idle' && stop?.kind === 'disconnect')) {
       lastStop = { text: `The device disconnected (${lostDetail ?? 'unknown cause'}). Motor off was sent; the session is idle. The recording (${m.samples} samples) is kept.`, alarm: true };
@@ -211,6 +213,22 @@ export function setupRigPanel({ getLink, download }) {
     const msg = { type: 'open', link: connectedLink, options: settings.values(), adapter: adapter.name };
     if (transport === 'virtual') {
       msg.transport = 'virtual';
+    } else if (adapter.link === 'usb') {
+      // A candleLight is no serial port: WebUSB. The page asks for the
+      // device on this click; the worker opens it through getDevices().
+      if (!('usb' in navigator)) {
+        say('This browser has no WebUSB (use Chrome, Edge or Opera on a desktop, from localhost or https). The virtual rig works everywhere.', true);
+        return;
+      }
+      let device;
+      try {
+        const filters = transport === 'serial' ? adapter.usb_ids.map((u) => ({ vendorId: u.usbVendorId, productId: u.usbProductId })) : [];
+        device = await navigator.usb.requestDevice({ filters });
+      } catch (err) {
+        say(`No USB device chosen (${err?.message ?? err}).`);
+        return;
+      }
+      Object.assign(msg, { transport: 'usb', usbInfo: { vendorId: device.vendorId, productId: device.productId } });
     } else {
       if (!('serial' in navigator)) {
         say('This browser has no Web Serial (use Chrome or Edge on a desktop, from localhost or https). The virtual rig works everywhere.', true);
@@ -226,12 +244,14 @@ export function setupRigPanel({ getLink, download }) {
       }
       Object.assign(msg, { transport: 'serial', portInfo: port.getInfo() });
     }
+    // What the recordings list says the run went through.
+    recordedVia = msg.transport;
     say('Connecting…');
     worker.postMessage(msg);
   }
 
   async function run() {
-    runId = store ? await store.begin({ link: connectedLink, transport }) : null;
+    runId = store ? await store.begin({ link: connectedLink, transport: recordedVia }) : null;
     beginLive();
     worker.postMessage({ type: 'start' });
   }

@@ -28,6 +28,21 @@ function input(spec, id) {
 }
 
 /**
+ * The chosen adapter's setup notes (bowden_rig's ADAPTERS) into `host`: a
+ * paragraph each, text in backticks as code.
+ */
+function showSetupHelp(host, adapter) {
+  if (!host) return;
+  host.replaceChildren(el('strong', {}, `${adapter.label}.`));
+  host.dataset.adapter = adapter.name;
+  for (const text of adapter.setup_help) {
+    const p = el('p');
+    text.split('`').forEach((part, i) => p.append(i % 2 ? el('code', {}, part) : part));
+    host.append(p);
+  }
+}
+
+/**
  * Builds the rig's settings into `panel`. Returns `values()`, the settings
  * that matter now as `{key: text}` for `Rig.withOptions`, and `adapter()`,
  * the chosen adapter's entry (its protocol, serial settings and USB ids).
@@ -62,7 +77,10 @@ export function buildRigSettings(panel) {
     for (const { spec, row } of rows) row.hidden = spec.matters_when != null && value(spec.matters_when[0]) !== spec.matters_when[1];
     const a = adapter();
     protocol.dataset.protocol = a.protocol;
-    protocol.textContent = `protocol ${a.protocol}, ${a.serial.baudRate} baud, ${a.serial.dataBits} data bits, ${a.serial.stopBits} stop bit${a.serial.stopBits === 1 ? '' : 's'}`;
+    protocol.textContent = a.serial
+      ? `protocol ${a.protocol}, ${a.serial.baudRate} baud, ${a.serial.dataBits} data bits, ${a.serial.stopBits} stop bit${a.serial.stopBits === 1 ? '' : 's'}`
+      : `protocol ${a.protocol}, over USB (WebUSB), not a serial port`;
+    showSetupHelp(panel.querySelector('#rig-adapter-help'), a);
   };
   for (const f of fields.values()) f.addEventListener('change', refresh);
   refresh();

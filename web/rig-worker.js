@@ -1,11 +1,12 @@
-// The hardware loop's worker. It owns the serial port (or the virtual rig)
-// and runs the 200 Hz loop on pacer.js's timer. It only moves bytes between
+// The hardware loop's worker. It owns the serial port, the WebUSB device
+// (a candleLight, gs_usb) or the virtual rig, and runs the 200 Hz loop on
+// pacer.js's timer. It only moves bytes between
 // the port and bowden_wasm and reports what the core decided: the
 // controller, the observer, the state machine, every safety rule and the
 // loop's pacing (when to wake, for a period or the watchdog, and what to
 // skip) are Rust's RigSession and Pacing.
 
-import init, { Due, Pacing, recordingColumns, Rig, rigAdapters, VirtualRig } from '../pkg/bowden_wasm.js';
+import init, { Due, GsUsbSetup, Pacing, recordingColumns, Rig, rigAdapters, VirtualRig } from '../pkg/bowden_wasm.js';
 import { Timer } from './pacer.js';
 
 let wasmMemory = null;
@@ -17,6 +18,8 @@ let virtualRig = null;
 let port = null;
 let reader = null;
 let writer = null;
+// The WebUSB device and its gs_usb set-up (bowden_rig::gsusb::GsUsbSetup).
+let usb = null;
 const inbox = [];
 let pacing = null;
 const timer = new Timer();
@@ -76,7 +79,180 @@ function write(bytes) {
     virtualRig.receive(bytes, now());
     return undefined;
   }
+  if (usb) return usbWrite(bytes);
   return writer?.write(bytes).catch((err) => lost(`write failed: ${err?.message ?? err}`));
+}
+
+const TIMEOUT = Symbol('timeout');
+
+/** `promise`, or a rejection with TIMEOUT after `ms`: every USB transfer but IN is bounded. */
+function bounded(promise, ms) {
+  let timer;
+  const late = new Promise((_, reject) => {
+    timer = setTimeout(() => reject(TIMEOUT), ms);
+  });
+  return Promise.race([promise, late]).finally(() => clearTimeout(timer));
+}
+
+/**
+ * Bulk OUT: one transfer per host frame, the size Rust gives
+ * (Rig.outTransferLen), each bounded in time. A stall is cleared and is a
+ * fault; a transfer that does not complete in time is a fault too.
+ */
+function usbWrite(bytes) {
+  const n = rig?.outTransferLen() ?? bytes.length;
+  const sends = [];
+  for (let i = 0; i < bytes.length; i += n) sends.push(usbOut(bytes.slice(i, i + n)));
+  return Promise.all(sends);
+}
+
+async function usbOut(chunk) {
+  const { device, setup } = usb;
+  const ep = setup.endpointOut;
+  let result;
+  try {
+    result = await bounded(device.transferOut(ep, chunk), setup.bulkOutTimeoutMs);
+  } catch (err) {
+    if (err === TIMEOUT) linkFault('timeout', ep, false, setup.bulkOutTimeoutMs);
+    else lost(`USB write failed: ${err?.name ?? 'error'}: ${err?.message ?? err}`);
+    return;
+  }
+  if (result.status === 'stall') {
+    await device.clearHalt('out', ep).catch(() => {});
+    linkFault('stall', ep, false);
+  }
+}
+
+/** A USB transfer failed: the session faults and sends motor off. */
+function linkFault(kind, endpoint, inbound, ms = 0) {
+  if (!rig || closing) return;
+  rig.linkFault(kind, endpoint, inbound, ms, now());
+  flush();
+  status();
+}
+
+/**
+ * Bulk IN: one transfer at a time, each handed to the session whole (a
+ * transfer is one or more whole host frames). Not bounded in time: silence
+ * is the watchdog's business, and a WebUSB transfer cannot be cancelled.
+ */
+async function usbReadLoop() {
+  const { device, setup } = usb;
+  while (usb?.device === device && !closing) {
+    let result;
+    try {
+      result = await device.transferIn(setup.endpointIn, setup.inTransferLen);
+    } catch (err) {
+      // NotFoundError: the device was unplugged; AbortError: it was closed.
+      if (usb?.device === device) lost(`${err?.name ?? 'error'}: ${err?.message ?? err}`);
+      return;
+    }
+    if (result.status === 'stall') {
+      await device.clearHalt('in', setup.endpointIn).catch(() => {});
+      linkFault('stall', setup.endpointIn, true);
+    } else if (result.data?.byteLength) {
+      inbox.push(new Uint8Array(result.data.buffer, result.data.byteOffset, result.data.byteLength));
+    }
+  }
+}
+
+/**
+ * Runs the gs_usb set-up: each control transfer Rust plans, through
+ * `control(t)` (WebUSB's, or the virtual rig's), its answer back to Rust,
+ * which plans the next or throws why the device cannot be used.
+ */
+async function runSetup(setup, control) {
+  for (let t = setup.first(); t; ) {
+    let status;
+    let data;
+    try {
+      ({ status, data } = await bounded(control(t), setup.controlTimeoutMs));
+    } catch (err) {
+      status = err === TIMEOUT ? `no answer in ${setup.controlTimeoutMs} ms` : `${err?.name ?? 'error'}: ${err?.message ?? err}`;
+    }
+    t = setup.next(status, data);
+  }
+}
+
+/** One control transfer over WebUSB: `{status, data}`. */
+async function usbControl(device, interfaceNumber, t) {
+  const params = { requestType: 'vendor', recipient: 'interface', request: t.request, value: t.value, index: t.index };
+  if (t.direction === 'out') {
+    const r = await device.controlTransferOut(params, new Uint8Array(t.data));
+    return { status: r.status };
+  }
+  const r = await device.controlTransferIn(params, t.length);
+  return { status: r.status, data: r.data ? new Uint8Array(r.data.buffer, r.data.byteOffset, r.data.byteLength) : undefined };
+}
+
+/** WebUSB's description of the device's interfaces, for Rust to judge. */
+function describeInterfaces(device) {
+  return (device.configuration?.interfaces ?? []).map((i) => ({
+    number: i.interfaceNumber,
+    class: i.alternate.interfaceClass,
+    endpoints: i.alternate.endpoints.map((e) => ({ number: e.endpointNumber, direction: e.direction, type: e.type })),
+  }));
+}
+
+async function openUsb(m) {
+  const devices = await navigator.usb.getDevices();
+  const wanted = m.usbInfo ?? {};
+  const device = devices.find((d) => d.vendorId === wanted.vendorId && d.productId === wanted.productId) ?? devices[0];
+  if (!device) throw new Error('no USB device was granted to this page; choose one with Connect');
+  await device.open();
+  try {
+    if (device.configuration === null) await device.selectConfiguration(1);
+    const setup = rig.gsUsbSetup(describeInterfaces(device));
+    try {
+      await device.claimInterface(setup.interfaceNumber);
+    } catch (err) {
+      throw new Error(GsUsbSetup.claimRefused(err?.message ?? String(err)));
+    }
+    await runSetup(setup, (t) => usbControl(device, setup.interfaceNumber, t));
+    usb = { device, setup };
+  } catch (err) {
+    await device.close().catch(() => {});
+    throw err;
+  }
+  navigator.usb.addEventListener('disconnect', onUsbDisconnect);
+  usbReadLoop();
+  return usb.setup.summary();
+}
+
+function onUsbDisconnect(e) {
+  if (usb && e.device === usb.device) lost('the device was disconnected');
+}
+
+/** The virtual rig behind gs_usb: the same set-up, through its control endpoint. */
+async function configureVirtual() {
+  const setup = rig.gsUsbSetup([
+    { number: 0, class: 0xff, endpoints: [{ number: 1, direction: 'in', type: 'bulk' }, { number: 2, direction: 'out', type: 'bulk' }] },
+  ]);
+  await runSetup(setup, async (t) => {
+    try {
+      return { status: 'ok', data: virtualRig.control(t.direction, t.request, new Uint8Array(t.data), t.length, now()) };
+    } catch {
+      return { status: 'stall' };
+    }
+  });
+  const summary = setup.summary();
+  setup.free();
+  return summary;
+}
+
+/** Resets the gs_usb channel, lets the interface and the device go. */
+async function closeUsb() {
+  const { device, setup } = usb;
+  usb = null;
+  navigator.usb.removeEventListener('disconnect', onUsbDisconnect);
+  try {
+    await bounded(usbControl(device, setup.interfaceNumber, setup.reset()), setup.controlTimeoutMs);
+    await device.releaseInterface(setup.interfaceNumber);
+  } catch {
+    // An unplugged device takes no more requests.
+  }
+  await device.close().catch(() => {});
+  setup.free();
 }
 
 /** Writes what the session has to say. */
@@ -228,6 +404,7 @@ async function openSerial(m) {
   // The adapter's line, as bowden drive opens it (bowden_rig::ADAPTERS).
   const adapter = rigAdapters().find((a) => a.name === m.adapter);
   if (!adapter) throw new Error(`unknown adapter ${m.adapter}`);
+  if (!adapter.serial) throw new Error(`${adapter.label} is a USB device, not a serial port: choose it with Connect, which asks for USB devices`);
   await port.open(adapter.serial);
   reader = port.readable.getReader();
   writer = port.writable.getWriter();
@@ -270,6 +447,7 @@ async function close() {
     // A port that vanished cannot be closed.
   }
   port = reader = writer = null;
+  if (usb) await closeUsb();
   rig?.free();
   virtualRig?.free();
   rig = virtualRig = null;
@@ -283,8 +461,21 @@ const handlers = {
     if (rig) await close();
     columns = recordingColumns();
     rig = Rig.withOptions(m.link, m.options);
-    if (m.transport === 'virtual') virtualRig = new VirtualRig(m.link, m.adapter, Number(m.options.motor_id));
-    else await openSerial(m);
+    t0 = performance.now();
+    const usbAdapter = rigAdapters().find((a) => a.name === m.adapter)?.link === 'usb';
+    let setupSummary = null;
+    try {
+      if (m.transport === 'virtual') {
+        virtualRig = new VirtualRig(m.link, m.adapter, Number(m.options.motor_id));
+        if (usbAdapter) setupSummary = await configureVirtual();
+      } else if (m.transport === 'usb') setupSummary = await openUsb(m);
+      else await openSerial(m);
+    } catch (err) {
+      // Nothing reached the motor: the channel never opened. The page is
+      // back where it was before Connect.
+      await close();
+      throw err;
+    }
     t0 = performance.now();
     tick = 0;
     posted = 0;
@@ -295,7 +486,7 @@ const handlers = {
     // torque commands are sent).
     pacing = new Pacing(rig.periodSecs(), now());
     loop();
-    status({ event: 'opened' });
+    status({ event: 'opened', setup: setupSummary });
   },
   arm() {
     // After a run the session opens the adapter again itself.

@@ -1,6 +1,6 @@
 // Shared set-up of the browser tests: Debian's Chromium, driven by
 // playwright-core, with the flags this machine needs and a fresh profile.
-import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { after, before } from 'node:test';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -106,4 +106,27 @@ export function sharedBrowser() {
     return { page, errors };
   };
   return shared;
+}
+
+/**
+ * Chromium with a fake device: `pageScript` (a file beside this one) as an
+ * init script of every page, and `workerScript` imported by the rig worker
+ * before its own code (init scripts do not run in workers). The routes
+ * replace the worker's script, so the page's service worker, which would
+ * answer it from its cache first, is blocked.
+ */
+export async function launchWithFakes({ pageScript, workerScript }) {
+  const here = new URL('.', import.meta.url).pathname;
+  const browser = await launch({ serviceWorkers: 'block' });
+  const { context } = browser;
+  await context.addInitScript({ path: join(here, pageScript) });
+  await context.route('**/web/rig-worker.js', async (route) => {
+    const response = await route.fetch();
+    const body = `import '/__fake__/${workerScript}';\n${await response.text()}`;
+    await route.fulfill({ response, body });
+  });
+  await context.route(`**/__fake__/${workerScript}`, (route) =>
+    route.fulfill({ contentType: 'text/javascript', body: readFileSync(join(here, workerScript), 'utf8') }),
+  );
+  return browser;
 }

@@ -5,27 +5,12 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, BASE_URL, collectErrors, goto, launch } from './browser.mjs';
+import { ARTIFACTS, BASE_URL, collectErrors, goto, launchWithFakes } from './browser.mjs';
 
-const HERE = new URL('.', import.meta.url).pathname;
 let browser;
 
 before(async () => {
-  // The routes below replace the rig worker's script: the page's service
-  // worker would answer it from its cache first.
-  browser = await launch({ serviceWorkers: 'block' });
-  const { context } = browser;
-  await context.addInitScript({ path: join(HERE, 'fake-serial-page.js') });
-  // The worker gets its fake by a prepended import: init scripts do not run
-  // in workers.
-  await context.route('**/web/rig-worker.js', async (route) => {
-    const response = await route.fetch();
-    const body = `import '/__fake__/fake-serial-worker.js';\n${await response.text()}`;
-    await route.fulfill({ response, body });
-  });
-  await context.route('**/__fake__/fake-serial-worker.js', (route) =>
-    route.fulfill({ contentType: 'text/javascript', body: readFileSync(join(HERE, 'fake-serial-worker.js'), 'utf8') }),
-  );
+  browser = await launchWithFakes({ pageScript: 'fake-serial-page.js', workerScript: 'fake-serial-worker.js' });
 });
 
 after(async () => {
@@ -384,7 +369,8 @@ test("the rig inputs carry the rig table's ranges and defaults, and the adapter 
     });
   });
   await page.selectOption('#rig-transport', 'serial');
-  for (const adapter of [...adapters].reverse()) {
+  // The serial adapters here; candleLight (WebUSB) has its own file, gsusb_webusb.test.mjs.
+  for (const adapter of adapters.filter((a) => a.link === 'serial').reverse()) {
     await page.selectOption('#rig-param-adapter', adapter.name);
     assert.equal(await page.getAttribute('#rig-protocol', 'data-protocol'), adapter.protocol);
     const k = await page.evaluate(() => window.__written.length);

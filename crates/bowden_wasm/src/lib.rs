@@ -14,8 +14,8 @@
 mod rig;
 
 pub use rig::{
-    recording_columns, recording_csv, rig_adapters, rig_params, Due, Pacing, Recording, Rig,
-    VirtualRig,
+    recording_columns, recording_csv, rig_adapters, rig_params, Due, GsUsbSetup, Pacing, Recording,
+    Rig, VirtualRig,
 };
 
 use bowden_core::figures::figure as core_figure;

@@ -21,9 +21,11 @@ pub fn rig_params() -> Result<JsValue, JsError> {
     to_js(RIG_PARAMS)
 }
 
-/// The adapters (`bowden_rig::ADAPTERS`): `{name, label, protocol, serial,
-/// usb_ids}`, where `serial` is Web Serial's `SerialOptions` for
-/// `port.open()` and `usb_ids` its chooser's filters.
+/// The adapters (`bowden_rig::ADAPTERS`): `{name, label, protocol, link,
+/// serial, usb_ids, setup_help}`, where `link` is `serial` or `usb`,
+/// `serial` is Web Serial's `SerialOptions` for `port.open()` (null for a
+/// USB adapter), `usb_ids` the chooser's filters and `setup_help` the
+/// adapter's setup notes, a paragraph each.
 #[wasm_bindgen(js_name = rigAdapters)]
 pub fn rig_adapters() -> Result<JsValue, JsError> {
     to_js(ADAPTERS)
@@ -196,6 +198,58 @@ impl Rig {
         self.session.poll_output()
     }
 
+    /// How `takeOutput`'s bytes go out: `undefined` for a byte stream (a
+    /// serial port), or the size of each transfer (gs_usb: one 20-byte
+    /// host frame per bulk OUT).
+    #[wasm_bindgen(js_name = outTransferLen)]
+    pub fn out_transfer_len(&self) -> Option<usize> {
+        self.session.out_transfer_len()
+    }
+
+    /// The gs_usb set-up of this session's bitrate on the device whose
+    /// interfaces are `interfaces` (`[{number, class, endpoints: [{number,
+    /// direction: "in" | "out", type: "bulk" | …}]}]`, WebUSB's
+    /// configuration, alternate 0). Refused, with a message that says why,
+    /// for a device that is not gs_usb or lacks its bulk endpoints.
+    #[wasm_bindgen(js_name = gsUsbSetup)]
+    pub fn gs_usb_setup(&self, interfaces: JsValue) -> Result<GsUsbSetup, JsError> {
+        let interfaces = usb_interfaces(&interfaces)?;
+        let iface = bowden_rig::gsusb::GsUsbInterface::find(&interfaces)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(GsUsbSetup {
+            setup: bowden_rig::gsusb::GsUsbSetup::new(iface, self.session.config().bitrate),
+        })
+    }
+
+    /// A USB transfer failed: `kind` `stall` (the host cleared the halt) or
+    /// `timeout` (after `ms`), on `endpoint`, IN if `inbound`. A fault: the
+    /// session sends motor off and stops.
+    #[wasm_bindgen(js_name = linkFault)]
+    pub fn link_fault(
+        &mut self,
+        kind: &str,
+        endpoint: u8,
+        inbound: bool,
+        ms: u32,
+        now_secs: f64,
+    ) -> Result<(), JsError> {
+        let fault = match kind {
+            "stall" => bowden_rig::LinkFault::Stalled { endpoint, inbound },
+            "timeout" => bowden_rig::LinkFault::TimedOut {
+                endpoint,
+                inbound,
+                ms,
+            },
+            other => {
+                return Err(JsError::new(&format!(
+                    "unknown link fault `{other}`; allowed: stall, timeout"
+                )))
+            }
+        };
+        self.session.link_fault(fault, now_secs);
+        Ok(())
+    }
+
     /// `idle`, `connected`, `arming`, `armed`, `running` or `stopping`.
     pub fn state(&self) -> String {
         self.session.state().to_string()
@@ -317,6 +371,168 @@ impl Rig {
     }
 }
 
+fn usb_interfaces(value: &JsValue) -> Result<Vec<bowden_rig::gsusb::UsbInterface>, JsError> {
+    use bowden_rig::gsusb::{Direction, Endpoint, EndpointKind, UsbInterface};
+    let bad = || {
+        JsError::new(
+            "USB interfaces: expected [{number, class, endpoints: [{number, direction, type}]}]",
+        )
+    };
+    let field = |o: &JsValue, k: &str| js_sys::Reflect::get(o, &k.into()).map_err(|_| bad());
+    let byte = |v: JsValue| {
+        v.as_f64()
+            .filter(|n| (0.0..=255.0).contains(n))
+            .map(|n| n as u8)
+    };
+    let list: &js_sys::Array = value.dyn_ref().ok_or_else(bad)?;
+    let mut out = Vec::new();
+    for i in list.iter() {
+        let eps: js_sys::Array = field(&i, "endpoints")?.dyn_into().map_err(|_| bad())?;
+        let mut endpoints = Vec::new();
+        for e in eps.iter() {
+            let direction = match field(&e, "direction")?.as_string().as_deref() {
+                Some("in") => Direction::In,
+                Some("out") => Direction::Out,
+                _ => return Err(bad()),
+            };
+            let kind = match field(&e, "type")?.as_string().as_deref() {
+                Some("bulk") => EndpointKind::Bulk,
+                Some("interrupt") => EndpointKind::Interrupt,
+                Some("isochronous") => EndpointKind::Isochronous,
+                _ => return Err(bad()),
+            };
+            endpoints.push(Endpoint {
+                number: byte(field(&e, "number")?).ok_or_else(bad)?,
+                direction,
+                kind,
+            });
+        }
+        out.push(UsbInterface {
+            number: byte(field(&i, "number")?).ok_or_else(bad)?,
+            class: byte(field(&i, "class")?).ok_or_else(bad)?,
+            endpoints,
+        });
+    }
+    Ok(out)
+}
+
+/// The gs_usb set-up (`bowden_rig::gsusb::GsUsbSetup`) for the worker to
+/// run over WebUSB: each control transfer as `{direction: "in" | "out",
+/// request, value, index, data, length, name}` (vendor, interface), and
+/// the device's answer handed back to `next`, which gives the next one or
+/// says why the device cannot be used.
+#[wasm_bindgen]
+pub struct GsUsbSetup {
+    setup: bowden_rig::gsusb::GsUsbSetup,
+}
+
+fn transfer_js(t: &bowden_rig::gsusb::ControlTransfer) -> Result<JsValue, JsError> {
+    use bowden_rig::gsusb::Direction;
+    to_js(&serde_json::json!({
+        "direction": match t.direction { Direction::In => "in", Direction::Out => "out" },
+        "request": t.request as u8,
+        "name": t.request.name(),
+        "value": t.value,
+        "index": t.index,
+        "data": t.data,
+        "length": t.length,
+    }))
+}
+
+#[wasm_bindgen]
+impl GsUsbSetup {
+    /// The interface to claim.
+    #[wasm_bindgen(getter, js_name = interfaceNumber)]
+    pub fn interface_number(&self) -> u8 {
+        self.setup.interface().number
+    }
+
+    /// The bulk IN endpoint's number.
+    #[wasm_bindgen(getter, js_name = endpointIn)]
+    pub fn endpoint_in(&self) -> u8 {
+        self.setup.interface().endpoint_in
+    }
+
+    /// The bulk OUT endpoint's number.
+    #[wasm_bindgen(getter, js_name = endpointOut)]
+    pub fn endpoint_out(&self) -> u8 {
+        self.setup.interface().endpoint_out
+    }
+
+    /// The bound of each control transfer, ms (the kernel's 1000).
+    #[wasm_bindgen(getter, js_name = controlTimeoutMs)]
+    pub fn control_timeout_ms(&self) -> u32 {
+        bowden_rig::gsusb::CONTROL_TIMEOUT_MS
+    }
+
+    /// The bound of each bulk OUT transfer, ms.
+    #[wasm_bindgen(getter, js_name = bulkOutTimeoutMs)]
+    pub fn bulk_out_timeout_ms(&self) -> u32 {
+        bowden_rig::gsusb::BULK_OUT_TIMEOUT_MS
+    }
+
+    /// The length each bulk IN transfer asks for.
+    #[wasm_bindgen(getter, js_name = inTransferLen)]
+    pub fn in_transfer_len(&self) -> usize {
+        bowden_rig::gsusb::IN_TRANSFER_LEN
+    }
+
+    /// The first transfer (HOST_FORMAT).
+    pub fn first(&self) -> Result<JsValue, JsError> {
+        transfer_js(&self.setup.first())
+    }
+
+    /// How the last transfer ended: `status` as WebUSB says it (`ok`,
+    /// `stall`, `babble`, or `timeout`/an error's words from the worker),
+    /// with the bytes an IN transfer read. Gives the next transfer, or
+    /// `undefined` once the channel is started.
+    pub fn next(&mut self, status: &str, data: Option<Vec<u8>>) -> Result<JsValue, JsError> {
+        use bowden_rig::gsusb::ControlOutcome;
+        let data = data.unwrap_or_default();
+        let outcome = if status == "ok" {
+            ControlOutcome::Done(&data)
+        } else {
+            ControlOutcome::Failed(status)
+        };
+        match self.setup.next(outcome) {
+            Ok(Some(t)) => transfer_js(&t),
+            Ok(None) => Ok(JsValue::UNDEFINED),
+            Err(e) => Err(JsError::new(&e.to_string())),
+        }
+    }
+
+    /// MODE reset (what closes the channel).
+    pub fn reset(&self) -> Result<JsValue, JsError> {
+        transfer_js(&self.setup.reset())
+    }
+
+    /// What was set: `1 Mbit/s, sample point 87.5 %, brp 3 (62 ns quanta),
+    /// firmware 2` (empty before BT_CONST).
+    pub fn summary(&self) -> String {
+        let (Some(t), Some(d)) = (self.setup.bit_timing(), self.setup.device_config()) else {
+            return String::new();
+        };
+        format!(
+            "{} bit/s, sample point {:.1} %, brp {} ({} ns quanta), firmware {}",
+            t.bitrate_bps,
+            f64::from(t.sample_point_permille) / 10.0,
+            t.timing.brp,
+            t.tq_ns,
+            d.sw_version
+        )
+    }
+
+    /// The message for a claim the operating system refused (`detail`, the
+    /// browser's words), with the Linux hint.
+    #[wasm_bindgen(js_name = claimRefused)]
+    pub fn claim_refused(detail: &str) -> String {
+        bowden_rig::gsusb::GsUsbError::ClaimRefused {
+            detail: detail.to_string(),
+        }
+        .to_string()
+    }
+}
+
 /// The virtual rig: an LK motor emulator behind an emulated adapter, on the
 /// simulator's plant. It speaks the same bytes as the real adapter.
 #[wasm_bindgen]
@@ -343,6 +559,69 @@ impl VirtualRig {
         Ok(VirtualRig {
             rig: bowden_rig::VirtualRig::new(&scenario, config),
         })
+    }
+
+    /// A virtual rig whose motor listens at `bus_bps` (a bitrate of
+    /// `Bitrate`), and whose emulated gs_usb device has a CAN clock of
+    /// `fclk_hz` (candleLight's 48 MHz otherwise).
+    #[wasm_bindgen(js_name = onBus)]
+    pub fn on_bus(
+        link: &str,
+        adapter_name: &str,
+        motor_id_raw: u8,
+        bus_bps: u32,
+        fclk_hz: u32,
+    ) -> Result<VirtualRig, JsError> {
+        let mut rig = Self::new(link, adapter_name, motor_id_raw)?;
+        let bus_bitrate = bowden_rig::Bitrate::from_bits_per_sec(bus_bps)
+            .ok_or_else(|| JsError::new(&format!("{bus_bps} bit/s is not a CAN bitrate here")))?;
+        let config = VirtualRigConfig {
+            bus_bitrate,
+            gsusb_bt_const: bowden_rig::gsusb::BtConst {
+                fclk_can: fclk_hz,
+                ..bowden_rig::gsusb::BtConst::CANDLELIGHT
+            },
+            ..*rig.rig.config()
+        };
+        rig.rig = bowden_rig::VirtualRig::new(&scenario(link)?, config);
+        Ok(rig)
+    }
+
+    /// A gs_usb control transfer (`direction` `in` or `out`): the bytes an
+    /// IN transfer reads, nothing for OUT; an error `stall` when the
+    /// emulated device refuses it.
+    pub fn control(
+        &mut self,
+        direction: &str,
+        request: u8,
+        data: &[u8],
+        length: usize,
+        now_secs: f64,
+    ) -> Result<Vec<u8>, JsError> {
+        use bowden_rig::gsusb::Direction;
+        let direction = match direction {
+            "in" => Direction::In,
+            _ => Direction::Out,
+        };
+        self.rig
+            .control(direction, request, data, length, now_secs)
+            .map_err(|_| JsError::new("stall"))
+    }
+
+    /// Fault: the emulated gs_usb device stalls request `request` (a
+    /// `GS_USB_BREQ_*` code) from now on.
+    #[wasm_bindgen(js_name = refuseControl)]
+    pub fn refuse_control(&mut self, request: u8) -> Result<(), JsError> {
+        let request = bowden_rig::gsusb::Request::from_code(request)
+            .ok_or_else(|| JsError::new(&format!("unknown gs_usb request {request}")))?;
+        self.rig.refuse_control(request);
+        Ok(())
+    }
+
+    /// Fault: the emulated gs_usb device's next frame carries
+    /// `GS_CAN_FLAG_OVERFLOW`.
+    pub fn overflow(&mut self) {
+        self.rig.overflow();
     }
 
     /// Bytes the host wrote, at time `now_secs`.
