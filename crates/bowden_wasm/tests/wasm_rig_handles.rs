@@ -114,7 +114,7 @@ fn message<T>(result: Result<T, JsError>) -> String {
 fn a_bad_adapter_motor_id_link_or_csv_is_an_error_that_names_it() {
     assert_eq!(
         message(Rig::new("v=1", "gs_usb", 1)),
-        "`adapter`: `gs_usb` is not an option; allowed: slcan, usbcana"
+        "`adapter`: `gs_usb` is not an option; allowed: slcan, usbcana, gsusb"
     );
     assert_eq!(
         message(VirtualRig::new("v=1", "slcan", 33)),
@@ -152,4 +152,61 @@ fn a_bad_adapter_motor_id_link_or_csv_is_an_error_that_names_it() {
         message(Recording::from_rows(&[0.0; 11])),
         "11 values is not a whole number of 10-column rows"
     );
+}
+
+#[wasm_bindgen_test]
+fn the_gs_usb_setup_configures_the_virtual_candlelight_and_the_rig_steps_to_sixty_degrees() {
+    use bowden_wasm::GsUsbSetup;
+    let mut rig = Rig::new("v=1", "gsusb", 1).unwrap();
+    let mut device = VirtualRig::new("v=1", "gsusb", 1).unwrap();
+    let interfaces = js_sys::JSON::parse(
+        r#"[{"number":0,"class":255,"endpoints":[{"number":1,"direction":"in","type":"bulk"},{"number":2,"direction":"out","type":"bulk"}]}]"#,
+    )
+    .unwrap();
+    let mut setup: GsUsbSetup = rig.gs_usb_setup(interfaces).unwrap();
+    assert_eq!((setup.endpoint_in(), setup.endpoint_out()), (1, 2));
+    let field = |t: &JsValue, k: &str| js_sys::Reflect::get(t, &k.into()).unwrap();
+    let mut t = setup.first().unwrap();
+    let mut requests = vec![];
+    while !t.is_undefined() {
+        let request = field(&t, "request").as_f64().unwrap() as u8;
+        requests.push(request);
+        let data: Vec<u8> = serde_wasm_bindgen::from_value(field(&t, "data")).unwrap();
+        let length = field(&t, "length").as_f64().unwrap() as usize;
+        let direction = field(&t, "direction").as_string().unwrap();
+        let reply = device
+            .control(&direction, request, &data, length, 0.0)
+            .unwrap();
+        t = setup.next("ok", Some(reply)).unwrap();
+    }
+    // HOST_FORMAT, DEVICE_CONFIG, BT_CONST, BITTIMING, MODE.
+    assert_eq!(requests, [0, 5, 4, 1, 2]);
+    assert!(setup
+        .summary()
+        .starts_with("1000000 bit/s, sample point 87.5 %"));
+    assert_eq!(rig.out_transfer_len(), Some(20));
+    let mut t = 0.0;
+    rig.connect(t).unwrap();
+    rig.arm(t).unwrap();
+    for _ in 0..60 {
+        t += 0.005;
+        pump(&mut rig, &mut device, t);
+    }
+    assert_eq!(rig.state(), "armed");
+    rig.start(t).unwrap();
+    while rig.state() == "running" {
+        t += 0.005;
+        pump(&mut rig, &mut device, t);
+    }
+    assert_eq!(
+        rig.stop_reason().as_deref(),
+        Some("the experiment finished")
+    );
+    assert!(
+        (device.angle_deg() - 60.0).abs() < 2.0,
+        "{}",
+        device.angle_deg()
+    );
+    // A claim refused by the OS names the Linux driver.
+    assert!(GsUsbSetup::claim_refused("Unable to claim interface.").contains("gs_usb driver"));
 }
