@@ -1,9 +1,9 @@
-// The hardware panel: connect (virtual rig or Web Serial), arm, run or jog,
-// stop. The worker owns the port and runs the loop; the session's snapshot
-// says which calls it takes. This file wires the panel's parts together:
-// the live plot (rig-live.js), the status line (rig-status.js), the jog
-// (rig-jog.js), the stored recordings (rig-recordings.js), the settings
-// (rig-settings.js) and the CAN console and period histogram
+// The hardware panel: connect (virtual rig, Web Serial or WebUSB), arm, run
+// or jog, stop. The worker owns the port and runs the loop; the session's
+// snapshot says which calls it takes. This file wires the panel's parts
+// together: the live plot (rig-live.js), the status line (rig-status.js),
+// the jog (rig-jog.js), the stored recordings (rig-recordings.js), the
+// settings (rig-settings.js) and the CAN console and period histogram
 // (rig-console.js). It decides nothing about the motor.
 
 import { periodHistogram, setupCanConsole } from './rig-console.js';
@@ -44,6 +44,7 @@ export function setupRigPanel({ getLink, download, identify }) {
   let snapshot = null;
   let connectedLink = null;
   let transport = 'virtual';
+  let recordedVia = 'virtual';
   let lastStatus = null;
 
   /** Renders the session's snapshot: the calls it takes now, how it stopped. */
@@ -82,6 +83,7 @@ export function setupRigPanel({ getLink, download, identify }) {
     lastStatus = m;
     plot.running = state === 'running';
     buttons();
+    if (m.event === 'opened' && m.setup) $('rig-panel').dataset.setup = m.setup;
     status.update(m, before);
     if (before === 'running' && state !== 'running') {
       plot.draw();
@@ -115,6 +117,22 @@ export function setupRigPanel({ getLink, download, identify }) {
     const msg = { type: 'open', link: connectedLink, options: settings.values(), adapter: adapter.name };
     if (transport === 'virtual') {
       msg.transport = 'virtual';
+    } else if (adapter.link === 'usb') {
+      // A candleLight is no serial port: WebUSB. The page asks for the
+      // device on this click; the worker opens it through getDevices().
+      if (!('usb' in navigator)) {
+        say('This browser has no WebUSB (use Chrome, Edge or Opera on a desktop, from localhost or https). The virtual rig works everywhere.', true);
+        return;
+      }
+      let device;
+      try {
+        const filters = transport === 'serial' ? adapter.usb_ids.map((u) => ({ vendorId: u.usbVendorId, productId: u.usbProductId })) : [];
+        device = await navigator.usb.requestDevice({ filters });
+      } catch (err) {
+        say(`No USB device chosen (${err?.message ?? err}).`);
+        return;
+      }
+      Object.assign(msg, { transport: 'usb', usbInfo: { vendorId: device.vendorId, productId: device.productId } });
     } else {
       if (!('serial' in navigator)) {
         say('This browser has no Web Serial (use Chrome or Edge on a desktop, from localhost or https). The virtual rig works everywhere.', true);
@@ -130,6 +148,8 @@ export function setupRigPanel({ getLink, download, identify }) {
       }
       Object.assign(msg, { transport: 'serial', portInfo: port.getInfo() });
     }
+    // What the recordings list says the run went through.
+    recordedVia = msg.transport;
     say('Connecting…');
     send(msg);
   }
@@ -137,7 +157,7 @@ export function setupRigPanel({ getLink, download, identify }) {
   /** Starts a recorded run: the experiment, or (`jog`) a jog. */
   async function begin(type) {
     const isJog = type === 'jog';
-    await recordings.begin({ link: connectedLink, transport, jog: isJog });
+    await recordings.begin({ link: connectedLink, transport: recordedVia, jog: isJog });
     plot.begin(connectedLink, { jog: isJog });
     send({ type });
   }
