@@ -1,5 +1,6 @@
-//! `bowden drive`: runs a [`RigSession`] natively over a serial port, the
-//! virtual rig's pty or a real USB-CAN adapter, at the scenario's control
+//! `bowden drive`: runs a [`RigSession`] natively over a serial port (the
+//! virtual rig's pty or a real USB-CAN adapter) or, with `--adapter gsusb`,
+//! a candleLight's USB endpoints (`usb_link`), at the scenario's control
 //! rate (200 Hz by default).
 //!
 //! It connects, arms, waits for the armed state, starts the experiment (a
@@ -38,12 +39,13 @@ use bowden_rig::{RigConfig, RigSession, SessionState, StopReason};
 use crate::rig_args::{adapters_help, RigFlags};
 use crate::serial_link::SerialLink;
 use crate::signals::Interrupt;
+use crate::usb_link::{LinkError, UsbLink};
 use crate::ScenarioArgs;
 
 /// The options of `bowden drive`.
 #[derive(clap::Args)]
 pub struct DriveArgs {
-    /// The serial port: the virtual rig's pty (`bowden rig --pty`) or an adapter (/dev/ttyACM0, /dev/ttyUSB0, COM3).
+    /// The serial port: the virtual rig's pty (`bowden rig --pty`) or an adapter (/dev/ttyACM0, /dev/ttyUSB0, COM3). With --adapter gsusb, the USB device: `usb` (the first with a candleLight's USB ids) or VID:PID in hex.
     #[arg(long, value_name = "PATH")]
     port: String,
     /// The rig table's settings: adapter, motor, limits, feedback, pre-flight.
@@ -71,6 +73,46 @@ fn rig_config(options: &bowden_rig::RigOptions) -> Result<RigConfig, String> {
     options
         .apply(RigConfig::default())
         .map_err(|e| format!("rig settings: {e}"))
+}
+
+/// What the session's bytes travel through.
+enum Link {
+    Serial(SerialLink),
+    Usb {
+        link: Box<UsbLink>,
+        /// Each OUT transfer is one host frame of this many bytes.
+        frame_len: usize,
+    },
+}
+
+impl Link {
+    /// Gives the session what has arrived, without waiting.
+    fn receive(&mut self, session: &mut RigSession, now: f64) -> Result<(), LinkError> {
+        match self {
+            Self::Serial(serial) => serial
+                .read_available()
+                .map(|bytes| session.receive(bytes, now))
+                .map_err(LinkError::Io),
+            Self::Usb { link, .. } => link.read_available(|bytes| session.receive(bytes, now)),
+        }
+    }
+
+    fn write_all(&mut self, bytes: &[u8]) -> Result<(), LinkError> {
+        match self {
+            Self::Serial(serial) => serial.write_all(bytes).map_err(LinkError::Io),
+            Self::Usb { link, frame_len } => link.write_all(bytes, *frame_len),
+        }
+    }
+
+    /// Lets what was written leave; closes a USB channel (MODE reset).
+    fn finish(&mut self) {
+        match self {
+            Self::Serial(serial) => {
+                serial.drain().ok();
+            }
+            Self::Usb { link, .. } => link.close(),
+        }
+    }
 }
 
 /// How the loop ended, beyond the session's own stop reason.
@@ -138,16 +180,24 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
     let config = rig_config(&options)?;
     let mut session = RigSession::new(&scenario, config).map_err(|e| e.to_string())?;
     let adapter = options.adapter();
-    let Some(mut serial) = adapter.serial else {
-        return Err(format!(
-            "--adapter {}: {} is a USB device, not a serial port, and `bowden drive` opens serial ports only; drive it from the page (WebUSB), or use an slcan or usbcana adapter (docs/HARDWARE.md)",
-            adapter.name, adapter.label
-        ));
+    let mut link = match (adapter.serial, session.out_transfer_len()) {
+        (Some(mut serial), _) => {
+            if let Some(stop_bits) = args.stop_bits {
+                serial.stop_bits = stop_bits;
+            }
+            Link::Serial(SerialLink::open(&args.port, &serial)?)
+        }
+        (None, Some(frame_len)) => Link::Usb {
+            link: Box::new(UsbLink::open(&args.port, adapter, config.bitrate)?),
+            frame_len,
+        },
+        (None, None) => {
+            return Err(format!(
+                "--adapter {}: {} has neither a serial line nor USB transfers bowden drive knows",
+                adapter.name, adapter.label
+            ))
+        }
     };
-    if let Some(stop_bits) = args.stop_bits {
-        serial.stop_bits = stop_bits;
-    }
-    let mut link = SerialLink::open(&args.port, &serial)?;
     let mut out =
         CsvOut::create(&args.out).map_err(|e| format!("--out {}: {e}", args.out.display()))?;
     let interrupt = Interrupt::install()?;
@@ -163,7 +213,7 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
         start,
     );
     // The motor-off bytes are written; let them leave before exiting.
-    link.drain().ok();
+    link.finish();
     out.append(session.recording());
 
     println!("{}", summary(&session, &pacing, &ending));
@@ -173,7 +223,7 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
     }
     Ok(match (&ending, session.stop_reason()) {
         (Ending::PortFailed(e), _) => {
-            eprintln!("bowden: the serial port failed: {e}; motor off was attempted");
+            eprintln!("bowden: the link to the adapter failed: {e}; motor off was attempted");
             ExitCode::FAILURE
         }
         (Ending::Idle, Some(StopReason::Completed)) => ExitCode::SUCCESS,
@@ -188,22 +238,32 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
     })
 }
 
-/// The port failed: motor off, as far as the port still takes bytes.
-fn port_failed(
+/// A transfer failed. A fault (a stall, a timeout) stops the session, which
+/// sends motor off on the next writes: the loop goes on. The port itself
+/// failing ends it: motor off, as far as the port still takes bytes.
+fn link_failed(
     session: &mut RigSession,
-    link: &mut SerialLink,
+    link: &mut Link,
     now: f64,
-    e: std::io::Error,
-) -> Ending {
-    session.disconnect(now);
-    send(session, link).ok();
-    Ending::PortFailed(e)
+    e: LinkError,
+) -> Option<Ending> {
+    match e {
+        LinkError::Fault(fault) => {
+            session.link_fault(fault, now);
+            None
+        }
+        LinkError::Io(e) => {
+            session.disconnect(now);
+            send(session, link).ok();
+            Some(Ending::PortFailed(e))
+        }
+    }
 }
 
 /// The 200 Hz loop, from connect to Idle.
 fn run(
     session: &mut RigSession,
-    link: &mut SerialLink,
+    link: &mut Link,
     pacing: &mut Pacing,
     interrupt: &Interrupt,
     out: &mut CsvOut,
@@ -215,7 +275,9 @@ fn run(
     session.connect(now).ok();
     session.arm(now).ok();
     if let Err(e) = send(session, link) {
-        return port_failed(session, link, now, e);
+        if let Some(ending) = link_failed(session, link, now, e) {
+            return ending;
+        }
     }
     let mut stopping = false;
     loop {
@@ -227,11 +289,10 @@ fn run(
             std::thread::sleep(wait);
         }
         let now = secs(Instant::now());
-        if let Err(e) = link
-            .read_available()
-            .map(|bytes| session.receive(bytes, now))
-        {
-            return port_failed(session, link, now, e);
+        if let Err(e) = link.receive(session, now) {
+            if let Some(ending) = link_failed(session, link, now, e) {
+                return ending;
+            }
         }
         let measuring = session.state() == SessionState::Running;
         match pacing.due(now, session.watchdog_deadline(), measuring) {
@@ -251,7 +312,15 @@ fn run(
             }
         }
         if let Err(e) = send(session, link) {
-            return port_failed(session, link, now, e);
+            if let Some(ending) = link_failed(session, link, now, e) {
+                return ending;
+            }
+            // The fault's motor off goes out now, not a period later.
+            if let Err(e) = send(session, link) {
+                if let Some(ending) = link_failed(session, link, now, e) {
+                    return ending;
+                }
+            }
         }
         out.append(session.recording());
         if session.state() == SessionState::Idle {
@@ -261,7 +330,7 @@ fn run(
 }
 
 /// Writes whatever the session has to say.
-fn send(session: &mut RigSession, link: &mut SerialLink) -> std::io::Result<()> {
+fn send(session: &mut RigSession, link: &mut Link) -> Result<(), LinkError> {
     match session.poll_output() {
         Some(bytes) => link.write_all(&bytes),
         None => Ok(()),
@@ -276,7 +345,7 @@ fn summary(session: &RigSession, pacing: &Pacing, ending: &Ending) -> String {
         .last()
         .map_or_else(|| "none".to_string(), |t| format!("{:.2}°", rad_to_deg(*t)));
     let reason = match (ending, session.stop_reason()) {
-        (Ending::PortFailed(_), _) => "the serial port failed".to_string(),
+        (Ending::PortFailed(_), _) => "the link to the adapter failed".to_string(),
         (Ending::Idle, Some(r)) => r.to_string(),
         (Ending::Idle, None) => "stopped".to_string(),
     };

@@ -20,6 +20,7 @@ mod rig_log;
 mod serial_link;
 mod serve_rig;
 mod signals;
+mod usb_link;
 
 use std::io::Write;
 use std::process::ExitCode;

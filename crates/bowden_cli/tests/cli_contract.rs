@@ -100,6 +100,18 @@ fn bad_input_exits_2_with_one_line_that_names_the_problem() {
             ][..],
             "`dur_s`",
         ),
+        (
+            &[
+                "drive",
+                "--port",
+                "ttyACM0",
+                "--adapter",
+                "gsusb",
+                "--out",
+                "run.csv",
+            ][..],
+            "with --adapter gsusb, the port is `usb` (the first device with its USB ids) or VID:PID in hex",
+        ),
         (&["rig"][..], "--pty"),
     ] {
         let out = bowden(args);
@@ -108,6 +120,37 @@ fn bad_input_exits_2_with_one_line_that_names_the_problem() {
         assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn drive_through_a_candlelight_that_is_not_there_says_so_and_writes_nothing() {
+    // No candleLight reaches this machine (nor, often, any USB at all):
+    // the refusal names the ids it looked for, or why it could not look.
+    let dir = std::env::temp_dir().join(format!("bowden-gsusb-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("run.csv");
+    for port in ["usb", "1d50:606f"] {
+        let out = bowden(&[
+            "drive",
+            "--adapter",
+            "gsusb",
+            "--port",
+            port,
+            "--out",
+            csv.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{port}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(&format!("--port {port}: ")), "{err}");
+        assert!(
+            err.contains("no USB device with the id 1d50:606f")
+                || err.contains("cannot list the USB devices"),
+            "{err}"
+        );
+        assert!(!csv.exists(), "nothing was recorded");
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
