@@ -20,6 +20,7 @@ mod rig_log;
 mod serial_link;
 mod serve_rig;
 mod signals;
+mod tune;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -113,6 +114,46 @@ enum Command {
         #[arg(long, value_enum, default_value_t = TableFormat::Md)]
         format: TableFormat,
     },
+    /// Tune the twisting controller's λ1, λ2, α and observer gains k1–k4 over a range of bends.
+    ///
+    /// The tuned gains pass the gain check ((14), (16), (19)) with λ0 from the
+    /// largest disturbance over the φ × μ grid, and are no worse than the
+    /// link's own gains (by default the paper's) at any grid point: checked
+    /// on noise seeds the search never saw. Deterministic for a --seed
+    /// (docs/TUNE.md). Exits 1 if no candidate beat the link's gains.
+    Tune {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// The bending angles: LO:HI:N, N points from LO to HI (deg), or LO:HI.
+        #[arg(long, value_name = "LO:HI:N", default_value = "0:360:4")]
+        phi: String,
+        /// The friction coefficients, LO:HI or LO:HI:N (default: the link's μ alone).
+        #[arg(long, value_name = "LO:HI[:N]")]
+        mu: Option<String>,
+        /// What each point scores, relative to the link's gains: itae or itae+joule.
+        #[arg(long, value_name = "OBJECTIVE", default_value = "itae")]
+        objective: String,
+        /// How the points' scores make one: worst or mean.
+        #[arg(long, value_name = "worst|mean", default_value = "worst")]
+        over: String,
+        /// The optimiser's seed (and of the noise seeds it trains and checks on).
+        #[arg(
+            long,
+            value_name = "N",
+            default_value = "1",
+            allow_hyphen_values = true
+        )]
+        seed: String,
+        /// The units of the tuned gains: rad, or deg (the paper's convention).
+        #[arg(long, value_name = "rad|deg", default_value = "rad")]
+        units: String,
+        /// Generations of the evolution strategy after its random starts.
+        #[arg(long, value_name = "N", default_value_t = 24)]
+        generations: usize,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = TableFormat::Md)]
+        format: TableFormat,
+    },
     /// A guided lesson, each step with its link and its numbers (what the page's Lessons panel shows).
     ///
     /// Without a lesson, lists them. The page opens a step as `#lesson=<id>&step=<n>`.
@@ -202,6 +243,41 @@ fn main() -> ExitCode {
         Command::Reproduce => Ok(report::reproduction()),
         Command::Lesson { id, step, format } => lesson_text(id.as_deref(), step, format),
         Command::Identify { files, fit, format } => identify_text(&files, &fit, format),
+        Command::Tune {
+            scenario,
+            phi,
+            mu,
+            objective,
+            over,
+            seed,
+            units,
+            generations,
+            format,
+        } => {
+            let args = tune::Args {
+                phi: &phi,
+                mu: mu.as_deref(),
+                objective: &objective,
+                over: &over,
+                seed: &seed,
+                units: &units,
+                generations,
+            };
+            return match scenario
+                .build()
+                .map_err(|m| (m, 2))
+                .and_then(|s| tune::run(&s, &args))
+            {
+                Ok(r) => write_stdout(&match format {
+                    TableFormat::Json => json(&bowden_core::tune::to_json(&r)),
+                    TableFormat::Md => tune::markdown(&r),
+                }),
+                Err((message, code)) => {
+                    eprintln!("bowden: {message}");
+                    ExitCode::from(code)
+                }
+            };
+        }
     };
     match output {
         Ok(text) => write_stdout(&text),

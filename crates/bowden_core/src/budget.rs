@@ -31,6 +31,10 @@ pub const MAX_COMMAND_STEPS: f64 = 5.0e7;
 /// The default calibration's bound is about 1.2 × 10⁹.
 pub const MAX_CALIBRATION_STEPS: f64 = 2.0e9;
 
+/// The most plant sub-steps a tune may take: about 12 s natively. The
+/// default 4-angle tune takes about 6 × 10⁷.
+pub const MAX_TUNE_STEPS: f64 = 5.0e8;
+
 /// What a control period costs beside its sub-steps, counted in sub-steps.
 /// Measured natively (docs/BENCHMARKS.md): a 60 s run at `h_ms` = 0.1 with
 /// one sub-step a period took about 270 ns a period, and one at `h_ms` = 5
@@ -95,6 +99,9 @@ pub enum Command<'a> {
     Figure(&'a str),
     /// A calibration with these options on top of the scenario.
     Calibrate(&'a CalibrationOptions),
+    /// A tune of this many step runs of the scenario, at most
+    /// ([`crate::tune::Tuner::runs_bound`]).
+    Tune(usize),
 }
 
 impl Command<'_> {
@@ -104,12 +111,14 @@ impl Command<'_> {
             Self::Table1 => "table1".into(),
             Self::Figure(name) => format!("figure {name}"),
             Self::Calibrate(_) => "calibrate".into(),
+            Self::Tune(_) => "tune".into(),
         }
     }
 
     fn budget(&self) -> f64 {
         match self {
             Self::Calibrate(_) => MAX_CALIBRATION_STEPS,
+            Self::Tune(_) => MAX_TUNE_STEPS,
             _ => MAX_COMMAND_STEPS,
         }
     }
@@ -169,6 +178,8 @@ pub fn cost(command: Command<'_>, base: &Scenario) -> Cost {
                 + descents * options.solver.patience as f64 * (n + 1.0) * (n + 1.0);
             objective_cost(base).times(evaluations) + table1_cost(base).times(2.0)
         }
+        // Every run of a tune is a step run of the base's length and steps.
+        Command::Tune(runs) => Cost::of_run(base).times(runs as f64),
     }
 }
 

@@ -57,6 +57,7 @@ pub mod sim;
 pub mod table1;
 mod text;
 pub mod trajectory;
+pub mod tune;
 
 pub use metrics::Metrics;
 pub use params::{ParamKind, ParamSpec, PARAMS};

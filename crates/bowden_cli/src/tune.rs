@@ -1,0 +1,94 @@
+//! `bowden tune`: the flags read into the core's options, the tune run
+//! step by step with its progress on stderr, and the Markdown report.
+
+use bowden_core::tune::{self as core_tune, TuneError, TuneOptions, TuneResult};
+use bowden_core::Scenario;
+
+/// The flags as given.
+pub struct Args<'a> {
+    pub phi: &'a str,
+    pub mu: Option<&'a str>,
+    pub objective: &'a str,
+    pub over: &'a str,
+    pub seed: &'a str,
+    pub units: &'a str,
+    pub generations: usize,
+}
+
+/// The options of `args`, or the first bad flag.
+pub fn options(args: &Args<'_>) -> Result<TuneOptions, TuneError> {
+    Ok(TuneOptions {
+        phis_deg: core_tune::parse_range("--phi", "phi_deg", args.phi)?,
+        mus: match args.mu {
+            Some(text) => core_tune::parse_range("--mu", "mu", text)?,
+            None => Vec::new(),
+        },
+        objective: core_tune::Objective::parse(args.objective)?,
+        over: core_tune::Over::parse(args.over)?,
+        seed: core_tune::parse_seed(args.seed)?,
+        units: core_tune::parse_units(args.units)?,
+        generations: args.generations,
+        ..TuneOptions::default()
+    })
+}
+
+/// The tune of `base`, or a message and the exit code: 2 for bad input, 1
+/// when no candidate beat the base.
+pub fn run(base: &Scenario, args: &Args<'_>) -> Result<TuneResult, (String, u8)> {
+    let fail = |e: TuneError| {
+        let code = if e.is_bad_input() { 2 } else { 1 };
+        (e.to_string(), code)
+    };
+    let options = options(args).map_err(fail)?;
+    core_tune::tune(base, options, |_| {}).map_err(fail)
+}
+
+/// The report: the tuned values, then each point before and after.
+pub fn markdown(r: &TuneResult) -> String {
+    let mut out = String::from("| parameter | tuned |\n|---|---:|\n");
+    for (k, v) in &r.params {
+        out.push_str(&format!("| `{k}` | {v} |\n"));
+    }
+    out.push_str(&format!(
+        "\nGain units: {}. λ0 = {:.4} for (14) and {:.4} for (19), the disturbance bound at φ = {}°, μ = {}; the gain check {}.\n\n",
+        if r.units == bowden_core::GainUnits::Radians { "rad" } else { "deg" },
+        r.lambda0_ctrl,
+        r.lambda0_obs,
+        r.worst_point.phi_deg,
+        r.worst_point.mu,
+        if r.gain_check_ok { "holds at every point" } else { "fails" }
+    ));
+    out.push_str("On the held-out seeds (means), before → after:\n\n| φ (deg) | μ | ITAE (deg·s) | Joule (mA²·s) | overshoot (deg) | rise (s) | score | no worse |\n|---:|---:|---|---|---|---|---:|---|\n");
+    let opt = |v: Option<f64>, d: usize| v.map_or_else(|| "—".to_string(), |v| format!("{v:.d$}"));
+    for p in &r.per_point {
+        out.push_str(&format!(
+            "| {} | {} | {:.3} → {:.3} | {:.0} → {:.0} | {} → {} | {} → {} | {:.3} | {} |\n",
+            p.phi_deg,
+            p.mu,
+            p.before.itae_deg_s,
+            p.after.itae_deg_s,
+            p.before.joule_ma2s,
+            p.after.joule_ma2s,
+            opt(p.before.overshoot_deg, 2),
+            opt(p.after.overshoot_deg, 2),
+            opt(p.before.rise_time_s, 3),
+            opt(p.after.rise_time_s, 3),
+            p.score,
+            if p.never_worse { "yes" } else { "no" }
+        ));
+    }
+    out.push_str(&format!(
+        "\nObjective: {} over the points ({}); score {:.3} on the training seeds {:?}, {:.3} on the held-out seeds {:?} (the link's own gains score 1). {} candidates run, {} rejected unrun by the gain check, {} runs.\n\nOpen: `bowden run --link '{}'`\n",
+        r.options.objective.name(),
+        r.options.over.name(),
+        r.train_score,
+        r.train_seeds,
+        r.held_out_score,
+        r.held_out_seeds,
+        r.candidates,
+        r.rejected,
+        r.runs,
+        r.link
+    ));
+    out
+}

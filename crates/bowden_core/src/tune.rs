@@ -1,0 +1,1431 @@
+//! Tuning the twisting controller and its observer: λ1, λ2, α and k1–k4
+//! over a range of bending angles (and friction coefficients), within the
+//! gain conditions (14), (16) and (19).
+//!
+//! - **Objective.** Each grid point (φ, μ) scores a candidate by its ITAE
+//!   (20), or by its ITAE and its Joule index (21) with equal weights, each
+//!   divided by what the base's own gains (the paper's, at the defaults)
+//!   give at that point: the base scores 1 everywhere. The tune minimises
+//!   the worst or the mean of the points' scores ([`Over`]), each the mean
+//!   over [`TRAIN_SEEDS`] noise seeds.
+//! - **Acceptance.** A candidate that scores above [`ACCEPT`] at any point
+//!   is rejected, whatever its aggregate: the tuned gains are meant to be
+//!   no worse than the base's at every bend, with a margin for the seed
+//!   noise. They are then checked on [`HELD_OUT_SEEDS`] other seeds, never
+//!   seen by the search, and the report says, point by point, whether that
+//!   holds.
+//! - **Constraints.** λ0 is the disturbance bound
+//!   ([`crate::gain_check::disturbance_bound_rad_s2`]) at the grid point
+//!   where it is largest, and every candidate is built to satisfy (13),
+//!   (14), (16) and (19) with that λ0 ([`Gains::of_coordinates`]): the
+//!   search moves the margins above the bounds, on a log scale. A
+//!   candidate must then pass [`crate::gain_check::check`] at that point
+//!   (which adds the explicit observer's own stability at h) and lie within
+//!   the parameter table, or it is rejected without being run.
+//! - **Optimiser.** An elitist (1+λ) evolution strategy with the
+//!   one-fifth success rule for its step size: generation 0 is the base's
+//!   gains and [`TuneOptions::offspring`] − 1 random starts around them,
+//!   drawn from a PRNG seeded by [`TuneOptions::seed`]; each later
+//!   generation mutates the best so far. The budget is fixed:
+//!   [`TuneOptions::generations`] generations. Everything is `f64` and
+//!   `libm` in a fixed order, so a tune gives the same bits natively and in
+//!   wasm.
+//!
+//! The work is split into steps ([`Tuner::pending`], [`Tuner::tell`]): the
+//! base's reference runs, each generation, and the held-out check. Each
+//! step's runs are independent, so a page can share them among workers,
+//! report progress and cancel between steps; [`tune`] runs them in order.
+//!
+//! The tune works in [`GainUnits::Radians`] by default. The base's gains
+//! are converted to the radian gains of the same controller first (exactly,
+//! with `obs_input = model`): the paper's degree convention makes λ0 of
+//! (19) 180/π times larger, and the explicit observer's stability at 5 ms
+//! then leaves only a narrow band of k2 and k4 (docs/TUNE.md).
+
+use alloc::format;
+use alloc::string::{String, ToString};
+use alloc::vec;
+use alloc::vec::Vec;
+use core::fmt;
+
+use crate::encoder::Normal;
+use crate::gain_check::{check, disturbance_bound_rad_s2, GainCheck};
+use crate::link;
+use crate::metrics::Metrics;
+use crate::params::{ParamKind, ParamSpec};
+use crate::scenario::Scenario;
+use crate::scenario::{ControllerKind, ExperimentKind, GainUnits, Lambda0Source, ObserverKind};
+use crate::text::Shown;
+
+/// The keys the tune sets, in its coordinates' order. `eps` follows α by
+/// (16), ε = 1 − α, and is reported beside them.
+pub const TUNED_KEYS: [&str; 7] = ["l1", "l2", "alpha", "k1", "k2", "k3", "k4"];
+
+/// Noise seeds each candidate is run with, per grid point.
+pub const TRAIN_SEEDS: usize = 2;
+
+/// Noise seeds of the held-out check, none of them a training seed.
+pub const HELD_OUT_SEEDS: usize = 3;
+
+/// The highest score a candidate may have at any grid point (the base
+/// scores 1): 5 % better, so that the noise between seeds (about ±4 % of
+/// the ITAE from one seed to another at the defaults) does not make a
+/// candidate that is better on the training seeds worse on others.
+pub const ACCEPT: f64 = 0.95;
+
+/// The most points of a `--phi` or `--mu` range.
+pub const MAX_POINTS: usize = 16;
+
+/// The most generations.
+pub const MAX_GENERATIONS: usize = 200;
+
+/// The most offspring per generation.
+pub const MAX_OFFSPRING: usize = 64;
+
+/// What a candidate is scored on at each grid point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Objective {
+    /// ITAE (20), relative to the base's.
+    Itae,
+    /// The mean of ITAE (20) and the Joule index (21), each relative to the
+    /// base's.
+    ItaeJoule,
+}
+
+impl Objective {
+    /// Every objective, by name, in the order of the variants.
+    pub const NAMES: [&'static str; 2] = ["itae", "itae+joule"];
+
+    /// The objective called `text`.
+    pub fn parse(text: &str) -> Result<Self, TuneError> {
+        choice(
+            "--objective",
+            text,
+            &Self::NAMES,
+            [Self::Itae, Self::ItaeJoule],
+        )
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+}
+
+/// The value of `values` whose name in `names` is `text`, for `flag`.
+fn choice<T: Copy, const N: usize>(
+    flag: &'static str,
+    text: &str,
+    names: &'static [&'static str; N],
+    values: [T; N],
+) -> Result<T, TuneError> {
+    names
+        .iter()
+        .position(|n| *n == text)
+        .map(|i| values[i])
+        .ok_or_else(|| TuneError::BadChoice {
+            flag,
+            text: text.into(),
+            allowed: names,
+        })
+}
+
+/// How the grid points' scores make one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Over {
+    /// The worst point's score.
+    Worst,
+    /// The mean of the points' scores.
+    Mean,
+}
+
+impl Over {
+    /// Every aggregate, by name, in the order of the variants.
+    pub const NAMES: [&'static str; 2] = ["worst", "mean"];
+
+    /// The aggregate called `text`.
+    pub fn parse(text: &str) -> Result<Self, TuneError> {
+        choice("--over", text, &Self::NAMES, [Self::Worst, Self::Mean])
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+}
+
+/// The gain units called `text` (`rad` or `deg`), for `--units`.
+pub fn parse_units(text: &str) -> Result<GainUnits, TuneError> {
+    choice(
+        "--units",
+        text,
+        &["rad", "deg"],
+        [GainUnits::Radians, GainUnits::Degrees],
+    )
+}
+
+/// The optimiser's seed from its text, for `--seed`.
+pub fn parse_seed(text: &str) -> Result<u64, TuneError> {
+    text.trim()
+        .parse::<u64>()
+        .ok()
+        .filter(|s| *s <= u64::from(u32::MAX))
+        .ok_or_else(|| TuneError::BadSeed { text: text.into() })
+}
+
+/// Why a tune could not start or finish. Each message is one line that
+/// names what is wrong and what is allowed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TuneError {
+    /// A range is not `LO:HI` or `LO:HI:N` with numbers.
+    MalformedRange {
+        /// The flag, `--phi` or `--mu`.
+        flag: &'static str,
+        /// The text as given.
+        text: String,
+    },
+    /// A range has no points: `N = 0`, or `LO > HI`.
+    EmptyRange {
+        /// The flag.
+        flag: &'static str,
+        /// The text as given.
+        text: String,
+        /// Why it is empty.
+        why: &'static str,
+    },
+    /// A range has more points than [`MAX_POINTS`], or `LO = HI` with
+    /// more than one.
+    TooManyPoints {
+        /// The flag.
+        flag: &'static str,
+        /// The text as given.
+        text: String,
+    },
+    /// A range reaches outside the parameter's range in the table.
+    OutOfTable {
+        /// The flag.
+        flag: &'static str,
+        /// The text as given.
+        text: String,
+        /// The parameter.
+        key: &'static str,
+        /// Its smallest value.
+        min: f64,
+        /// Its largest value.
+        max: f64,
+    },
+    /// A name that is not one of the options.
+    BadChoice {
+        /// The flag.
+        flag: &'static str,
+        /// The text as given.
+        text: String,
+        /// The options.
+        allowed: &'static [&'static str],
+    },
+    /// The seed is not a whole number within u32.
+    BadSeed {
+        /// The text as given.
+        text: String,
+    },
+    /// Generations or offspring out of their range.
+    BadBudget {
+        /// What, `generations` or `offspring`.
+        what: &'static str,
+        /// The value.
+        value: usize,
+        /// The smallest allowed.
+        min: usize,
+        /// The largest allowed.
+        max: usize,
+    },
+    /// The base's observer has no gains k1–k4 to tune.
+    NoObserverGains,
+    /// No gains within the parameter table pass the gain check over the
+    /// range.
+    Infeasible {
+        /// The first condition that fails, with its numbers.
+        condition: String,
+        /// λ0 of (19), in the tune's units.
+        lambda0: f64,
+        /// Where it is largest: φ, deg.
+        phi_deg: f64,
+        /// And μ.
+        mu: f64,
+        /// The tune's units.
+        units: &'static str,
+    },
+    /// The tune is over its budget ([`crate::budget`]).
+    OverBudget(String),
+    /// A step was told a different number of results than it asked for.
+    WrongResults {
+        /// How many it asked for.
+        wanted: usize,
+        /// How many it got.
+        got: usize,
+    },
+    /// No candidate was better than the base at every grid point.
+    NoImprovement {
+        /// The best candidate's worst score (the base's is 1).
+        worst_score: f64,
+        /// At φ, deg.
+        phi_deg: f64,
+        /// And μ.
+        mu: f64,
+        /// Candidates run.
+        candidates: usize,
+    },
+}
+
+impl TuneError {
+    /// Whether the input was wrong (exit code 2), rather than the tune
+    /// finding nothing better (exit code 1).
+    pub fn is_bad_input(&self) -> bool {
+        !matches!(self, Self::NoImprovement { .. })
+    }
+}
+
+impl fmt::Display for TuneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let form = "allowed: LO:HI or LO:HI:N, N points from LO to HI";
+        match self {
+            Self::MalformedRange { flag, text } => {
+                write!(f, "{flag}: `{}` is not a range; {form}", Shown(text))
+            }
+            Self::EmptyRange { flag, text, why } => write!(
+                f,
+                "{flag}: `{}` is an empty range ({why}); {form}, LO ≤ HI and N ≥ 1",
+                Shown(text)
+            ),
+            Self::TooManyPoints { flag, text } => write!(
+                f,
+                "{flag}: `{}` has too many points; {form}, 1 ≤ N ≤ {MAX_POINTS}, and N = 1 when LO = HI",
+                Shown(text)
+            ),
+            Self::OutOfTable {
+                flag,
+                text,
+                key,
+                min,
+                max,
+            } => write!(
+                f,
+                "{flag}: `{}` reaches outside the range of `{key}`; allowed: LO and HI from {min} to {max}",
+                Shown(text)
+            ),
+            Self::BadChoice {
+                flag,
+                text,
+                allowed,
+            } => {
+                write!(f, "{flag}: `{}` is not an option; allowed: ", Shown(text))?;
+                for (i, a) in allowed.iter().enumerate() {
+                    let sep = if i == 0 { "" } else { ", " };
+                    write!(f, "{sep}{a}")?;
+                }
+                Ok(())
+            }
+            Self::BadSeed { text } => write!(
+                f,
+                "--seed: `{}` is not a whole number; allowed: 0 to {}",
+                Shown(text),
+                u32::MAX
+            ),
+            Self::BadBudget {
+                what,
+                value,
+                min,
+                max,
+            } => write!(f, "--{what}: {value} is out of range; allowed: {min} to {max}"),
+            Self::NoObserverGains => write!(
+                f,
+                "the link's observer is `obs=diff`, which has no gains k1–k4 to tune; allowed: obs=sto_explicit or obs=sto_implicit"
+            ),
+            Self::Infeasible {
+                condition,
+                lambda0,
+                phi_deg,
+                mu,
+                units,
+            } => write!(
+                f,
+                "no gains within the parameter table pass the gain check in {units} units over this range: {condition}, with λ0 = {lambda0:.4} (the disturbance bound at φ = {phi_deg}°, μ = {mu}); allowed: a smaller --phi or --mu range{}",
+                if *units == "deg" { ", or --units rad" } else { "" }
+            ),
+            Self::OverBudget(message) => write!(f, "{message}"),
+            Self::WrongResults { wanted, got } => write!(
+                f,
+                "{got} results for a step of {wanted} runs; allowed: one per pending run, in order"
+            ),
+            Self::NoImprovement {
+                worst_score,
+                phi_deg,
+                mu,
+                candidates,
+            } => write!(
+                f,
+                "no candidate of {candidates} scored at most {ACCEPT} of the base at every point; the best scored {worst_score:.3} at φ = {phi_deg}°, μ = {mu}; allowed: more --generations, another --seed or a narrower range"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for TuneError {}
+
+/// The points of `text`, `LO:HI` (the two ends; one point if LO = HI) or
+/// `LO:HI:N` (N evenly spaced points from LO to HI, both included), for
+/// `flag`, within the table's range of `key`.
+///
+/// ```
+/// use bowden_core::tune::parse_range;
+/// assert_eq!(parse_range("--phi", "phi_deg", "0:360:4").unwrap(), [0.0, 120.0, 240.0, 360.0]);
+/// assert_eq!(parse_range("--mu", "mu", "0.1:0.2").unwrap(), [0.1, 0.2]);
+/// assert!(parse_range("--phi", "phi_deg", "90:90:0").is_err());
+/// ```
+pub fn parse_range(
+    flag: &'static str,
+    key: &'static str,
+    text: &str,
+) -> Result<Vec<f64>, TuneError> {
+    let malformed = || TuneError::MalformedRange {
+        flag,
+        text: text.into(),
+    };
+    let parts: Vec<&str> = text.trim().split(':').collect();
+    if !(2..=3).contains(&parts.len()) {
+        return Err(malformed());
+    }
+    let number = |p: &str| p.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    let (Some(lo), Some(hi)) = (number(parts[0]), number(parts[1])) else {
+        return Err(malformed());
+    };
+    let n = match parts.get(2) {
+        Some(p) => p.trim().parse::<usize>().map_err(|_| malformed())?,
+        None if lo == hi => 1,
+        None => 2,
+    };
+    if n == 0 {
+        return Err(TuneError::EmptyRange {
+            flag,
+            text: text.into(),
+            why: "N = 0",
+        });
+    }
+    if lo > hi {
+        return Err(TuneError::EmptyRange {
+            flag,
+            text: text.into(),
+            why: "LO > HI",
+        });
+    }
+    if n > MAX_POINTS || (lo == hi && n > 1) {
+        return Err(TuneError::TooManyPoints {
+            flag,
+            text: text.into(),
+        });
+    }
+    if let Some(ParamKind::Number { min, max, .. }) = ParamSpec::find(key).map(|s| s.kind) {
+        if lo < min || hi > max {
+            return Err(TuneError::OutOfTable {
+                flag,
+                text: text.into(),
+                key,
+                min,
+                max,
+            });
+        }
+    }
+    if n == 1 {
+        return Ok(vec![lo]);
+    }
+    Ok((0..n)
+        .map(|i| {
+            if i == n - 1 {
+                hi
+            } else {
+                lo + (hi - lo) * i as f64 / (n - 1) as f64
+            }
+        })
+        .collect())
+}
+
+/// What to tune over and how.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TuneOptions {
+    /// The bending angles, deg.
+    pub phis_deg: Vec<f64>,
+    /// The friction coefficients; empty: the base's μ.
+    pub mus: Vec<f64>,
+    /// What each point scores.
+    pub objective: Objective,
+    /// How the points' scores make one.
+    pub over: Over,
+    /// The seed of the optimiser's PRNG and of the noise seeds.
+    pub seed: u64,
+    /// The units the tuned gains are in.
+    pub units: GainUnits,
+    /// Generations after generation 0. Usually 24.
+    pub generations: usize,
+    /// Candidates per generation. Usually 8.
+    pub offspring: usize,
+}
+
+impl Default for TuneOptions {
+    /// φ = 0, 120, 240, 360°, the base's μ, ITAE, worst case, seed 1, rad,
+    /// 24 generations of 8.
+    fn default() -> Self {
+        Self {
+            phis_deg: vec![0.0, 120.0, 240.0, 360.0],
+            mus: Vec::new(),
+            objective: Objective::Itae,
+            over: Over::Worst,
+            seed: 1,
+            units: GainUnits::Radians,
+            generations: 24,
+            offspring: 8,
+        }
+    }
+}
+
+/// The seven tuned gains (and ε = 1 − α by (16)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gains {
+    /// λ1, λ2, α, k1, k2, k3, k4, in the order of [`TUNED_KEYS`].
+    pub values: [f64; 7],
+}
+
+/// The bounds the gains are built above: λ0 for the controller's (14) and
+/// for the observer's (19), in the tune's units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Bounds {
+    lambda0_ctrl: f64,
+    lambda0_obs: f64,
+}
+
+/// α's range: (16) asks α = 1 − ε with ε in [1/2, 2/3], the table's ε.
+fn alpha_range() -> (f64, f64) {
+    let eps_max = match ParamSpec::find("eps").map(|s| s.kind) {
+        Some(ParamKind::Number { max, .. }) => max,
+        _ => 2.0 / 3.0,
+    };
+    (1.0 - eps_max, 0.5)
+}
+
+/// `v` to 4 significant digits, as the shortest decimal that reads back to
+/// it: a link of tuned gains stays short.
+fn four_digits(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let e = libm::floor(libm::log10(libm::fabs(v))) as i32;
+    let k = 3 - e;
+    let pow = |n: i32| (0..n.unsigned_abs().min(22)).fold(1.0, |p, _| p * 10.0);
+    if k >= 0 {
+        libm::round(v * pow(k)) / pow(k)
+    } else {
+        libm::round(v / pow(-k)) * pow(-k)
+    }
+}
+
+impl Gains {
+    /// The gains of a scenario, as they are.
+    pub fn of(s: &Scenario) -> Self {
+        Self {
+            values: [s.l1, s.l2, s.alpha, s.k1, s.k2, s.k3, s.k4],
+        }
+    }
+
+    /// The gains of the same controller in `to` units. With `obs_input =
+    /// model` the runs are the same but for rounding: in degrees the laws
+    /// see angles 180/π times larger and their output is used as it is, so
+    /// λ1 scales by (180/π)^α, λ2 by (180/π)^(α/(2−α)), k1 by
+    /// (180/π)^(ε−1) and k3 by π/180 (k2 and k4 are linear).
+    pub fn converted(self, eps: f64, from: GainUnits, to: GainUnits) -> Self {
+        let k = from.per_rad() / to.per_rad();
+        if k == 1.0 {
+            return self;
+        }
+        let [l1, l2, a, k1, k2, k3, k4] = self.values;
+        Self {
+            values: [
+                l1 * libm::pow(k, a),
+                l2 * libm::pow(k, a / (2.0 - a)),
+                a,
+                k1 * libm::pow(k, eps - 1.0),
+                k2,
+                k3 / k,
+                k4,
+            ],
+        }
+    }
+
+    /// The gains at coordinates `u`: each bound of (13), (14) and (19) plus
+    /// a margin e^u, α clamped to its range by (16), every value rounded
+    /// to 4 digits.
+    fn of_coordinates(u: &[f64; 7], b: Bounds) -> Self {
+        let (a_lo, a_hi) = alpha_range();
+        let r = four_digits;
+        let l1 = r(b.lambda0_ctrl + libm::exp(u[0]));
+        let l2 = r(l1 + libm::exp(u[1]));
+        let alpha = r(u[2].clamp(a_lo, a_hi)).clamp(a_lo, a_hi);
+        let k1 = r(libm::exp(u[3]));
+        let k2 = r(1.0 + libm::exp(u[4]));
+        let l0 = b.lambda0_obs;
+        let k3_min = libm::fmax(l0 * k1 / k2, l0 * (l0 + k2) / k1);
+        let k3 = r(k3_min + libm::exp(u[5]));
+        let k4 = r(l0 * (l0 + k2) / k2 + libm::exp(u[6]));
+        Self {
+            values: [l1, l2, alpha, k1, k2, k3, k4],
+        }
+    }
+
+    /// The coordinates of these gains; a margin that is not positive (the
+    /// gains break a bound) becomes 5 % of the bound, so the search starts
+    /// at the nearest gains that keep it.
+    fn coordinates(&self, b: Bounds) -> [f64; 7] {
+        let [l1, l2, alpha, k1, k2, k3, k4] = self.values;
+        let margin = |v: f64, min: f64| {
+            let floor = if min > 0.0 { 0.05 * min } else { 1e-3 };
+            libm::log(libm::fmax(v - min, floor))
+        };
+        let l1m = b.lambda0_ctrl + libm::fmax(l1 - b.lambda0_ctrl, 0.05 * b.lambda0_ctrl.max(1e-3));
+        let k1 = libm::fmax(k1, 1e-3);
+        let k2 = libm::fmax(k2, 1.0 + 1e-3);
+        let l0 = b.lambda0_obs;
+        let k3_min = libm::fmax(l0 * k1 / k2, l0 * (l0 + k2) / k1);
+        [
+            margin(l1, b.lambda0_ctrl),
+            margin(l2, l1m),
+            alpha,
+            libm::log(k1),
+            libm::log(k2 - 1.0),
+            margin(k3, k3_min),
+            margin(k4, l0 * (l0 + k2) / k2),
+        ]
+    }
+
+    /// `s` with these gains, ε = 1 − α, in `units`.
+    pub fn apply(&self, s: &mut Scenario, units: GainUnits) {
+        let [l1, l2, alpha, k1, k2, k3, k4] = self.values;
+        s.l1 = l1;
+        s.l2 = l2;
+        s.alpha = alpha;
+        s.eps = 1.0 - alpha;
+        s.k1 = k1;
+        s.k2 = k2;
+        s.k3 = k3;
+        s.k4 = k4;
+        s.gain_units = units;
+    }
+
+    /// Whether every value is within its row of the parameter table.
+    fn within_table(&self) -> bool {
+        let eps = 1.0 - self.values[2];
+        TUNED_KEYS
+            .iter()
+            .zip(self.values)
+            .chain(core::iter::once((&"eps", eps)))
+            .all(|(key, v)| match ParamSpec::find(key).map(|s| s.kind) {
+                Some(ParamKind::Number { min, max, .. }) => v.is_finite() && min <= v && v <= max,
+                _ => false,
+            })
+    }
+}
+
+/// A candidate's score: how far it is above [`ACCEPT`] at its worst point
+/// (0 when accepted), then the aggregate. Lower is better, violation
+/// first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Score {
+    violation: f64,
+    value: f64,
+}
+
+impl Score {
+    const REJECTED: Self = Self {
+        violation: f64::INFINITY,
+        value: f64::INFINITY,
+    };
+
+    fn better_than(&self, other: &Self) -> bool {
+        match self.violation.total_cmp(&other.violation) {
+            core::cmp::Ordering::Less => true,
+            core::cmp::Ordering::Greater => false,
+            core::cmp::Ordering::Equal => self.value < other.value,
+        }
+    }
+}
+
+/// One grid point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Point {
+    /// The bending angle, deg.
+    pub phi_deg: f64,
+    /// The friction coefficient.
+    pub mu: f64,
+}
+
+/// One grid point of the result: the base's and the tuned gains' metrics on
+/// the held-out seeds (means over them), and the tuned gains' score there.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct PointReport {
+    /// The bending angle, deg.
+    pub phi_deg: f64,
+    /// The friction coefficient.
+    pub mu: f64,
+    /// The base's gains.
+    pub before: Metrics,
+    /// The tuned gains.
+    pub after: Metrics,
+    /// The tuned gains' score on the training seeds: at most [`ACCEPT`].
+    pub train_score: f64,
+    /// The tuned gains' score on the held-out seeds (the base's is 1).
+    pub score: f64,
+    /// Whether the tuned gains are no worse than the base's here: score ≤ 1.
+    pub never_worse: bool,
+}
+
+/// The progress of a tune, after each step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Progress {
+    /// Steps done.
+    pub step: usize,
+    /// Steps in all: the reference, the generations, the held-out check.
+    pub steps: usize,
+    /// Runs so far.
+    pub runs: usize,
+    /// Candidates run so far.
+    pub candidates: usize,
+    /// The best accepted candidate's aggregate score on the training
+    /// seeds, if there is one yet.
+    pub best: Option<f64>,
+}
+
+/// A finished tune.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TuneResult {
+    /// The base with the tuned gains, as a link.
+    pub link: String,
+    /// The tuned values: [`TUNED_KEYS`], then `eps`.
+    pub params: Vec<(&'static str, f64)>,
+    /// The units of the tuned gains.
+    pub units: GainUnits,
+    /// Per grid point, on the held-out seeds.
+    pub per_point: Vec<PointReport>,
+    /// Whether the tuned gains pass the gain check at every grid point, and
+    /// with the λ0 of the whole range.
+    pub gain_check_ok: bool,
+    /// The gain check with the λ0 of the whole range.
+    pub gain_check: GainCheck,
+    /// λ0 of (14), in the units the controller's output is applied in.
+    pub lambda0_ctrl: f64,
+    /// λ0 of (19), in the tune's units.
+    pub lambda0_obs: f64,
+    /// Where the disturbance bound is largest.
+    pub worst_point: Point,
+    /// The tuned gains' aggregate score on the training seeds.
+    pub train_score: f64,
+    /// The same on the held-out seeds.
+    pub held_out_score: f64,
+    /// The training noise seeds.
+    pub train_seeds: Vec<u32>,
+    /// The held-out noise seeds.
+    pub held_out_seeds: Vec<u32>,
+    /// Candidates run (those the gain check rejected are not).
+    pub candidates: usize,
+    /// Candidates the gain check or the table rejected.
+    pub rejected: usize,
+    /// Runs in all.
+    pub runs: usize,
+    /// The options.
+    pub options: TuneOptions,
+}
+
+impl TuneResult {
+    /// Whether the tuned gains are no worse than the base's at every point
+    /// on the held-out seeds.
+    pub fn never_worse(&self) -> bool {
+        self.per_point.iter().all(|p| p.never_worse)
+    }
+}
+
+/// splitmix64: the noise seeds from the tune's seed.
+fn splitmix(mut x: u64) -> u64 {
+    x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    x ^ (x >> 31)
+}
+
+/// [`TRAIN_SEEDS`] training and then [`HELD_OUT_SEEDS`] held-out noise
+/// seeds, all different, within the table's `seed` range.
+fn noise_seeds(seed: u64) -> Vec<u32> {
+    let mut out: Vec<u32> = Vec::with_capacity(TRAIN_SEEDS + HELD_OUT_SEEDS);
+    let mut x = seed ^ 0x7475_6e65; // "tune"
+    while out.len() < TRAIN_SEEDS + HELD_OUT_SEEDS {
+        x = splitmix(x);
+        let s = (x >> 32) as u32;
+        if !out.contains(&s) {
+            out.push(s);
+        }
+    }
+    out
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Phase {
+    Reference,
+    Generation(usize),
+    HeldOut,
+    Done,
+}
+
+/// A tune in progress: ask it for its [`Tuner::pending`] runs, run them
+/// (in any order, anywhere), and [`Tuner::tell`] it their metrics in the
+/// order asked.
+#[derive(Clone, Debug)]
+pub struct Tuner {
+    base: Scenario,
+    options: TuneOptions,
+    points: Vec<Point>,
+    worst_point: Point,
+    bounds: Bounds,
+    seeds: Vec<u32>,
+    phase: Phase,
+    pending: Vec<Scenario>,
+    /// The candidates of the current generation, `None` if rejected unrun.
+    candidates: Vec<(Gains, [f64; 7], bool)>,
+    /// The base's mean ITAE and Joule at each point on the training seeds.
+    reference: Vec<(f64, f64)>,
+    parent: Option<([f64; 7], Gains, Score)>,
+    /// The parent's score at each point on the training seeds.
+    parent_points: Vec<f64>,
+    start: [f64; 7],
+    sigma: f64,
+    normal: Normal,
+    runs: usize,
+    ran: usize,
+    rejected: usize,
+    result: Option<TuneResult>,
+}
+
+/// The coordinates' mutation scales: the margins and k1, k2 are on a log
+/// scale (1 = a factor of e); α on its own, narrow range.
+const SCALES: [f64; 7] = [1.0, 1.0, 0.05, 1.0, 1.0, 1.0, 1.0];
+
+/// The first step size of the mutations, and its bounds.
+const SIGMA0: f64 = 0.4;
+const SIGMA_MIN: f64 = 0.02;
+const SIGMA_MAX: f64 = 1.5;
+
+/// The spread of generation 0's random starts around the base, in the
+/// same scale.
+const START_SPREAD: f64 = 1.0;
+
+impl Tuner {
+    /// A tune of `base` with `options`, checked before any work: the
+    /// options, the observer, the budget, and that the gain check can hold
+    /// at all over the range.
+    pub fn new(base: &Scenario, options: TuneOptions) -> Result<Self, TuneError> {
+        for (what, value, min, max) in [
+            ("generations", options.generations, 0, MAX_GENERATIONS),
+            ("offspring", options.offspring, 1, MAX_OFFSPRING),
+        ] {
+            if !(min..=max).contains(&value) {
+                return Err(TuneError::BadBudget {
+                    what,
+                    value,
+                    min,
+                    max,
+                });
+            }
+        }
+        if options.phis_deg.is_empty() {
+            return Err(TuneError::EmptyRange {
+                flag: "--phi",
+                text: String::new(),
+                why: "no points",
+            });
+        }
+        if base.obs == ObserverKind::Diff {
+            return Err(TuneError::NoObserverGains);
+        }
+        let mut base = base.clone();
+        base.exp = ExperimentKind::Step;
+        base.ctrl = ControllerKind::Twisting;
+        let mus = if options.mus.is_empty() {
+            vec![base.mu]
+        } else {
+            options.mus.clone()
+        };
+        let points: Vec<Point> = options
+            .phis_deg
+            .iter()
+            .flat_map(|&phi_deg| mus.iter().map(move |&mu| Point { phi_deg, mu }))
+            .collect();
+        let runs = Self::runs_bound_of(points.len(), &options);
+        crate::budget::check(crate::budget::Command::Tune(runs), &base)
+            .map_err(|e| TuneError::OverBudget(e.to_string()))?;
+        // λ0 from the largest disturbance bound over the grid.
+        let mut worst_point = points[0];
+        let mut worst_bound = f64::NEG_INFINITY;
+        for p in &points {
+            let mut s = base.clone();
+            s.phi_deg = p.phi_deg;
+            s.mu = p.mu;
+            let b = disturbance_bound_rad_s2(&s);
+            if b > worst_bound {
+                worst_bound = b;
+                worst_point = *p;
+            }
+        }
+        let bounds = Bounds {
+            lambda0_ctrl: worst_bound,
+            lambda0_obs: worst_bound * options.units.per_rad(),
+        };
+        let start_gains = Gains::of(&base).converted(base.eps, base.gain_units, options.units);
+        let mut start = start_gains.coordinates(bounds);
+        let mut tuner = Self {
+            normal: Normal::new(splitmix(options.seed)),
+            seeds: noise_seeds(options.seed),
+            base,
+            points,
+            worst_point,
+            bounds,
+            phase: Phase::Reference,
+            pending: Vec::new(),
+            candidates: Vec::new(),
+            reference: Vec::new(),
+            parent: None,
+            parent_points: Vec::new(),
+            start,
+            sigma: SIGMA0,
+            runs: 0,
+            ran: 0,
+            rejected: 0,
+            result: None,
+            options,
+        };
+        // The explicit observer's stability at h bounds k4 by k2/h from
+        // above, and (19) from below: where the base's k2 leaves no room,
+        // start from the smallest k2 that does.
+        if tuner
+            .check_gains(&Gains::of_coordinates(&start, bounds))
+            .is_err()
+            && tuner.base.obs == ObserverKind::StoExplicit
+        {
+            let (h, l0) = (tuner.base.h_secs(), bounds.lambda0_obs);
+            let k2 = 1.2 * (h * l0 + libm::sqrt(h * h * l0 * l0 + 4.0 * h * l0 * l0)) / 2.0;
+            if k2 > libm::exp(start[4]) + 1.0 {
+                start[4] = libm::log(k2 - 1.0);
+                let k4_min = l0 * (l0 + k2) / k2;
+                let k4 = libm::sqrt(k4_min * (k2 / h));
+                start[6] = libm::log(libm::fmax(k4 - k4_min, 1e-3));
+                tuner.start = start;
+            }
+        }
+        if let Err(condition) = tuner.check_gains(&Gains::of_coordinates(&tuner.start, bounds)) {
+            return Err(TuneError::Infeasible {
+                condition,
+                lambda0: bounds.lambda0_obs,
+                phi_deg: worst_point.phi_deg,
+                mu: worst_point.mu,
+                units: units_name(tuner.options.units),
+            });
+        }
+        tuner.pending = tuner.runs_of(
+            &Gains::of(&tuner.base),
+            tuner.base.gain_units,
+            tuner.train(),
+        );
+        Ok(tuner)
+    }
+
+    /// The most runs a tune of `points` grid points with `options` takes.
+    fn runs_bound_of(points: usize, options: &TuneOptions) -> usize {
+        points
+            * (TRAIN_SEEDS * (1 + (options.generations + 1) * options.offspring)
+                + 2 * HELD_OUT_SEEDS)
+    }
+
+    /// The most runs this tune takes.
+    pub fn runs_bound(&self) -> usize {
+        Self::runs_bound_of(self.points.len(), &self.options)
+    }
+
+    fn train(&self) -> &[u32] {
+        &self.seeds[..TRAIN_SEEDS]
+    }
+
+    fn held_out(&self) -> &[u32] {
+        &self.seeds[TRAIN_SEEDS..]
+    }
+
+    /// The gain check of `gains` at the worst point, or the first failure.
+    fn check_gains(&self, gains: &Gains) -> Result<GainCheck, String> {
+        if !gains.within_table() {
+            let eps = 1.0 - gains.values[2];
+            let outside = TUNED_KEYS
+                .iter()
+                .zip(gains.values)
+                .chain(core::iter::once((&"eps", eps)))
+                .find_map(|(k, v)| match ParamSpec::find(k).map(|s| s.kind) {
+                    Some(ParamKind::Number { min, max, .. }) if !(min <= v && v <= max) => {
+                        Some(format!(
+                            "`{k}` = {} is outside the table's {min} to {max}",
+                            four_digits(v)
+                        ))
+                    }
+                    _ => None,
+                });
+            return Err(outside.unwrap_or_else(|| String::from("a gain is not a finite number")));
+        }
+        let g = self.check_at(gains, self.worst_point);
+        match g.first_failure() {
+            Some(c) => Err(format!("{} {}: {}", c.equation, c.inequality, c.detail)),
+            None => Ok(g),
+        }
+    }
+
+    /// The gain check of `gains` at `p`, λ0 derived there.
+    fn check_at(&self, gains: &Gains, p: Point) -> GainCheck {
+        let mut s = self.base.clone();
+        gains.apply(&mut s, self.options.units);
+        s.phi_deg = p.phi_deg;
+        s.mu = p.mu;
+        s.lambda0_src = Lambda0Source::Derived;
+        check(&s)
+    }
+
+    /// The step runs of `gains` in `units` at every point and seed, point
+    /// by point.
+    fn runs_of(&self, gains: &Gains, units: GainUnits, seeds: &[u32]) -> Vec<Scenario> {
+        let mut out = Vec::with_capacity(self.points.len() * seeds.len());
+        for p in &self.points {
+            for &seed in seeds {
+                let mut s = self.base.clone();
+                gains.apply(&mut s, units);
+                if units == self.base.gain_units && *gains == Gains::of(&self.base) {
+                    // The base's own gains, ε and all, unchanged.
+                    s.eps = self.base.eps;
+                }
+                s.phi_deg = p.phi_deg;
+                s.mu = p.mu;
+                s.seed = f64::from(seed);
+                out.push(s);
+            }
+        }
+        out
+    }
+
+    /// The runs the current step needs, in the order [`Tuner::tell`] wants
+    /// their metrics. Empty when done (or when a generation's every
+    /// candidate was rejected unrun: tell it an empty list).
+    pub fn pending(&self) -> &[Scenario] {
+        &self.pending
+    }
+
+    /// The pending runs as links, for a page's workers.
+    pub fn pending_links(&self) -> Vec<String> {
+        self.pending.iter().map(link::encode).collect()
+    }
+
+    /// Whether the tune is over.
+    pub fn is_done(&self) -> bool {
+        self.phase == Phase::Done
+    }
+
+    /// The result, once done.
+    pub fn result(&self) -> Option<&TuneResult> {
+        self.result.as_ref()
+    }
+
+    /// The steps in all.
+    pub fn steps(&self) -> usize {
+        self.options.generations + 3
+    }
+
+    /// Where the tune is.
+    pub fn progress(&self) -> Progress {
+        let step = match self.phase {
+            Phase::Reference => 0,
+            Phase::Generation(g) => g + 1,
+            Phase::HeldOut => self.options.generations + 2,
+            Phase::Done => self.steps(),
+        };
+        Progress {
+            step,
+            steps: self.steps(),
+            runs: self.runs,
+            candidates: self.ran,
+            best: self
+                .parent
+                .as_ref()
+                .filter(|(_, _, s)| s.violation == 0.0)
+                .map(|(_, _, s)| s.value),
+        }
+    }
+
+    /// The score of a candidate from its runs at every point (training
+    /// seeds), and the points' scores.
+    fn score(
+        &self,
+        metrics: &[Metrics],
+        seeds: usize,
+        reference: &[(f64, f64)],
+    ) -> (Score, Vec<f64>) {
+        let mut points = Vec::with_capacity(self.points.len());
+        for (i, chunk) in metrics.chunks(seeds).enumerate() {
+            let (itae, joule) = mean_itae_joule(chunk);
+            let (ref_itae, ref_joule) = reference[i];
+            let v = match self.options.objective {
+                Objective::Itae => itae / ref_itae,
+                Objective::ItaeJoule => 0.5 * (itae / ref_itae + joule / ref_joule),
+            };
+            points.push(if v.is_finite() { v } else { f64::INFINITY });
+        }
+        let worst = points.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let value = match self.options.over {
+            Over::Worst => worst,
+            Over::Mean => points.iter().sum::<f64>() / points.len() as f64,
+        };
+        let violation = if worst.is_finite() {
+            libm::fmax(worst - ACCEPT, 0.0)
+        } else {
+            f64::INFINITY
+        };
+        (Score { violation, value }, points)
+    }
+
+    /// The metrics of the pending runs, in order; moves to the next step.
+    pub fn tell(&mut self, metrics: &[Metrics]) -> Result<(), TuneError> {
+        if metrics.len() != self.pending.len() {
+            return Err(TuneError::WrongResults {
+                wanted: self.pending.len(),
+                got: metrics.len(),
+            });
+        }
+        self.runs += metrics.len();
+        match self.phase.clone() {
+            Phase::Reference => {
+                self.reference = metrics.chunks(TRAIN_SEEDS).map(mean_itae_joule).collect();
+                self.phase = Phase::Generation(0);
+                self.ask(0);
+            }
+            Phase::Generation(g) => {
+                self.select(metrics);
+                if g < self.options.generations {
+                    self.phase = Phase::Generation(g + 1);
+                    self.ask(g + 1);
+                } else {
+                    self.phase = Phase::HeldOut;
+                    self.ask_held_out();
+                }
+            }
+            Phase::HeldOut => {
+                self.finish(metrics);
+                self.phase = Phase::Done;
+                self.pending.clear();
+            }
+            Phase::Done => {}
+        }
+        Ok(())
+    }
+
+    /// Generation `g`'s candidates and their runs.
+    fn ask(&mut self, g: usize) {
+        let centre = match (&self.parent, g) {
+            (Some((u, _, _)), g) if g > 0 => *u,
+            _ => self.start,
+        };
+        let spread = if g == 0 { START_SPREAD } else { self.sigma };
+        self.candidates.clear();
+        for i in 0..self.options.offspring {
+            let mut u = centre;
+            // Generation 0 keeps the base itself as its first candidate.
+            if !(g == 0 && i == 0) {
+                for (j, x) in u.iter_mut().enumerate() {
+                    *x += spread * SCALES[j] * self.normal.sample();
+                }
+            }
+            let gains = Gains::of_coordinates(&u, self.bounds);
+            let ok = self.check_gains(&gains).is_ok();
+            if !ok {
+                self.rejected += 1;
+            }
+            self.candidates.push((gains, u, ok));
+        }
+        let units = self.options.units;
+        let mut pending = Vec::new();
+        for (gains, _, ok) in &self.candidates {
+            if *ok {
+                pending.extend(self.runs_of(gains, units, self.train()));
+            }
+        }
+        self.pending = pending;
+    }
+
+    /// Scores the generation, keeps the best so far as the parent, and
+    /// adapts the step size by the one-fifth rule.
+    fn select(&mut self, metrics: &[Metrics]) {
+        let per = self.points.len() * TRAIN_SEEDS;
+        let mut at = 0;
+        let mut successes = 0;
+        let parent_score = self.parent.as_ref().map_or(Score::REJECTED, |p| p.2);
+        let mut best: Option<([f64; 7], Gains, Score)> = self.parent;
+        let mut best_points = self.parent_points.clone();
+        for (gains, u, ok) in &self.candidates {
+            if !*ok {
+                continue;
+            }
+            self.ran += 1;
+            let (score, points) = self.score(&metrics[at..at + per], TRAIN_SEEDS, &self.reference);
+            at += per;
+            if score.better_than(&parent_score) {
+                successes += 1;
+            }
+            if best.as_ref().is_none_or(|b| score.better_than(&b.2)) {
+                best = Some((*u, *gains, score));
+                best_points = points;
+            }
+        }
+        if self.parent.is_some() {
+            let rate = successes as f64 / self.candidates.len() as f64;
+            self.sigma =
+                (self.sigma * libm::exp(0.8 * (rate - 0.2) / 0.8)).clamp(SIGMA_MIN, SIGMA_MAX);
+        }
+        self.parent = best;
+        self.parent_points = best_points;
+    }
+
+    fn ask_held_out(&mut self) {
+        let held = self.held_out().to_vec();
+        let mut pending = self.runs_of(&Gains::of(&self.base), self.base.gain_units, &held);
+        if let Some((_, gains, score)) = self.parent {
+            if score.violation == 0.0 {
+                pending.extend(self.runs_of(&gains, self.options.units, &held));
+            }
+        }
+        self.pending = pending;
+    }
+
+    fn finish(&mut self, metrics: &[Metrics]) {
+        let Some((_, gains, train)) = self.parent.filter(|p| p.2.violation == 0.0) else {
+            return;
+        };
+        let n = self.points.len() * HELD_OUT_SEEDS;
+        if metrics.len() < 2 * n {
+            return;
+        }
+        let (before, after) = metrics.split_at(n);
+        let reference: Vec<(f64, f64)> =
+            before.chunks(HELD_OUT_SEEDS).map(mean_itae_joule).collect();
+        let (held, scores) = self.score(after, HELD_OUT_SEEDS, &reference);
+        let per_point = self
+            .points
+            .iter()
+            .zip(
+                before
+                    .chunks(HELD_OUT_SEEDS)
+                    .zip(after.chunks(HELD_OUT_SEEDS)),
+            )
+            .zip(scores.iter().zip(&self.parent_points))
+            .map(|((p, (b, a)), (&score, &train_score))| PointReport {
+                phi_deg: p.phi_deg,
+                mu: p.mu,
+                train_score,
+                before: mean_metrics(b),
+                after: mean_metrics(a),
+                score,
+                never_worse: score <= 1.0,
+            })
+            .collect();
+        let gain_check = self.check_at(&gains, self.worst_point);
+        let gain_check_ok = gain_check.all_hold()
+            && self
+                .points
+                .iter()
+                .all(|p| self.check_at(&gains, *p).all_hold());
+        let mut tuned = self.base.clone();
+        gains.apply(&mut tuned, self.options.units);
+        let mut params: Vec<(&'static str, f64)> =
+            TUNED_KEYS.iter().copied().zip(gains.values).collect();
+        params.push(("eps", tuned.eps));
+        self.result = Some(TuneResult {
+            link: link::encode(&tuned),
+            params,
+            units: self.options.units,
+            per_point,
+            gain_check_ok,
+            gain_check,
+            lambda0_ctrl: self.bounds.lambda0_ctrl,
+            lambda0_obs: self.bounds.lambda0_obs,
+            worst_point: self.worst_point,
+            train_score: train.value,
+            held_out_score: held.value,
+            train_seeds: self.train().to_vec(),
+            held_out_seeds: self.held_out().to_vec(),
+            candidates: self.ran,
+            rejected: self.rejected,
+            runs: self.runs,
+            options: self.options.clone(),
+        });
+    }
+
+    /// Once done: the result, or why there is none.
+    pub fn outcome(&self) -> Result<&TuneResult, TuneError> {
+        if let Some(r) = &self.result {
+            return Ok(r);
+        }
+        // The best candidate's worst point.
+        let (worst_score, point) = self.parent_points.iter().zip(&self.points).fold(
+            (f64::NEG_INFINITY, self.worst_point),
+            |(w, at), (&v, p)| {
+                if v > w {
+                    (v, *p)
+                } else {
+                    (w, at)
+                }
+            },
+        );
+        Err(TuneError::NoImprovement {
+            worst_score,
+            phi_deg: point.phi_deg,
+            mu: point.mu,
+            candidates: self.ran,
+        })
+    }
+}
+
+fn units_name(u: GainUnits) -> &'static str {
+    match u {
+        GainUnits::Radians => "rad",
+        GainUnits::Degrees => "deg",
+    }
+}
+
+/// The mean ITAE and Joule index of some runs.
+fn mean_itae_joule(metrics: &[Metrics]) -> (f64, f64) {
+    let n = metrics.len().max(1) as f64;
+    let itae = metrics.iter().map(|m| m.itae_deg_s).sum::<f64>() / n;
+    let joule = metrics.iter().map(|m| m.joule_ma2s).sum::<f64>() / n;
+    (itae, joule)
+}
+
+/// The field-wise mean of some runs' metrics; an optional field is `None`
+/// if any run's is.
+fn mean_metrics(metrics: &[Metrics]) -> Metrics {
+    let n = metrics.len().max(1) as f64;
+    let mean = |f: fn(&Metrics) -> f64| metrics.iter().map(f).sum::<f64>() / n;
+    let mean_opt = |f: fn(&Metrics) -> Option<f64>| {
+        metrics
+            .iter()
+            .map(f)
+            .try_fold(0.0, |acc, v| v.map(|v| acc + v))
+            .map(|s| s / n)
+    };
+    Metrics {
+        sse_deg: mean_opt(|m| m.sse_deg),
+        overshoot_deg: mean_opt(|m| m.overshoot_deg),
+        rise_time_s: mean_opt(|m| m.rise_time_s),
+        itae_deg_s: mean(|m| m.itae_deg_s),
+        joule_ma2s: mean(|m| m.joule_ma2s),
+        sigma_obs_deg_s: mean(|m| m.sigma_obs_deg_s),
+        sigma_bd_deg_s: mean(|m| m.sigma_bd_deg_s),
+        mae_deg: mean_opt(|m| m.mae_deg),
+        max_delay_s: mean_opt(|m| m.max_delay_s),
+    }
+}
+
+/// Runs a whole tune here, step by step, calling `on_step` after each.
+///
+/// ```no_run
+/// use bowden_core::tune::{tune, TuneOptions};
+/// use bowden_core::Scenario;
+/// let r = tune(&Scenario::default(), TuneOptions::default(), |_| {}).unwrap();
+/// assert!(r.gain_check_ok);
+/// ```
+pub fn tune(
+    base: &Scenario,
+    options: TuneOptions,
+    mut on_step: impl FnMut(Progress),
+) -> Result<TuneResult, TuneError> {
+    let mut tuner = Tuner::new(base, options)?;
+    while !tuner.is_done() {
+        let metrics: Vec<Metrics> = tuner
+            .pending()
+            .iter()
+            .map(|s| Metrics::of(&crate::sim::run(s), s))
+            .collect();
+        tuner.tell(&metrics)?;
+        on_step(tuner.progress());
+    }
+    tuner.outcome().cloned()
+}
+
+/// The tune as JSON: `link`, `params`, `gain_units`, `per_phi` (each grid
+/// point's φ, μ, `before` and `after` metrics on the held-out seeds and
+/// the score), `gain_check_ok`, and what the tune was. What `bowden tune
+/// --format json` prints and the page shows; a non-finite number is null.
+#[cfg(feature = "serde")]
+pub fn to_json(r: &TuneResult) -> serde_json::Value {
+    use crate::calibrate::finite_json as finite;
+    let params: serde_json::Map<String, serde_json::Value> = r
+        .params
+        .iter()
+        .map(|(k, v)| (String::from(*k), finite(*v)))
+        .collect();
+    let metrics = |m: &Metrics| serde_json::to_value(m).unwrap_or(serde_json::Value::Null);
+    let per_phi: Vec<serde_json::Value> = r
+        .per_point
+        .iter()
+        .map(|p| {
+            serde_json::json!({
+                "phi_deg": p.phi_deg,
+                "mu": p.mu,
+                "before": metrics(&p.before),
+                "after": metrics(&p.after),
+                "train_score": finite(p.train_score),
+                "score": finite(p.score),
+                "never_worse": p.never_worse,
+            })
+        })
+        .collect();
+    let failures: Vec<String> = r
+        .gain_check
+        .conditions
+        .iter()
+        .filter(|c| !c.holds)
+        .map(|c| format!("{} {}: {}", c.equation, c.inequality, c.detail))
+        .collect();
+    serde_json::json!({
+        "link": r.link,
+        "params": params,
+        "gain_units": units_name(r.units),
+        "per_phi": per_phi,
+        "gain_check_ok": r.gain_check_ok,
+        "gain_check_failures": failures,
+        "never_worse": r.never_worse(),
+        "lambda0": {
+            "ctrl": finite(r.lambda0_ctrl),
+            "obs": finite(r.lambda0_obs),
+            "phi_deg": r.worst_point.phi_deg,
+            "mu": r.worst_point.mu,
+        },
+        "objective": r.options.objective.name(),
+        "over": r.options.over.name(),
+        "seed": r.options.seed,
+        "train_seeds": r.train_seeds,
+        "held_out_seeds": r.held_out_seeds,
+        "train_score": finite(r.train_score),
+        "held_out_score": finite(r.held_out_score),
+        "generations": r.options.generations,
+        "offspring": r.options.offspring,
+        "candidates": r.candidates,
+        "rejected": r.rejected,
+        "runs": r.runs,
+    })
+}
