@@ -2,7 +2,7 @@
 // a time on the Rust core and posts back its result. It decides nothing:
 // each job is one call of bowden_wasm.
 
-import init, { amplitudeRatio, calibrationDescend, calibrationFinish, calibrationSearch, identify, lessonStep, Sim, table1Assemble, table1Cell } from '../pkg/bowden_wasm.js';
+import init, { amplitudeRatio, calibrationDescend, calibrationFinish, calibrationSearch, identify, lessonStep, Sim, table1Assemble, table1Cell, tuneRuns } from '../pkg/bowden_wasm.js';
 
 const ready = init();
 
@@ -15,6 +15,8 @@ function perform(job) {
       return table1Assemble(job.link, job.cells);
     case 'identify':
       return identify(job.files, job.keys);
+    case 'tune-runs':
+      return tuneRuns(job.links);
     case 'lesson-step':
       return lessonStep(job.lesson, job.step);
     case 'ratio':

@@ -19,6 +19,7 @@ import { LessonPanel, parseLessonFragment, setupPresets } from './lessons.js';
 import { Presentation } from './present.js';
 import { registerOffline } from './offline.js';
 import { setupIdentify } from './identify.js';
+import { setupTune } from './tune.js';
 
 const $ = (id) => document.getElementById(id);
 const status = $('status');
@@ -576,6 +577,7 @@ async function main() {
   setupEmbedDialog({ getLink: () => sim.link() });
   setupIdentify({ pool, open: openFragment });
   setupCalibration({ pool, getLink: () => sim.link(), get: (key) => sim.get(key), open: openFragment });
+  setupTune({ pool, getLink: () => sim.link(), open: openFragment });
   document.body.dataset.ready = 'true';
   // After the page is up: the worker then caches this build for offline use.
   registerOffline();

@@ -254,7 +254,7 @@ fn main() -> ExitCode {
             generations,
             format,
         } => {
-            let args = tune::Args {
+            let args = bowden_core::tune::TuneText {
                 phi: &phi,
                 mu: mu.as_deref(),
                 objective: &objective,

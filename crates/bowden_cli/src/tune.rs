@@ -1,45 +1,17 @@
 //! `bowden tune`: the flags read into the core's options, the tune run
 //! step by step with its progress on stderr, and the Markdown report.
 
-use bowden_core::tune::{self as core_tune, TuneError, TuneOptions, TuneResult};
+use bowden_core::tune::{self as core_tune, TuneError, TuneResult, TuneText};
 use bowden_core::Scenario;
-
-/// The flags as given.
-pub struct Args<'a> {
-    pub phi: &'a str,
-    pub mu: Option<&'a str>,
-    pub objective: &'a str,
-    pub over: &'a str,
-    pub seed: &'a str,
-    pub units: &'a str,
-    pub generations: usize,
-}
-
-/// The options of `args`, or the first bad flag.
-pub fn options(args: &Args<'_>) -> Result<TuneOptions, TuneError> {
-    Ok(TuneOptions {
-        phis_deg: core_tune::parse_range("--phi", "phi_deg", args.phi)?,
-        mus: match args.mu {
-            Some(text) => core_tune::parse_range("--mu", "mu", text)?,
-            None => Vec::new(),
-        },
-        objective: core_tune::Objective::parse(args.objective)?,
-        over: core_tune::Over::parse(args.over)?,
-        seed: core_tune::parse_seed(args.seed)?,
-        units: core_tune::parse_units(args.units)?,
-        generations: args.generations,
-        ..TuneOptions::default()
-    })
-}
 
 /// The tune of `base`, or a message and the exit code: 2 for bad input, 1
 /// when no candidate beat the base.
-pub fn run(base: &Scenario, args: &Args<'_>) -> Result<TuneResult, (String, u8)> {
+pub fn run(base: &Scenario, args: &TuneText<'_>) -> Result<TuneResult, (String, u8)> {
     let fail = |e: TuneError| {
         let code = if e.is_bad_input() { 2 } else { 1 };
         (e.to_string(), code)
     };
-    let options = options(args).map_err(fail)?;
+    let options = args.options().map_err(fail)?;
     core_tune::tune(base, options, |_| {}).map_err(fail)
 }
 

@@ -487,6 +487,45 @@ impl Default for TuneOptions {
     }
 }
 
+/// The options as `bowden tune`'s flags and the page's fields give them,
+/// as text, read by [`TuneText::options`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TuneText<'a> {
+    /// `--phi`: `LO:HI:N` or `LO:HI`, deg.
+    pub phi: &'a str,
+    /// `--mu`: `LO:HI` or `LO:HI:N`; `None`: the base's μ.
+    pub mu: Option<&'a str>,
+    /// `--objective`: `itae` or `itae+joule`.
+    pub objective: &'a str,
+    /// `--over`: `worst` or `mean`.
+    pub over: &'a str,
+    /// `--seed`: a whole number from 0 to 2³² − 1.
+    pub seed: &'a str,
+    /// `--units`: `rad` or `deg`.
+    pub units: &'a str,
+    /// `--generations`.
+    pub generations: usize,
+}
+
+impl TuneText<'_> {
+    /// The options, or the first bad one.
+    pub fn options(&self) -> Result<TuneOptions, TuneError> {
+        Ok(TuneOptions {
+            phis_deg: parse_range("--phi", "phi_deg", self.phi)?,
+            mus: match self.mu {
+                Some(text) => parse_range("--mu", "mu", text)?,
+                None => Vec::new(),
+            },
+            objective: Objective::parse(self.objective)?,
+            over: Over::parse(self.over)?,
+            seed: parse_seed(self.seed)?,
+            units: parse_units(self.units)?,
+            generations: self.generations,
+            ..TuneOptions::default()
+        })
+    }
+}
+
 /// The seven tuned gains (and ε = 1 − α by (16)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gains {

@@ -602,3 +602,98 @@ impl Sim {
         Ok(summary.to_json())
     }
 }
+
+/// A tune in progress, as `bowden tune` runs it (`bowden_core::tune`):
+/// the page asks it for its pending runs, has its workers run them with
+/// [`tune_runs`], and tells it their metrics, step by step; between steps
+/// it reports progress and can be dropped (cancelled).
+#[wasm_bindgen]
+pub struct TuneSession {
+    tuner: bowden_core::tune::Tuner,
+}
+
+#[wasm_bindgen]
+impl TuneSession {
+    /// A tune of the scenario of `link` with the options as `bowden tune`'s
+    /// flags take them (`mu` empty: the link's μ), checked before any work.
+    #[wasm_bindgen(constructor)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        link: &str,
+        phi: &str,
+        mu: &str,
+        objective: &str,
+        over: &str,
+        seed: &str,
+        units: &str,
+        generations: usize,
+    ) -> Result<TuneSession, JsError> {
+        let base = link::decode(link).map_err(|e| JsError::new(&format!("link: {e}")))?;
+        let text = bowden_core::tune::TuneText {
+            phi,
+            mu: (!mu.trim().is_empty()).then_some(mu),
+            objective,
+            over,
+            seed,
+            units,
+            generations,
+        };
+        let options = text.options().map_err(|e| JsError::new(&e.to_string()))?;
+        let tuner = bowden_core::tune::Tuner::new(&base, options)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Self { tuner })
+    }
+
+    /// The links of the current step's runs, in the order [`Self::tell`]
+    /// wants their metrics.
+    pub fn pending(&self) -> Vec<String> {
+        self.tuner.pending_links()
+    }
+
+    /// The metrics of the pending runs, in order (what [`tune_runs`]
+    /// returns, concatenated): moves to the next step.
+    pub fn tell(&mut self, metrics: JsValue) -> Result<(), JsError> {
+        let metrics: Vec<Metrics> =
+            serde_wasm_bindgen::from_value(metrics).map_err(|e| JsError::new(&e.to_string()))?;
+        self.tuner
+            .tell(&metrics)
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// `{step, steps, runs, candidates, best}`.
+    pub fn progress(&self) -> Result<JsValue, JsError> {
+        to_js(&self.tuner.progress())
+    }
+
+    /// Whether the tune is over.
+    #[wasm_bindgen(js_name = isDone)]
+    pub fn is_done(&self) -> bool {
+        self.tuner.is_done()
+    }
+
+    /// Once done, the JSON text `bowden tune --format json` prints for the
+    /// same link and flags, byte for byte; or why there is no result.
+    pub fn json(&self) -> Result<String, JsError> {
+        let r = self
+            .tuner
+            .outcome()
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let mut text = serde_json::to_string_pretty(&bowden_core::tune::to_json(r))
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        text.push('\n');
+        Ok(text)
+    }
+}
+
+/// Runs each of `links` (a [`TuneSession`]'s pending runs) and returns
+/// their metrics, in order: a worker's share of a tune's step.
+#[wasm_bindgen(js_name = tuneRuns)]
+pub fn tune_runs(links: Vec<String>) -> Result<JsValue, JsError> {
+    let mut out = Vec::with_capacity(links.len());
+    for l in &links {
+        let s = link::decode(l).map_err(|e| JsError::new(&e.to_string()))?;
+        out.push(Metrics::of(&run(&s), &s));
+    }
+    // Numbers cross as JS numbers, exactly; `None` as null.
+    to_js(&out)
+}
