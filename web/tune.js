@@ -127,7 +127,12 @@ export function setupTune({ pool, getLink, open }) {
       show(result, text, tuneCommand(link, form));
       panel.dataset.result = text;
       panel.dataset.seconds = seconds.toFixed(2);
-      finishUi(`Tuned in ${seconds.toFixed(1)} s, ${result.runs} runs in ${pool.size} workers.`);
+      const worse = result.per_phi.filter((p) => !p.never_worse).map((p) => `φ = ${p.phi_deg}°, μ = ${p.mu}`);
+      if (worse.length) {
+        finishUi(`Tuned in ${seconds.toFixed(1)} s, but worse than the current gains on the held-out seeds at ${worse.join(', ')}: try another seed, more generations or a narrower range.`, true);
+      } else {
+        finishUi(`Tuned in ${seconds.toFixed(1)} s, ${result.runs} runs in ${pool.size} workers.`);
+      }
     } catch (err) {
       if (!alive()) return;
       finishUi(err instanceof Cancelled ? 'Tune cancelled; nothing was changed.' : String(err?.message ?? err), !(err instanceof Cancelled));

@@ -1,6 +1,7 @@
 // Shared set-up of the browser tests: Debian's Chromium, driven by
 // playwright-core, with the flags this machine needs and a fresh profile.
-import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import { after, before } from 'node:test';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -106,4 +107,23 @@ export function sharedBrowser() {
     return { page, errors };
   };
   return shared;
+}
+
+/** axe-core's source, evaluated in the page (past its CSP, as a tool would). */
+const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
+const WCAG = { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa'] } };
+
+/**
+ * axe-core's WCAG 2 A/AA violations in `target` (a page or a frame), within
+ * the selector `context` if given, each as one line.
+ */
+export async function axeViolations(target, context) {
+  await target.evaluate(AXE);
+  return target.evaluate(
+    async ([ctx, options]) => {
+      const r = await window.axe.run(ctx ?? document, options);
+      return r.violations.map((v) => `${v.id}: ${v.nodes.map((n) => `${n.target.join(' ')} ${n.any[0]?.message ?? ''}`).join(' | ')}`);
+    },
+    [context, WCAG],
+  );
 }

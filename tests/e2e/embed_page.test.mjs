@@ -5,11 +5,10 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, readFileSync } from 'node:fs';
+import { mkdirSync } from 'node:fs';
 import { createServer } from 'node:http';
-import { createRequire } from 'node:module';
 import { join } from 'node:path';
-import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, launch } from './browser.mjs';
+import { ARTIFACTS, axeViolations, BASE_URL, CLI, collectErrors, goto, launch } from './browser.mjs';
 
 let browser;
 let host;
@@ -266,21 +265,6 @@ test('the plot key picks the embed\'s plot, and an unknown plot or a bad link sa
   assert.deepEqual(errors, []);
   await page.close();
 });
-
-/** axe-core's source, evaluated in the page (past its CSP, as a tool would). */
-const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
-const WCAG = { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa'] } };
-
-async function axeViolations(target, context) {
-  await target.evaluate(AXE);
-  return target.evaluate(
-    async ([ctx, options]) => {
-      const r = await window.axe.run(ctx ?? document, options);
-      return r.violations.map((v) => `${v.id}: ${v.nodes.map((n) => `${n.target.join(' ')} ${n.any[0]?.message ?? ''}`).join(' | ')}`);
-    },
-    [context, WCAG],
-  );
-}
 
 for (const colorScheme of ['light', 'dark']) {
   test(`axe-core finds no WCAG 2 A/AA violation on the embed page in a frame, or in the Embed dialog, in the ${colorScheme} theme`, async () => {

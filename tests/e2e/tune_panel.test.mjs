@@ -6,7 +6,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { join } from 'node:path';
-import { ARTIFACTS, CLI, sharedBrowser } from './browser.mjs';
+import { ARTIFACTS, axeViolations, CLI, sharedBrowser } from './browser.mjs';
 
 const shared = sharedBrowser();
 const cli = (args) => execFileSync(CLI, args, { encoding: 'utf8' });
@@ -40,6 +40,7 @@ test('a 4-angle tune shows its progress, prints the CLI’s JSON and opens its l
   assert.equal(await page.locator('#tune-points tbody tr').count(), 4);
   assert.match(await page.textContent('#tune-status'), /^Tuned in \d+\.\d s, \d+ runs in \d+ workers\.$/);
   await page.locator('#tune-panel').screenshot({ path: join(ARTIFACTS, 'tune-1366.png') });
+  assert.deepEqual(await axeViolations(page, '#tune-panel'), []);
 
   await page.click('#tune-open');
   await page.waitForFunction((l) => location.hash === `#${l}`, r.link);
@@ -67,7 +68,7 @@ test('Cancel stops a tune between steps and leaves nothing changed', async () =>
   await page.close();
 });
 
-test('bad ranges get the CLI’s one line, at 390 px too', async () => {
+test('bad ranges get the CLI’s one line, and a result fits a 390 px phone', async () => {
   const { page, errors } = await openTune({ width: 390, height: 844 });
   for (const [phi, mu, want] of [
     ['90:90:0', '', '--phi: `90:90:0` is an empty range (N = 0); allowed: LO:HI or LO:HI:N, N points from LO to HI, LO ≤ HI and N ≥ 1'],
@@ -80,8 +81,14 @@ test('bad ranges get the CLI’s one line, at 390 px too', async () => {
     await page.waitForFunction(() => document.getElementById('tune-status').classList.contains('error'));
     assert.equal(await page.textContent('#tune-status'), want);
   }
-  await page.fill('#tune-phi', '0:360:4');
+  // A short tune's result fits the phone: only the tables scroll sideways.
+  await page.fill('#tune-phi', '0:360:2');
   await page.fill('#tune-mu', '');
+  await page.fill('#tune-seed', '6');
+  await page.fill('#tune-generations', '6');
+  await page.click('#tune-start');
+  await page.waitForSelector('#tune-panel[data-result]', { timeout: 60000 });
+  assert.equal(await page.evaluate(() => document.documentElement.scrollWidth), 390);
   await page.locator('#tune-panel').screenshot({ path: join(ARTIFACTS, 'tune-390.png') });
   assert.deepEqual(errors, []);
   await page.close();

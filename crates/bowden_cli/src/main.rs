@@ -268,10 +268,20 @@ fn main() -> ExitCode {
                 .map_err(|m| (m, 2))
                 .and_then(|s| tune::run(&s, &args))
             {
-                Ok(r) => write_stdout(&match format {
-                    TableFormat::Json => json(&bowden_core::tune::to_json(&r)),
-                    TableFormat::Md => tune::markdown(&r),
-                }),
+                Ok(r) => {
+                    let code = write_stdout(&match format {
+                        TableFormat::Json => json(&bowden_core::tune::to_json(&r)),
+                        TableFormat::Md => tune::markdown(&r),
+                    });
+                    // Printed, but not what was asked for: say so, exit 1.
+                    match tune::held_out_failure(&r) {
+                        Some(message) => {
+                            eprintln!("bowden: {message}");
+                            ExitCode::FAILURE
+                        }
+                        None => code,
+                    }
+                }
                 Err((message, code)) => {
                     eprintln!("bowden: {message}");
                     ExitCode::from(code)

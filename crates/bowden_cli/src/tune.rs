@@ -15,6 +15,23 @@ pub fn run(base: &Scenario, args: &TuneText<'_>) -> Result<TuneResult, (String, 
     core_tune::tune(base, options, |_| {}).map_err(fail)
 }
 
+/// The line that says where the tuned gains are worse than the link's on
+/// the held-out seeds, if they are anywhere.
+pub fn held_out_failure(r: &TuneResult) -> Option<String> {
+    let worse: Vec<String> = r
+        .per_point
+        .iter()
+        .filter(|p| !p.never_worse)
+        .map(|p| format!("φ = {}°, μ = {} (score {:.3})", p.phi_deg, p.mu, p.score))
+        .collect();
+    (!worse.is_empty()).then(|| {
+        format!(
+            "the tuned gains are worse than the link's on the held-out seeds at {}; allowed: another --seed, more --generations or a narrower range",
+            worse.join(", ")
+        )
+    })
+}
+
 /// The report: the tuned values, then each point before and after.
 pub fn markdown(r: &TuneResult) -> String {
     let mut out = String::from("| parameter | tuned |\n|---|---:|\n");

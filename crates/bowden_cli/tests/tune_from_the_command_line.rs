@@ -105,6 +105,6 @@ fn a_search_that_finds_nothing_better_exits_1_and_says_where() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("no candidate of 8 scored at most 0.95 of the base at every point; the best scored 1.035 at φ = 0°"), "{err}");
+    assert!(err.contains("no candidate of 8 scored at most 0.95 of the base at every point; the best scored 1.044 at φ = 0°"), "{err}");
     assert!(out.stdout.is_empty());
 }

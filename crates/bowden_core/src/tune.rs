@@ -5,9 +5,10 @@
 //! - **Objective.** Each grid point (φ, μ) scores a candidate by its ITAE
 //!   (20), or by its ITAE and its Joule index (21) with equal weights, each
 //!   divided by what the base's own gains (the paper's, at the defaults)
-//!   give at that point: the base scores 1 everywhere. The tune minimises
-//!   the worst or the mean of the points' scores ([`Over`]), each the mean
-//!   over [`TRAIN_SEEDS`] noise seeds.
+//!   give at that point on the same noise seed: the base scores 1
+//!   everywhere. A point's score is the worst of its [`TRAIN_SEEDS`]
+//!   seeds' in the search, their mean in the held-out check. The tune
+//!   minimises the worst or the mean of the points' scores ([`Over`]).
 //! - **Acceptance.** A candidate that scores above [`ACCEPT`] at any point
 //!   is rejected, whatever its aggregate: the tuned gains are meant to be
 //!   no worse than the base's at every bend, with a margin for the seed
@@ -62,15 +63,16 @@ use crate::text::Shown;
 pub const TUNED_KEYS: [&str; 7] = ["l1", "l2", "alpha", "k1", "k2", "k3", "k4"];
 
 /// Noise seeds each candidate is run with, per grid point.
-pub const TRAIN_SEEDS: usize = 2;
+pub const TRAIN_SEEDS: usize = 3;
 
 /// Noise seeds of the held-out check, none of them a training seed.
 pub const HELD_OUT_SEEDS: usize = 3;
 
-/// The highest score a candidate may have at any grid point (the base
-/// scores 1): 5 % better, so that the noise between seeds (about ±4 % of
-/// the ITAE from one seed to another at the defaults) does not make a
-/// candidate that is better on the training seeds worse on others.
+/// The highest score a candidate may have at any grid point, on its worst
+/// training seed (the base scores 1): 5 % better, so that the noise
+/// between seeds (about ±4 % of the ITAE from one seed to another at the
+/// defaults) does not make a candidate that is better on the training
+/// seeds worse on others.
 pub const ACCEPT: f64 = 0.95;
 
 /// The most points of a `--phi` or `--mu` range.
@@ -541,13 +543,15 @@ struct Bounds {
     lambda0_obs: f64,
 }
 
-/// α's range: (16) asks α = 1 − ε with ε in [1/2, 2/3], the table's ε.
+/// α's range: (16) asks α = 1 − ε with ε in [1/2, 2/3], the table's ε;
+/// the lower end rounded up to 4 decimals, so that ε = 1 − α, rounded to
+/// 4 digits too, stays within the table.
 fn alpha_range() -> (f64, f64) {
     let eps_max = match ParamSpec::find("eps").map(|s| s.kind) {
         Some(ParamKind::Number { max, .. }) => max,
         _ => 2.0 / 3.0,
     };
-    (1.0 - eps_max, 0.5)
+    (libm::ceil((1.0 - eps_max) * 1e4) / 1e4, 0.5)
 }
 
 /// `v` to 4 significant digits, as the shortest decimal that reads back to
@@ -649,7 +653,7 @@ impl Gains {
         s.l1 = l1;
         s.l2 = l2;
         s.alpha = alpha;
-        s.eps = 1.0 - alpha;
+        s.eps = four_digits(1.0 - alpha);
         s.k1 = k1;
         s.k2 = k2;
         s.k3 = k3;
@@ -659,7 +663,7 @@ impl Gains {
 
     /// Whether every value is within its row of the parameter table.
     fn within_table(&self) -> bool {
-        let eps = 1.0 - self.values[2];
+        let eps = four_digits(1.0 - self.values[2]);
         TUNED_KEYS
             .iter()
             .zip(self.values)
@@ -693,6 +697,16 @@ impl Score {
             core::cmp::Ordering::Equal => self.value < other.value,
         }
     }
+}
+
+/// How a point's seeds make its score.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SeedRule {
+    /// The worst seed's: the search's, so that a candidate that is better
+    /// on average but worse on one seed is not accepted.
+    Worst,
+    /// Their mean: the held-out check's.
+    Mean,
 }
 
 /// One grid point.
@@ -838,7 +852,7 @@ pub struct Tuner {
     /// The candidates of the current generation, `None` if rejected unrun.
     candidates: Vec<(Gains, [f64; 7], bool)>,
     /// The base's mean ITAE and Joule at each point on the training seeds.
-    reference: Vec<(f64, f64)>,
+    reference: Vec<Metrics>,
     parent: Option<([f64; 7], Gains, Score)>,
     /// The parent's score at each point on the training seeds.
     parent_points: Vec<f64>,
@@ -1006,7 +1020,7 @@ impl Tuner {
     /// The gain check of `gains` at the worst point, or the first failure.
     fn check_gains(&self, gains: &Gains) -> Result<GainCheck, String> {
         if !gains.within_table() {
-            let eps = 1.0 - gains.values[2];
+            let eps = four_digits(1.0 - gains.values[2]);
             let outside = TUNED_KEYS
                 .iter()
                 .zip(gains.values)
@@ -1114,17 +1128,29 @@ impl Tuner {
         &self,
         metrics: &[Metrics],
         seeds: usize,
-        reference: &[(f64, f64)],
+        reference: &[Metrics],
+        seed_rule: SeedRule,
     ) -> (Score, Vec<f64>) {
         let mut points = Vec::with_capacity(self.points.len());
-        for (i, chunk) in metrics.chunks(seeds).enumerate() {
-            let (itae, joule) = mean_itae_joule(chunk);
-            let (ref_itae, ref_joule) = reference[i];
-            let v = match self.options.objective {
-                Objective::Itae => itae / ref_itae,
-                Objective::ItaeJoule => 0.5 * (itae / ref_itae + joule / ref_joule),
+        for (chunk, base) in metrics.chunks(seeds).zip(reference.chunks(seeds)) {
+            // Each seed against the base on the same seed: the same noise.
+            let ratios = chunk.iter().zip(base).map(|(m, b)| {
+                let itae = m.itae_deg_s / b.itae_deg_s;
+                let v = match self.options.objective {
+                    Objective::Itae => itae,
+                    Objective::ItaeJoule => 0.5 * (itae + m.joule_ma2s / b.joule_ma2s),
+                };
+                if v.is_finite() {
+                    v
+                } else {
+                    f64::INFINITY
+                }
+            });
+            let v = match seed_rule {
+                SeedRule::Worst => ratios.fold(f64::NEG_INFINITY, f64::max),
+                SeedRule::Mean => ratios.sum::<f64>() / chunk.len().max(1) as f64,
             };
-            points.push(if v.is_finite() { v } else { f64::INFINITY });
+            points.push(v);
         }
         let worst = points.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let value = match self.options.over {
@@ -1150,7 +1176,7 @@ impl Tuner {
         self.runs += metrics.len();
         match self.phase.clone() {
             Phase::Reference => {
-                self.reference = metrics.chunks(TRAIN_SEEDS).map(mean_itae_joule).collect();
+                self.reference = metrics.to_vec();
                 self.phase = Phase::Generation(0);
                 self.ask(0);
             }
@@ -1221,7 +1247,12 @@ impl Tuner {
                 continue;
             }
             self.ran += 1;
-            let (score, points) = self.score(&metrics[at..at + per], TRAIN_SEEDS, &self.reference);
+            let (score, points) = self.score(
+                &metrics[at..at + per],
+                TRAIN_SEEDS,
+                &self.reference,
+                SeedRule::Worst,
+            );
             at += per;
             if score.better_than(&parent_score) {
                 successes += 1;
@@ -1260,9 +1291,7 @@ impl Tuner {
             return;
         }
         let (before, after) = metrics.split_at(n);
-        let reference: Vec<(f64, f64)> =
-            before.chunks(HELD_OUT_SEEDS).map(mean_itae_joule).collect();
-        let (held, scores) = self.score(after, HELD_OUT_SEEDS, &reference);
+        let (held, scores) = self.score(after, HELD_OUT_SEEDS, before, SeedRule::Mean);
         let per_point = self
             .points
             .iter()
@@ -1344,14 +1373,6 @@ fn units_name(u: GainUnits) -> &'static str {
         GainUnits::Radians => "rad",
         GainUnits::Degrees => "deg",
     }
-}
-
-/// The mean ITAE and Joule index of some runs.
-fn mean_itae_joule(metrics: &[Metrics]) -> (f64, f64) {
-    let n = metrics.len().max(1) as f64;
-    let itae = metrics.iter().map(|m| m.itae_deg_s).sum::<f64>() / n;
-    let joule = metrics.iter().map(|m| m.joule_ma2s).sum::<f64>() / n;
-    (itae, joule)
 }
 
 /// The field-wise mean of some runs' metrics; an optional field is `None`

@@ -72,7 +72,7 @@ fn the_step_api_gives_the_one_call_tune_bit_for_bit_with_its_runs_done_out_of_or
     let options = TuneOptions {
         phis_deg: vec![0.0, 360.0],
         generations: 6,
-        seed: 5,
+        seed: 6,
         ..TuneOptions::default()
     };
     let whole = tune(&Scenario::default(), options.clone(), |_| {}).unwrap();
@@ -107,7 +107,7 @@ fn the_step_api_gives_the_one_call_tune_bit_for_bit_with_its_runs_done_out_of_or
     // Another seed searches elsewhere.
     let other = tune(
         &Scenario::default(),
-        TuneOptions { seed: 6, ..options },
+        TuneOptions { seed: 2, ..options },
         |_| {},
     )
     .unwrap();
