@@ -108,3 +108,39 @@ fn a_search_that_finds_nothing_better_exits_1_and_says_where() {
     assert!(err.contains("no candidate of 8 scored at most 0.95 of the base at every point; the best scored 1.044 at φ = 0°"), "{err}");
     assert!(out.stdout.is_empty());
 }
+
+#[test]
+fn a_tune_from_a_link_keeps_its_scenario_and_beats_its_own_gains() {
+    // A loaded arm and Fig. 11's gains, over two bends.
+    let base = "v=2&load_kg=0.25&l1=6&k1=600";
+    let out = bowden(&[
+        "tune", "--link", base, "--phi", "90:180:2", "--format", "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let link = v["link"].as_str().unwrap();
+    assert!(link.contains("load_kg=0.25"), "{link}");
+    for p in v["per_phi"].as_array().unwrap() {
+        assert_eq!(p["never_worse"], true, "{p}");
+        assert!(p["score"].as_f64().unwrap() <= 1.0);
+    }
+    // "before" is the link's own gains (Fig. 11's, loaded) on the held-out
+    // seeds: the mean of what `bowden run` gives on each.
+    let seeds = v["held_out_seeds"].as_array().unwrap();
+    let itae: Vec<f64> = seeds
+        .iter()
+        .map(|seed| {
+            let link = format!("{base}&phi_deg=90&seed={seed}");
+            let out = bowden(&["run", "--link", &link]);
+            let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            r["metrics"]["itae_deg_s"].as_f64().unwrap()
+        })
+        .collect();
+    let mean = itae.iter().sum::<f64>() / itae.len() as f64;
+    assert_eq!(v["per_phi"][0]["before"]["itae_deg_s"].as_f64(), Some(mean));
+    assert_eq!(v["gain_check_ok"], true);
+}

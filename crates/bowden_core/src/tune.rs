@@ -1004,6 +1004,16 @@ impl Tuner {
                 + 2 * HELD_OUT_SEEDS)
     }
 
+    /// λ0 of (14) (rad/s²) and of (19) (in the tune's units), and the grid
+    /// point where the disturbance bound they come from is largest.
+    pub fn lambda0(&self) -> (f64, f64, Point) {
+        (
+            self.bounds.lambda0_ctrl,
+            self.bounds.lambda0_obs,
+            self.worst_point,
+        )
+    }
+
     /// The most runs this tune takes.
     pub fn runs_bound(&self) -> usize {
         Self::runs_bound_of(self.points.len(), &self.options)

@@ -3,8 +3,9 @@
 //! noise seeds the search never saw; the same bits however its runs are
 //! scheduled.
 
-use bowden_core::gain_check::check;
+use bowden_core::gain_check::{check, disturbance_bound_rad_s2};
 use bowden_core::tune::{tune, TuneError, TuneOptions, Tuner, ACCEPT};
+use bowden_core::GainUnits;
 use bowden_core::{link, run, Metrics, Scenario};
 
 fn mean_itae(s: &Scenario, seeds: &[u32]) -> f64 {
@@ -149,4 +150,40 @@ fn a_range_where_no_gains_in_the_table_can_pass_is_refused_before_any_run() {
         "{text}"
     );
     assert!(!text.contains('\n'));
+}
+
+#[test]
+fn lambda0_is_the_largest_disturbance_bound_over_the_phi_mu_grid_in_each_condition_s_units() {
+    let phis = [0.0, 120.0, 240.0, 360.0];
+    let mus = [0.05, 0.125, 0.2];
+    let mut largest = (0.0, 0.0, 0.0);
+    for phi in phis {
+        for mu in mus {
+            let s = Scenario {
+                phi_deg: phi,
+                mu,
+                ..Scenario::default()
+            };
+            let b = disturbance_bound_rad_s2(&s);
+            if b > largest.0 {
+                largest = (b, phi, mu);
+            }
+        }
+    }
+    for units in [GainUnits::Radians, GainUnits::Degrees] {
+        let options = TuneOptions {
+            phis_deg: phis.to_vec(),
+            mus: mus.to_vec(),
+            units,
+            ..TuneOptions::default()
+        };
+        let (ctrl, obs, at) = Tuner::new(&Scenario::default(), options).unwrap().lambda0();
+        // Not at the largest φ and μ: the inertia (8) grows with e^{μφ} too.
+        assert_eq!((at.phi_deg, at.mu), (largest.1, largest.2));
+        assert_ne!((at.phi_deg, at.mu), (360.0, 0.2));
+        // (14) compares λ1 with the bound in rad/s² in either units (the
+        // law's output is applied as it is); (19) takes it in the law's.
+        assert_eq!(ctrl, largest.0);
+        assert_eq!(obs, largest.0 * units.per_rad());
+    }
 }
