@@ -205,6 +205,25 @@ fn column(header: &[&str], names: &[&str]) -> Option<usize> {
 /// Reads a recording: the CLI's `run --format csv` (`t_s`, `theta_s_deg`,
 /// `tau_nm`) or the rig's (`t_s`, `theta_deg`, `tau_cmd_nm`). Lines that
 /// start with `#` are comments.
+///
+/// A rig recording's angle is one period old: each row holds the torque
+/// its period commanded and the angle of the motor's reply to the command
+/// before, which the loop computed it from (bowden_rig's session runs on
+/// feedback one period old). So the angle of row k + 1 is the angle at row
+/// k's time, and it is read so; the last row's torque, whose angle no row
+/// holds, is dropped.
+///
+/// ```
+/// use bowden_core::ident::parse_csv;
+/// let mut rig = String::from("t_s,theta_deg,tau_cmd_nm\n");
+/// for k in 0..60 {
+///     rig.push_str(&format!("{},{},{}\n", k as f64 * 0.005, k, 0.1));
+/// }
+/// let d = parse_csv("rig.csv", &rig).unwrap();
+/// assert_eq!(d.t_s.len(), 59);
+/// assert_eq!(d.theta_rad[0], 1f64.to_radians()); // row 1's angle, at row 0's time
+/// assert_eq!(d.t_s[0], 0.0);
+/// ```
 pub fn parse_csv(file: &str, text: &str) -> Result<RunData, IdentError> {
     let mut lines = text
         .lines()
@@ -227,6 +246,7 @@ pub fn parse_csv(file: &str, text: &str) -> Result<RunData, IdentError> {
         .ok_or_else(|| missing("theta_deg or theta_s_deg"))?;
     let itau = column(&header, &["tau_cmd_nm", "tau_nm"])
         .ok_or_else(|| missing("tau_cmd_nm or tau_nm"))?;
+    let rig = header[itau] == "tau_cmd_nm";
     let mut d = RunData {
         t_s: Vec::new(),
         theta_rad: Vec::new(),
@@ -264,6 +284,11 @@ pub fn parse_csv(file: &str, text: &str) -> Result<RunData, IdentError> {
         d.theta_rad.push(deg_to_rad(value(ith)?));
         d.tau_nm.push(value(itau)?);
     }
+    if rig && !d.t_s.is_empty() {
+        d.theta_rad.remove(0);
+        d.t_s.pop();
+        d.tau_nm.pop();
+    }
     if d.t_s.len() < MIN_ROWS {
         return Err(IdentError::TooFewRows {
             file: file.into(),
@@ -281,6 +306,67 @@ struct Row {
     v: f64,
     a: f64,
     tau: f64,
+}
+
+/// How far from even a window's sample times may be, as a share of its
+/// mean period, for the even Savitzky–Golay weights: a simulated run's
+/// times are even to rounding; a rig's, stamped when each period really
+/// ran, are not, and get a fit at their own times.
+const EVEN_WITHIN: f64 = 1e-6;
+
+/// One window's quadratic: the angle, velocity and acceleration at its
+/// centre and, for an uneven window, the weights of its periods' torques.
+struct Fit {
+    theta: f64,
+    v: f64,
+    a: f64,
+    weights: Option<Vec<f64>>,
+}
+
+/// The least-squares quadratic through a window sampled at uneven times
+/// `t` (angles `y`), about the centre time `t0`, and the weight of each
+/// period's held torque in its acceleration: the acceleration is Σ c_i y_i,
+/// and a constant acceleration a_j over the period from t_j to t_{j+1}
+/// moves each later sample by a_j Δ_j (t_i − t_j − Δ_j/2), so the period's
+/// weight is Σ_{i>j} c_i Δ_j (t_i − (t_j + t_{j+1})/2) (they sum to 1,
+/// as the even weights do). `None` when the times cannot carry a quadratic.
+fn uneven_fit(t: &[f64], y: &[f64], t0: f64) -> Option<Fit> {
+    let n = t.len();
+    let h = (t[n - 1] - t[0]) / (n - 1) as f64;
+    // Times about the centre in periods, so the normal equations stay well
+    // conditioned.
+    let u: Vec<f64> = t.iter().map(|ti| (ti - t0) / h).collect();
+    let mut m = nalgebra::Matrix3::<f64>::zeros();
+    let mut b = nalgebra::Vector3::<f64>::zeros();
+    for (ui, yi) in u.iter().zip(y) {
+        let x = nalgebra::Vector3::new(1.0, *ui, ui * ui);
+        m += x * x.transpose();
+        b += x * *yi;
+    }
+    let inv = m.try_inverse()?;
+    let c = inv * b;
+    // The acceleration's coefficient of each sample: 2/h² · row 2 of
+    // (XᵀX)⁻¹ times that sample's (1, u, u²).
+    let row = inv.row(2);
+    let per_sample: Vec<f64> = u
+        .iter()
+        .map(|ui| 2.0 / (h * h) * (row[0] + row[1] * ui + row[2] * ui * ui))
+        .collect();
+    let weights = (0..n - 1)
+        .map(|j| {
+            let (tj, tn) = (t[j], t[j + 1]);
+            let mid = 0.5 * (tj + tn);
+            (j + 1..n)
+                .map(|i| per_sample[i] * (tn - tj) * (t[i] - mid))
+                .sum::<f64>()
+        })
+        .collect();
+    Some(Fit {
+        theta: c[0],
+        v: c[1] / h,
+        a: 2.0 * c[2] / (h * h),
+        weights: Some(weights),
+    })
 }
 
 /// The equation rows of a recording: Savitzky–Golay over [`WINDOW`]
@@ -315,17 +401,35 @@ fn rows_of(d: &RunData) -> Vec<Row> {
         })
         .collect();
     for k in m..n - m {
+        let window = &d.t_s[k - m..=k + m];
         let h = (d.t_s[k + m] - d.t_s[k - m]) / (2 * m) as f64;
-        let (mut s1, mut s2, mut s0) = (0.0, 0.0, 0.0);
-        for i in 0..WINDOW {
-            let j = i as f64 - m as f64;
-            let y = d.theta_rad[k - m + i];
-            s0 += y;
-            s1 += j * y;
-            s2 += (j * j - mu2) * y;
-        }
-        let a2 = s2 / qq;
-        let v = s1 / jj / h;
+        let even = window
+            .iter()
+            .enumerate()
+            .all(|(i, t)| libm::fabs(t - (window[0] + i as f64 * h)) <= EVEN_WITHIN * h);
+        let fit = if even {
+            let (mut s1, mut s2, mut s0) = (0.0, 0.0, 0.0);
+            for i in 0..WINDOW {
+                let j = i as f64 - m as f64;
+                let y = d.theta_rad[k - m + i];
+                s0 += y;
+                s1 += j * y;
+                s2 += (j * j - mu2) * y;
+            }
+            let a2 = s2 / qq;
+            Fit {
+                theta: s0 / WINDOW as f64 - a2 * mu2,
+                v: s1 / jj / h,
+                a: 2.0 * a2 / (h * h),
+                weights: None,
+            }
+        } else {
+            match uneven_fit(window, &d.theta_rad[k - m..=k + m], d.t_s[k]) {
+                Some(fit) => fit,
+                None => continue,
+            }
+        };
+        let v = fit.v;
         if libm::fabs(v) <= MOVING_RAD_S {
             continue;
         }
@@ -344,13 +448,13 @@ fn rows_of(d: &RunData) -> Vec<Row> {
         }
         let tau = d.tau_nm[k - m..k + m]
             .iter()
-            .zip(&weights)
+            .zip(fit.weights.as_deref().unwrap_or(&weights))
             .map(|(t, w)| t * w)
             .sum::<f64>();
         out.push(Row {
-            theta: s0 / WINDOW as f64 - a2 * mu2,
+            theta: fit.theta,
             v,
-            a: 2.0 * a2 / (h * h),
+            a: fit.a,
             tau,
         });
     }
@@ -682,4 +786,75 @@ pub fn link_in_csv(text: &str) -> Option<&str> {
 /// the file.
 pub fn scenario_of(file: &str, link_text: &str) -> Result<Scenario, String> {
     link::decode(link_text).map_err(|e| format!("{}: {e}", Shown(file)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use alloc::vec;
+
+    /// Uneven times about 5 ms apart, as a rig stamps them.
+    fn uneven_times(n: usize) -> Vec<f64> {
+        let mut t = 0.0;
+        (0..n)
+            .map(|i| {
+                let now = t;
+                // A deterministic jitter of up to ±1.5 ms.
+                t += 0.005 + 0.0015 * libm::sin(i as f64 * 2.3);
+                now
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_uneven_window_recovers_a_quadratics_velocity_and_acceleration() {
+        let t = uneven_times(WINDOW);
+        let t0 = t[WINDOW / 2];
+        let (p, v, a) = (0.3, -1.7, 12.0);
+        let y: Vec<f64> = t
+            .iter()
+            .map(|ti| p + v * (ti - t0) + 0.5 * a * (ti - t0) * (ti - t0))
+            .collect();
+        let fit = uneven_fit(&t, &y, t0).unwrap();
+        assert!((fit.theta - p).abs() < 1e-12, "{}", fit.theta);
+        assert!((fit.v - v).abs() < 1e-9, "{}", fit.v);
+        assert!((fit.a - a).abs() < 1e-7, "{}", fit.a);
+    }
+
+    #[test]
+    fn an_uneven_windows_torque_weights_are_what_each_held_period_adds_to_the_acceleration() {
+        // Piecewise-constant accelerations over the periods: the fitted
+        // acceleration is the weighted mean of the periods' own.
+        let t = uneven_times(WINDOW);
+        let acc: Vec<f64> = (0..WINDOW - 1)
+            .map(|j| libm::cos(j as f64 * 0.7) * 20.0)
+            .collect();
+        let (mut y, mut vel) = (vec![0.0; WINDOW], 0.0);
+        for j in 0..WINDOW - 1 {
+            let dt = t[j + 1] - t[j];
+            y[j + 1] = y[j] + vel * dt + 0.5 * acc[j] * dt * dt;
+            vel += acc[j] * dt;
+        }
+        let fit = uneven_fit(&t, &y, t[WINDOW / 2]).unwrap();
+        let weights = fit.weights.unwrap();
+        assert!((weights.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+        let mean: f64 = weights.iter().zip(&acc).map(|(w, a)| w * a).sum();
+        assert!(
+            (mean - fit.a).abs() < 1e-6 * fit.a.abs().max(1.0),
+            "{mean} against {}",
+            fit.a
+        );
+    }
+
+    #[test]
+    fn even_times_keep_the_even_savitzky_golay_weights() {
+        // The even weights and the uneven fit agree on even times.
+        let t: Vec<f64> = (0..WINDOW).map(|i| i as f64 * 0.005).collect();
+        let y: Vec<f64> = t.iter().map(|ti| libm::sin(3.0 * ti)).collect();
+        let fit = uneven_fit(&t, &y, t[WINDOW / 2]).unwrap();
+        let m = WINDOW / 2;
+        let jj: f64 = (0..WINDOW).map(|i| (i as f64 - m as f64).powi(2)).sum();
+        let s1: f64 = (0..WINDOW).map(|i| (i as f64 - m as f64) * y[i]).sum();
+        assert!((fit.v - s1 / jj / 0.005).abs() < 1e-9);
+    }
 }
