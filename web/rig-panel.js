@@ -132,7 +132,7 @@ export function setupRigPanel({ getLink, download, identify }) {
         say(`No USB device chosen (${err?.message ?? err}).`);
         return;
       }
-      Object.assign(msg, { transport: 'usb', usbInfo: { vendorId: device.vendorId, productId: device.productId } });
+      Object.assign(msg, { transport: 'usb', usbInfo: { vendorId: device.vendorId, productId: device.productId, serialNumber: device.serialNumber ?? null } });
     } else {
       if (!('serial' in navigator)) {
         say('This browser has no Web Serial (use Chrome or Edge on a desktop, from localhost or https). The virtual rig works everywhere.', true);

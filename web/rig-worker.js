@@ -33,6 +33,8 @@ let posted = 0;
 let framesPosted = -1;
 let columns = [];
 let closing = false;
+// The loss of this connection's device was reported (lost() says it once).
+let lostReported = false;
 
 const now = () => (performance.now() - t0) / 1000;
 const post = (msg, transfer = []) => self.postMessage(msg, transfer);
@@ -118,7 +120,7 @@ async function usbOut(chunk) {
     return;
   }
   if (result.status === 'stall') {
-    await device.clearHalt('out', ep).catch(() => {});
+    await bounded(device.clearHalt('out', ep), setup.controlTimeoutMs).catch(() => {});
     linkFault('stall', ep, false);
   }
 }
@@ -137,18 +139,23 @@ function linkFault(kind, endpoint, inbound, ms = 0) {
  * is the watchdog's business, and a WebUSB transfer cannot be cancelled.
  */
 async function usbReadLoop() {
-  const { device, setup } = usb;
-  while (usb?.device === device && !closing) {
+  const current = usb;
+  const { device, setup } = current;
+  // This open's loop: it runs until closeUsb() lets this device go (not
+  // merely until close() begins, which still reads the echoes of motor
+  // off), and never feeds a later session.
+  while (usb === current && current.reading) {
     let result;
     try {
       result = await device.transferIn(setup.endpointIn, setup.inTransferLen);
     } catch (err) {
       // NotFoundError: the device was unplugged; AbortError: it was closed.
-      if (usb?.device === device) lost(`${err?.name ?? 'error'}: ${err?.message ?? err}`);
+      if (usb === current && current.reading) lost(`${err?.name ?? 'error'}: ${err?.message ?? err}`);
       return;
     }
+    if (usb !== current) return;
     if (result.status === 'stall') {
-      await device.clearHalt('in', setup.endpointIn).catch(() => {});
+      await bounded(device.clearHalt('in', setup.endpointIn), setup.controlTimeoutMs).catch(() => {});
       linkFault('stall', setup.endpointIn, true);
     } else if (result.data?.byteLength) {
       inbox.push(new Uint8Array(result.data.buffer, result.data.byteOffset, result.data.byteLength));
@@ -197,8 +204,12 @@ function describeInterfaces(device) {
 async function openUsb(m) {
   const devices = await navigator.usb.getDevices();
   const wanted = m.usbInfo ?? {};
-  const device = devices.find((d) => d.vendorId === wanted.vendorId && d.productId === wanted.productId) ?? devices[0];
-  if (!device) throw new Error('no USB device was granted to this page; choose one with Connect');
+  // The device the user chose, by its ids and its serial number: with two
+  // adapters (two rigs) granted, never the other one.
+  const device = devices.find(
+    (d) => d.vendorId === wanted.vendorId && d.productId === wanted.productId && (d.serialNumber ?? null) === (wanted.serialNumber ?? null),
+  );
+  if (!device) throw new Error('the USB device chosen is no longer granted to this page or is unplugged; choose it again with Connect');
   await device.open();
   try {
     if (device.configuration === null) await device.selectConfiguration(1);
@@ -209,9 +220,9 @@ async function openUsb(m) {
       throw new Error(GsUsbSetup.claimRefused(err?.message ?? String(err)));
     }
     await runSetup(setup, (t) => usbControl(device, setup.interfaceNumber, t));
-    usb = { device, setup };
+    usb = { device, setup, reading: true };
   } catch (err) {
-    await device.close().catch(() => {});
+    await bounded(device.close(), 1000).catch(() => {});
     throw err;
   }
   navigator.usb.addEventListener('disconnect', onUsbDisconnect);
@@ -240,18 +251,34 @@ async function configureVirtual() {
   return summary;
 }
 
+/**
+ * How long closing waits for the adapter to echo what it was sent (motor
+ * off) before it resets the channel, ms: an OUT transfer's completion only
+ * says the adapter took the frame, and MODE reset could drop it before it
+ * reached the bus.
+ */
+const ECHO_WAIT_MS = 50;
+
 /** Resets the gs_usb channel, lets the interface and the device go. */
 async function closeUsb() {
-  const { device, setup } = usb;
-  usb = null;
+  const current = usb;
+  const { device, setup } = current;
   navigator.usb.removeEventListener('disconnect', onUsbDisconnect);
+  const until = performance.now() + ECHO_WAIT_MS;
+  while (rig && rig.txInFlight() > 0 && performance.now() < until) {
+    await new Promise((r) => setTimeout(r, 2));
+    for (const bytes of inbox.splice(0)) rig.receive(bytes, now());
+  }
+  current.reading = false;
+  usb = null;
+  inbox.length = 0;
   try {
     await bounded(usbControl(device, setup.interfaceNumber, setup.reset()), setup.controlTimeoutMs);
-    await device.releaseInterface(setup.interfaceNumber);
+    await bounded(device.releaseInterface(setup.interfaceNumber), setup.controlTimeoutMs);
   } catch {
     // An unplugged device takes no more requests.
   }
-  await device.close().catch(() => {});
+  await bounded(device.close(), setup.controlTimeoutMs).catch(() => {});
   setup.free();
 }
 
@@ -265,9 +292,14 @@ function postMetrics() {
   post({ type: 'metrics', metrics: rig && !rig.isEmpty() ? rig.metrics() : null, jog: rig ? rig.snapshot().lastRunWasJog : false });
 }
 
-/** The device is gone: motor off is queued (and tried), the session idles. */
+/**
+ * The device is gone: motor off is queued (and tried), the session idles.
+ * Said once: an unplug reaches the worker as the disconnect event and as
+ * failed transfers both ways.
+ */
 function lost(why) {
-  if (!rig || closing) return;
+  if (!rig || closing || lostReported) return;
+  lostReported = true;
   rig.disconnect(now());
   flush();
   status({ event: 'disconnected', detail: why });
@@ -453,6 +485,8 @@ async function close() {
   rig?.free();
   virtualRig?.free();
   rig = virtualRig = null;
+  // Nothing read for this connection reaches the next.
+  inbox.length = 0;
   closing = false;
   status();
 }
@@ -481,6 +515,7 @@ const handlers = {
     if (rig) await close();
     columns = recordingColumns();
     rig = Rig.withOptions(m.link, m.options);
+    lostReported = false;
     t0 = performance.now();
     const usbAdapter = rigAdapters().find((a) => a.name === m.adapter)?.link === 'usb';
     let setupSummary = null;

@@ -1,6 +1,6 @@
 // Imported by the rig worker before its own code (the test prepends the
-// import): a fake navigator.usb whose one device is the VirtualRig compiled
-// to wasm behind its emulated gs_usb device, so the worker's real WebUSB
+// import): a fake navigator.usb whose devices (two candleLights, as on a
+// bench with two rigs) are the VirtualRig compiled to wasm behind its emulated gs_usb device, so the worker's real WebUSB
 // path (claim, control transfers, bulk transfers, clearHalt, disconnect)
 // runs against the emulated candleLight. A BroadcastChannel lets the test
 // choose what the device is before Connect, unplug it, stall an endpoint,
@@ -21,14 +21,23 @@ function configuration(kind) {
   // A CDC serial device (a CANable with slcan firmware, say).
   if (kind === 'cdc') return { configurationValue: 1, interfaces: [iface(0, 0x02, []), iface(1, 0x0a, [bulk(1, 'in'), bulk(1, 'out')])] };
   if (kind === 'one-endpoint') return { configurationValue: 1, interfaces: [iface(0, 0xff, [bulk(1, 'in')])] };
+  // A candleLight build whose gs_usb interface comes second, after DFU.
+  if (kind === 'candle-at-1') return { configurationValue: 1, interfaces: [iface(0, 0xfe, []), iface(1, 0xff, [bulk(1, 'in'), bulk(2, 'out')])] };
   // candleLight: the gs_usb interface and its DFU interface.
   return { configurationValue: 1, interfaces: [iface(0, 0xff, [bulk(1, 'in'), bulk(2, 'out')]), iface(1, 0xfe, [])] };
 }
+
+/** The gs_usb interface's number in the current profile. */
+const gsInterface = () => (profile.kind === 'candle-at-1' ? 1 : 0);
 
 class FakeDevice {
   vendorId = 0x1d50;
   productId = 0x606f;
   productName = 'candleLight USB to CAN adapter';
+
+  constructor(serialNumber) {
+    this.serialNumber = serialNumber;
+  }
   configuration = null;
   plugged = true;
   stall = null;
@@ -43,7 +52,8 @@ class FakeDevice {
     this.closed = false;
     this.pending = null;
     this.configuration = null;
-    say({ type: 'opened' });
+    opened = this;
+    say({ type: 'opened', serialNumber: this.serialNumber });
   }
 
   now() {
@@ -73,6 +83,9 @@ class FakeDevice {
   control(direction, setup, data, length) {
     this.gone();
     say({ type: 'control', direction, request: setup.request, value: setup.value, index: setup.index, requestType: setup.requestType, recipient: setup.recipient, data: data ? Array.from(data) : null });
+    // HOST_FORMAT (0) and DEVICE_CONFIG (5) name the interface in wIndex,
+    // as the kernel sends them: a wrong one is refused, as a device would.
+    if ((setup.request === 0 || setup.request === 5) && setup.index !== gsInterface()) return { status: 'stall' };
     try {
       return { status: 'ok', data: this.rig.control(direction, setup.request, data ?? new Uint8Array(), length, this.now()) };
     } catch {
@@ -124,6 +137,7 @@ class FakeDevice {
         if (n > 0) {
           const data = this.pending.slice(0, n);
           this.pending = this.pending.length > n ? this.pending.slice(n) : null;
+          say({ type: 'read', bytes: Array.from(data) });
           resolve({ status: 'ok', data: new DataView(data.buffer) });
         } else setTimeout(poll, 1);
       };
@@ -145,9 +159,12 @@ class FakeDevice {
   }
 }
 
-const device = new FakeDevice();
+// Two adapters granted, as on a bench with two rigs; the page asks for
+// CANDLE-0001 unless a test says otherwise. Faults go to the one opened.
+const devices = [new FakeDevice('CANDLE-0000'), new FakeDevice('CANDLE-0001')];
+let opened = devices[1];
 const usb = new EventTarget();
-usb.getDevices = async () => [device];
+usb.getDevices = async () => devices;
 Object.defineProperty(navigator, 'usb', { value: usb, configurable: true });
 
 channel.addEventListener('message', (e) => {
@@ -156,7 +173,7 @@ channel.addEventListener('message', (e) => {
     profile = { kind: 'candle', busBps: 1_000_000, fclkHz: 48_000_000, ...m.profile };
     say({ type: 'profile-set', profile });
   }
-  if (m.type === 'unplug') device.unplug();
-  if (m.type === 'stall') device.stall = m.direction;
-  if (m.type === 'overflow') device.rig.overflow();
+  if (m.type === 'unplug') opened.unplug();
+  if (m.type === 'stall') opened.stall = m.direction;
+  if (m.type === 'overflow') opened.rig.overflow();
 });

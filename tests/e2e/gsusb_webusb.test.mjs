@@ -259,3 +259,60 @@ test('the virtual rig behind gs_usb runs the same set-up and steps to 60 degrees
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+/** A gs_host_frame's echo_id (bytes 0..4, little-endian). */
+const echoId = (b) => (b[0] | (b[1] << 8) | (b[2] << 16) | (b[3] << 24)) >>> 0;
+
+test('Disconnect mid-run: the adapter echoes motor off before the channel is reset', async () => {
+  const { page, errors } = await open();
+  await connectAndArm(page);
+  await page.click('#rig-run');
+  await stateIs(page, 'running');
+  await page.waitForTimeout(400);
+  const k = await page.evaluate(() => window.__usb.length);
+  await page.click('#rig-disconnect');
+  await stateIs(page, 'closed');
+  await page.waitForFunction((n) => window.__usb.slice(n).some((m) => m.type === 'closed'), k);
+  const log = await page.evaluate((n) => window.__usb.slice(n), k);
+  const lastOff = log.findLastIndex((m) => m.type === 'written' && isMotorOff(m.bytes));
+  assert.ok(lastOff >= 0, 'motor off was written');
+  const offId = echoId(log[lastOff].bytes);
+  // MODE (2) with GS_CAN_MODE_RESET (0): the channel's reset.
+  const reset = log.findIndex((m) => m.type === 'control' && m.request === 2 && m.data?.[0] === 0);
+  assert.ok(reset > lastOff, 'the reset comes after motor off');
+  const echoed = log.slice(lastOff, reset).some((m) => {
+    if (m.type !== 'read') return false;
+    for (let i = 0; i + 20 <= m.bytes.length; i += 20) if (echoId(m.bytes.slice(i, i + 20)) === offId) return true;
+    return false;
+  });
+  assert.ok(echoed, `the echo of motor off (echo id ${offId}) was read before the reset`);
+  assert.ok(!log.slice(lastOff).some((m) => m.type === 'written' && isTorque(m.bytes)), 'no torque after motor off');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a candleLight whose gs_usb interface is number 1 is claimed and set up there', async () => {
+  const { page, errors } = await open({ kind: 'candle-at-1' });
+  await connectAndArm(page);
+  assert.deepEqual((await messages(page, 'claimed')).map((m) => m.interface), [1]);
+  const controls = await messages(page, 'control');
+  // HOST_FORMAT (0) and DEVICE_CONFIG (5) carry the interface in wIndex.
+  for (const request of [0, 5]) {
+    const sent = controls.filter((c) => c.request === request);
+    assert.ok(sent.length > 0, `request ${request} was sent`);
+    assert.ok(sent.every((c) => c.index === 1 && c.value === 1), JSON.stringify(sent));
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('of two adapters granted to the page, the one chosen is opened', async () => {
+  const { page, errors } = await open();
+  await page.evaluate(() => {
+    window.__usbChosen = 'CANDLE-0000';
+  });
+  await connectAndArm(page);
+  assert.deepEqual((await messages(page, 'opened')).map((m) => m.serialNumber), ['CANDLE-0000']);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

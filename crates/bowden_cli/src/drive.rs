@@ -23,7 +23,7 @@
 //! |---|---|
 //! | 0 | the experiment finished |
 //! | 1 | a safety stop (watchdog, limit, motor error, adapter error, a motor without its input timeout) or the port failed; the reason is printed |
-//! | 2 | bad input: a bad link, `--set`, port or output path; nothing was sent |
+//! | 2 | bad input: a bad link, `--set`, port or output path, or a USB device that is not a usable gs_usb adapter; nothing was sent to the motor |
 //! | 130, 143, 129 | Ctrl-C, SIGTERM, SIGHUP (128 + the signal): the motor was sent motor off |
 
 use std::fs::File;
@@ -75,6 +75,10 @@ fn rig_config(options: &bowden_rig::RigOptions) -> Result<RigConfig, String> {
         .map_err(|e| format!("rig settings: {e}"))
 }
 
+/// How long closing a gs_usb channel waits for the adapter's echoes of
+/// what it was sent.
+const ECHO_WAIT: Duration = Duration::from_millis(50);
+
 /// What the session's bytes travel through.
 enum Link {
     Serial(SerialLink),
@@ -104,13 +108,28 @@ impl Link {
         }
     }
 
-    /// Lets what was written leave; closes a USB channel (MODE reset).
-    fn finish(&mut self) {
+    /// Lets what was written leave; closes a USB channel (MODE reset) once
+    /// the adapter has echoed what it took (motor off), or after
+    /// [`ECHO_WAIT`]: a reset could drop a frame not yet on the bus.
+    fn finish(&mut self, session: &mut RigSession, start: Instant) {
         match self {
             Self::Serial(serial) => {
                 serial.drain().ok();
             }
-            Self::Usb { link, .. } => link.close(),
+            Self::Usb { link, .. } => {
+                let until = Instant::now() + ECHO_WAIT;
+                while session.tx_in_flight() > 0 && Instant::now() < until {
+                    let now = start.elapsed().as_secs_f64();
+                    if link
+                        .read_available(|bytes| session.receive(bytes, now))
+                        .is_err()
+                    {
+                        break;
+                    }
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                link.close();
+            }
         }
     }
 }
@@ -213,7 +232,7 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
         start,
     );
     // The motor-off bytes are written; let them leave before exiting.
-    link.finish();
+    link.finish(&mut session, start);
     out.append(session.recording());
 
     println!("{}", summary(&session, &pacing, &ending));

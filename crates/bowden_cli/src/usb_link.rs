@@ -10,7 +10,8 @@
 //!   endpoints, is refused before anything is sent).
 //! - The control transfers are `GsUsbSetup`'s plan, each bounded by
 //!   `CONTROL_TIMEOUT_MS`; the channel is reset (MODE reset) when the run
-//!   ends, whatever ended it.
+//!   ends, whatever ended it (and when the link is dropped), after up to
+//!   `ECHO_WAIT` for the adapter to echo what it was sent.
 //! - Bulk OUT: one transfer per host frame, bounded by
 //!   `BULK_OUT_TIMEOUT_MS`. A stall is cleared and reported as a
 //!   [`LinkFault`], which faults the session (motor off); so is a timeout.
@@ -50,6 +51,7 @@ pub struct UsbLink {
     ep_out: nusb::Endpoint<Bulk, Out>,
     gs: GsUsbInterface,
     in_len: usize,
+    closed: bool,
 }
 
 fn control_timeout() -> Duration {
@@ -219,6 +221,7 @@ impl UsbLink {
             ep_out,
             gs,
             in_len,
+            closed: false,
         };
         link.fill_in_queue();
         Ok(link)
@@ -247,7 +250,14 @@ impl UsbLink {
                     self.ep_in.submit(buffer);
                 }
                 Err(TransferError::Stall) => {
+                    // The other queued transfers come back cancelled: take
+                    // them all (bounded) before the halt is cleared, so the
+                    // queue is whole again and none reads as a failed port.
                     self.ep_in.cancel_all();
+                    while self.ep_in.pending() > 0
+                        && self.ep_in.wait_next_complete(control_timeout()).is_some()
+                    {
+                    }
                     self.ep_in.clear_halt().wait().ok();
                     self.fill_in_queue();
                     return Err(LinkError::Fault(LinkFault::Stalled {
@@ -293,9 +303,23 @@ impl UsbLink {
         Ok(())
     }
 
-    /// Resets the channel (MODE reset), as the driver's close does.
+    /// Resets the channel (MODE reset), as the driver's close does; once.
+    /// The caller first waits for the adapter's echoes of what it sent
+    /// (motor off): the reset could drop a frame the adapter has taken but
+    /// not yet put on the bus.
     pub fn close(&mut self) {
+        if self.closed {
+            return;
+        }
+        self.closed = true;
         self.ep_in.cancel_all();
         control(&self.interface, &self.setup.reset()).ok();
+    }
+}
+
+impl Drop for UsbLink {
+    /// Whatever ends the process's use of it, the channel is reset.
+    fn drop(&mut self) {
+        self.close();
     }
 }

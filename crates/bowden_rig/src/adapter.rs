@@ -127,6 +127,21 @@ impl HostAdapter {
         }
     }
 
+    /// Frames sent and not yet echoed by the adapter: gs_usb's echo ids in
+    /// flight; 0 for the serial protocols, which do not echo.
+    pub fn tx_in_flight(&self) -> u32 {
+        match self.kind {
+            AdapterKind::GsUsb => self.gsusb.in_flight(),
+            AdapterKind::Slcan | AdapterKind::UsbCanA => 0,
+        }
+    }
+
+    /// True when the adapter has echoed none of the most frames it may
+    /// hold (gs_usb's ten echo ids); never for the serial protocols.
+    pub fn tx_full(&self) -> bool {
+        self.kind == AdapterKind::GsUsb && self.gsusb.is_full()
+    }
+
     /// The bytes that send `frame` (for gs_usb, a host frame with the next
     /// echo id).
     pub fn frame_bytes(&mut self, frame: &CanFrame) -> Vec<u8> {

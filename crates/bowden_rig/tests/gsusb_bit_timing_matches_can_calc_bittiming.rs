@@ -15,13 +15,15 @@ fn regs(t: &BitTiming) -> (u32, u32, u32, u32, u32) {
 fn candlelight_at_48_mhz_gets_the_kernels_known_settings() {
     let c = BtConst::CANDLELIGHT;
     // `ip link set can0 type can bitrate 1000000` on a candleLight reports
-    // "sample-point 0.750 tq 62 prop-seg 5 phase-seg1 6 phase-seg2 4 sjw 1
-    // brp 3": the kernel's default 75 % above 800 kbit/s.
+    // "sample-point 0.750 tq 62 prop-seg 5 phase-seg1 6 phase-seg2 4 ...
+    // brp 3": the kernel's default 75 % above 800 kbit/s. Its SJW is 2 since
+    // 6.3 (`can_sjw_set_default`: phase-seg2 / 2; before, 1).
     let t = BitTiming::calculate(Bitrate::Mbps1, &c, 750).unwrap();
-    assert_eq!(regs(&t), (3, 5, 6, 4, 1));
+    assert_eq!(regs(&t), (3, 5, 6, 4, 2));
     assert_eq!((t.tq_ns, t.sample_point_permille), (62, 750));
     // At 500 kbit/s the kernel's default is 87.5 %: "sample-point 0.875
-    // tq 125 prop-seg 6 phase-seg1 7 phase-seg2 2 sjw 1 brp 6".
+    // tq 125 prop-seg 6 phase-seg1 7 phase-seg2 2 sjw 1 brp 6" (phase-seg2
+    // / 2 is 1 there either way).
     let t = BitTiming::calculate(Bitrate::Kbps500, &c, 875).unwrap();
     assert_eq!(regs(&t), (6, 6, 7, 2, 1));
     assert_eq!(t.tq_ns, 125);

@@ -217,3 +217,54 @@ fn a_serial_rig_stalls_every_control_request() {
     let mut rig = VirtualRig::new(&Scenario::default(), VirtualRigConfig::default());
     assert!(configure(&mut rig, 0.0).is_err());
 }
+
+#[test]
+fn an_adapter_that_stops_echoing_stops_the_run_after_ten_frames_with_only_motor_off_after() {
+    let mut b = bench(VirtualRigConfig::default());
+    b.start();
+    for _ in 0..20 {
+        b.step();
+    }
+    assert_eq!(
+        b.session.tx_in_flight(),
+        0,
+        "a healthy bus echoes every frame"
+    );
+    // From here the adapter's echoes are lost (the motor's replies still
+    // come): frames pile up in it unechoed.
+    let from = b.written.len();
+    for _ in 0..12 {
+        b.now += b.h;
+        b.session.tick(b.now);
+        while let Some(bytes) = b.session.poll_output() {
+            b.written.extend_from_slice(&bytes);
+            b.rig.receive(&bytes, b.now);
+        }
+        if let Some(back) = b.rig.poll_output() {
+            let replies: Vec<u8> = back
+                .chunks_exact(HOST_FRAME_LEN)
+                .filter(|hf| hf[..4] == [0xFF; 4])
+                .flatten()
+                .copied()
+                .collect();
+            b.session.receive(&replies, b.now);
+        }
+        if b.session.state() != SessionState::Running {
+            break;
+        }
+    }
+    assert_eq!(
+        b.session.stop_reason(),
+        Some(StopReason::LinkFault(LinkFault::Backlog { frames: 10 }))
+    );
+    let sent = payloads_since(&b, from);
+    let first_off = sent
+        .iter()
+        .position(|p| *p == motor_off_bulk())
+        .expect("motor off went out");
+    assert!(first_off <= 10, "{first_off} frames before motor off");
+    assert!(
+        sent[first_off..].iter().all(|p| *p == motor_off_bulk()),
+        "only motor off after the fault"
+    );
+}

@@ -251,6 +251,13 @@ impl Rig {
         })
     }
 
+    /// Frames the adapter has taken and not yet echoed (gs_usb; 0 for the
+    /// serial protocols): closing waits for 0 before it resets the channel.
+    #[wasm_bindgen(js_name = txInFlight)]
+    pub fn tx_in_flight(&self) -> u32 {
+        self.session.tx_in_flight()
+    }
+
     /// A USB transfer failed: `kind` `stall` (the host cleared the halt) or
     /// `timeout` (after `ms`), on `endpoint`, IN if `inbound`. A fault: the
     /// session sends motor off and stops.

@@ -100,7 +100,10 @@ impl BitTiming {
                 continue;
             };
             let sp_error = sp_nominal.abs_diff(sp);
-            if sp_error > best_sp_error {
+            // `>=`: of equal sample points the first found, the smaller
+            // prescaler (the kernel since 5.19, "prefer small bit rate
+            // pre-scalers over larger ones").
+            if sp_error >= best_sp_error {
                 continue;
             }
             best_sp_error = sp_error;
@@ -131,8 +134,13 @@ impl BitTiming {
             prop_seg,
             phase_seg1: tseg1 - prop_seg,
             phase_seg2: tseg2,
-            // The kernel's default when the user gives none.
-            sjw: 1,
+            // The kernel's default when the user gives none (since 6.3,
+            // `can_sjw_set_default`): phase_seg2 / 2, at least 1 and at
+            // most phase_seg1; here also at most the device's sjw_max,
+            // which the kernel would refuse instead.
+            sjw: 1u32
+                .max((tseg1 - prop_seg).min(tseg2 / 2))
+                .min(btc.sjw_max.max(1)),
             brp,
         };
         let tq_ns = (u64::from(brp) * 1_000_000_000 / u64::from(btc.fclk_can)) as u32;

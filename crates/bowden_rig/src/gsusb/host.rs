@@ -70,6 +70,13 @@ impl GsUsbHost {
         self.in_flight.count_ones()
     }
 
+    /// Every echo id is in flight: the kernel's driver would stop sending
+    /// here. [`encode`](Self::encode) still encodes (reusing the oldest
+    /// id), so that motor off can go out; the session sends nothing else.
+    pub fn is_full(&self) -> bool {
+        self.in_flight() >= MAX_TX_IN_FLIGHT
+    }
+
     /// Forgets the frames in flight (the channel was reset).
     pub fn reset(&mut self) {
         *self = Self::default();

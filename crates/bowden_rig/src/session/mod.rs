@@ -612,6 +612,14 @@ impl RigSession {
         self.begin_stop(StopReason::LinkFault(fault));
     }
 
+    /// Frames sent and not yet echoed by the adapter (gs_usb; 0 for the
+    /// serial protocols). A host closing a gs_usb channel waits, a little,
+    /// for this to reach 0, so that the channel's reset cannot drop a
+    /// motor off the adapter has taken but not yet put on the bus.
+    pub fn tx_in_flight(&self) -> u32 {
+        self.adapter.tx_in_flight()
+    }
+
     /// The wire format of the adapter's transfers: `None` for a byte
     /// stream, `Some(n)` when each write must be one transfer of exactly
     /// `n` bytes (gs_usb's host frames).
@@ -709,6 +717,14 @@ impl RigSession {
 
     /// Computes and sends one torque command, and records the sample.
     fn control_period(&mut self, now_secs: f64) {
+        if self.adapter.tx_full() {
+            // The adapter holds every frame it may and has echoed none: the
+            // bus is not taking them. No further command; motor off.
+            self.begin_stop(StopReason::LinkFault(LinkFault::Backlog {
+                frames: self.adapter.tx_in_flight(),
+            }));
+            return;
+        }
         let h = self.scenario.h_secs();
         let feedback = self.feedback();
         let (Some(run), Some(feedback)) = (self.run.as_mut(), feedback) else {

@@ -182,6 +182,14 @@ pub enum LinkFault {
         /// The bound, ms.
         ms: u32,
     },
+    /// Every echo id is in flight: the adapter has taken this many frames
+    /// and echoed none of them, so the bus is not taking them (the
+    /// kernel's driver stops sending here too). Only motor off goes out
+    /// after it.
+    Backlog {
+        /// The frames unechoed.
+        frames: u32,
+    },
 }
 
 impl fmt::Display for LinkFault {
@@ -201,6 +209,10 @@ impl fmt::Display for LinkFault {
                 f,
                 "a transfer on endpoint {endpoint} {} did not complete in {ms} ms",
                 way(inbound)
+            ),
+            Self::Backlog { frames } => write!(
+                f,
+                "the adapter has echoed none of the last {frames} frames sent: the bus is not taking them"
             ),
         }
     }
