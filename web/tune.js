@@ -127,7 +127,7 @@ export function setupTune({ pool, getLink, open }) {
       show(result, text, tuneCommand(link, form));
       panel.dataset.result = text;
       panel.dataset.seconds = seconds.toFixed(2);
-      const worse = result.per_phi.filter((p) => !p.never_worse).map((p) => `φ = ${p.phi_deg}°, μ = ${p.mu}`);
+      const worse = result.per_phi.filter((p) => !p.never_worse).map((p) => `φ = ${p.phi_deg}°, μ = ${p.mu}${p.held_out_bend ? ' (a held-out bend)' : ''}`);
       if (worse.length) {
         finishUi(`Tuned in ${seconds.toFixed(1)} s, but worse than the current gains on the held-out seeds at ${worse.join(', ')}: try another seed, more generations or a narrower range.`, true);
       } else {
@@ -145,7 +145,7 @@ export function setupTune({ pool, getLink, open }) {
   });
 }
 
-/** Fills the result: the tuned values, then each grid point before and after. */
+/** Fills the result: the tuned values, then each grid point and held-out bend before and after. */
 function show(r, text, command) {
   $('tune-result').hidden = false;
   $('tune-json').textContent = text;
@@ -154,11 +154,11 @@ function show(r, text, command) {
   // The table's order (the JSON's keys are sorted).
   const keys = ['l1', 'l2', 'alpha', 'eps', 'k1', 'k2', 'k3', 'k4'].filter((k) => k in r.params);
   fillTable($('tune-params'), ['parameter', `tuned (${r.gain_units})`], keys.map((k) => [k, n(r.params[k])]));
-  $('tune-summary').textContent = `λ0 = ${r.lambda0.ctrl.toPrecision(4)} (14) and ${r.lambda0.obs.toPrecision(4)} (19), the largest disturbance bound over the range, at φ = ${r.lambda0.phi_deg}°, μ = ${r.lambda0.mu}; the gain check ${r.gain_check_ok ? 'holds' : 'fails'} at every point. Score (${r.objective}, ${r.over} over the range; the current gains score 1): ${r.train_score.toFixed(3)} on the training seeds, ${r.held_out_score.toFixed(3)} on ${r.held_out_seeds.length} held-out seeds. ${r.candidates} candidates run, ${r.rejected} rejected unrun.`;
+  $('tune-summary').textContent = `λ0 = ${r.lambda0.ctrl.toPrecision(4)} (14) and ${r.lambda0.obs.toPrecision(4)} (19), the largest disturbance bound over the range, at φ = ${Number(r.lambda0.phi_deg.toPrecision(4))}°, μ = ${Number(r.lambda0.mu.toPrecision(4))}; the gain check ${r.gain_check_ok ? 'holds' : 'fails'} at every point. Score (${r.objective}, ${r.over} over the grid points; the current gains score 1): ${r.train_score.toFixed(3)} on the training seeds by their worst (what the search minimised), ${r.train_mean_score.toFixed(3)} by their mean; ${r.held_out_score.toFixed(3)} on ${r.held_out_seeds.length} held-out seeds (means)${r.held_out_bends_score === null ? '' : `, ${r.held_out_bends_score.toFixed(3)} at the held-out bends between the grid points`}. ${r.candidates} candidates run, ${r.rejected} rejected unrun.`;
   const arrow = (a, b) => `${n(a)} → ${n(b)}`;
   fillTable(
     $('tune-points'),
-    ['φ (deg)', 'μ', 'ITAE (deg·s)', 'Joule (mA²·s)', 'overshoot (deg)', 'rise (s)', 'score', 'no worse'],
+    ['φ (deg)', 'μ', 'ITAE (deg·s)', 'Joule (mA²·s)', 'overshoot (deg)', 'rise (s)', 'training (worst, mean)', 'held out', 'no worse'],
     r.per_phi.map((p) => [
       String(p.phi_deg),
       String(p.mu),
@@ -166,6 +166,7 @@ function show(r, text, command) {
       arrow(p.before.joule_ma2s, p.after.joule_ma2s),
       arrow(p.before.overshoot_deg, p.after.overshoot_deg),
       arrow(p.before.rise_time_s, p.after.rise_time_s),
+      p.held_out_bend ? 'held-out bend' : `${p.train_score.toFixed(3)}, ${p.train_mean.toFixed(3)}`,
       p.score.toFixed(3),
       p.never_worse ? 'yes' : 'no',
     ]),

@@ -37,7 +37,9 @@ test('a 4-angle tune shows its progress, prints the CLI’s JSON and opens its l
   assert.equal(await page.textContent('#tune-command'), "bowden tune --link 'v=2' --phi 0:360:4 --objective itae --over worst --seed 3 --units rad --generations 24 --format json");
   const r = JSON.parse(text);
   assert.equal(r.gain_check_ok, true);
-  assert.equal(await page.locator('#tune-points tbody tr').count(), 4);
+  // The four grid points, then the three held-out bends between them.
+  assert.equal(await page.locator('#tune-points tbody tr').count(), 7);
+  assert.equal(await page.textContent('#tune-points tbody tr:nth-child(5) td:nth-child(7)'), 'held-out bend');
   assert.match(await page.textContent('#tune-status'), /^Tuned in \d+\.\d s, \d+ runs in \d+ workers\.$/);
   await page.locator('#tune-panel').screenshot({ path: join(ARTIFACTS, 'tune-1366.png') });
   assert.deepEqual(await axeViolations(page, '#tune-panel'), []);
@@ -49,9 +51,15 @@ test('a 4-angle tune shows its progress, prints the CLI’s JSON and opens its l
   await page.close();
 });
 
-test('Cancel stops a tune between steps and leaves nothing changed', async () => {
+test('Cancel stops a tune between steps and leaves nothing changed', async (t) => {
   const { page, errors } = await openTune();
   const before = new URL(page.url()).hash;
+  // A whole tune at these settings, timed first: the wait after Cancel
+  // below is longer than that, so a tune that went on would have finished.
+  await page.click('#tune-start');
+  await page.waitForSelector('#tune-panel[data-result]', { timeout: 60000 });
+  const whole = Number(await page.getAttribute('#tune-panel', 'data-seconds'));
+  t.diagnostic(`a whole tune: ${whole} s`);
   await page.click('#tune-start');
   await page.waitForFunction(() => Number(document.getElementById('tune-progress').value) >= 1, null, { timeout: 30000 });
   await page.click('#tune-cancel');
@@ -59,8 +67,12 @@ test('Cancel stops a tune between steps and leaves nothing changed', async () =>
   assert.equal(await page.getAttribute('#tune-panel', 'data-running'), null);
   assert.equal(await page.isEnabled('#tune-start'), true);
   assert.equal(await page.isHidden('#tune-cancel'), true);
-  // No late result lands after the cancel.
-  await page.waitForTimeout(1500);
+  const progress = await page.getAttribute('#tune-progress', 'value');
+  // No late result lands and the progress stops, for longer than a whole
+  // tune took.
+  await page.waitForTimeout(Math.max(2 * whole * 1000, 3000));
+  assert.equal(await page.getAttribute('#tune-progress', 'value'), progress);
+  assert.equal(await page.textContent('#tune-status'), 'Tune cancelled; nothing was changed.');
   assert.equal(await page.getAttribute('#tune-panel', 'data-result'), null);
   assert.equal(await page.isHidden('#tune-result'), true);
   assert.equal(new URL(page.url()).hash, before);

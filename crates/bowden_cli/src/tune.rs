@@ -22,7 +22,19 @@ pub fn held_out_failure(r: &TuneResult) -> Option<String> {
         .per_point
         .iter()
         .filter(|p| !p.never_worse)
-        .map(|p| format!("φ = {}°, μ = {} (score {:.3})", p.phi_deg, p.mu, p.score))
+        .map(|p| {
+            format!(
+                "φ = {}°, μ = {}{} (score {:.3})",
+                p.phi_deg,
+                p.mu,
+                if p.held_out_bend {
+                    ", a held-out bend"
+                } else {
+                    ""
+                },
+                p.score
+            )
+        })
         .collect();
     (!worse.is_empty()).then(|| {
         format!(
@@ -32,26 +44,26 @@ pub fn held_out_failure(r: &TuneResult) -> Option<String> {
     })
 }
 
-/// The report: the tuned values, then each point before and after.
+/// The report: the tuned values, then each grid point and held-out bend
+/// before and after.
 pub fn markdown(r: &TuneResult) -> String {
     let mut out = String::from("| parameter | tuned |\n|---|---:|\n");
     for (k, v) in &r.params {
         out.push_str(&format!("| `{k}` | {v} |\n"));
     }
     out.push_str(&format!(
-        "\nGain units: {}. λ0 = {:.4} for (14) and {:.4} for (19), the disturbance bound at φ = {}°, μ = {}; the gain check {}.\n\n",
+        "\nGain units: {}. λ0 = {:.4} for (14) and {:.4} for (19), the largest disturbance bound over the range, at {}; the gain check {}.\n\n",
         if r.units == bowden_core::GainUnits::Radians { "rad" } else { "deg" },
         r.lambda0_ctrl,
         r.lambda0_obs,
-        r.worst_point.phi_deg,
-        r.worst_point.mu,
+        r.worst_point,
         if r.gain_check_ok { "holds at every point" } else { "fails" }
     ));
-    out.push_str("On the held-out seeds (means), before → after:\n\n| φ (deg) | μ | ITAE (deg·s) | Joule (mA²·s) | overshoot (deg) | rise (s) | score | no worse |\n|---:|---:|---|---|---|---|---:|---|\n");
+    out.push_str("On the held-out seeds (means), before → after, at the grid points and then at the held-out bends between them; the training scores are the worst and the mean of the training seeds:\n\n| φ (deg) | μ | ITAE (deg·s) | Joule (mA²·s) | overshoot (deg) | rise (s) | training (worst, mean) | held out | no worse |\n|---:|---:|---|---|---|---|---|---:|---|\n");
     let opt = |v: Option<f64>, d: usize| v.map_or_else(|| "—".to_string(), |v| format!("{v:.d$}"));
     for p in &r.per_point {
         out.push_str(&format!(
-            "| {} | {} | {:.3} → {:.3} | {:.0} → {:.0} | {} → {} | {} → {} | {:.3} | {} |\n",
+            "| {} | {} | {:.3} → {:.3} | {:.0} → {:.0} | {} → {} | {} → {} | {} | {:.3} | {} |\n",
             p.phi_deg,
             p.mu,
             p.before.itae_deg_s,
@@ -62,18 +74,25 @@ pub fn markdown(r: &TuneResult) -> String {
             opt(p.after.overshoot_deg, 2),
             opt(p.before.rise_time_s, 3),
             opt(p.after.rise_time_s, 3),
+            match (p.train_score, p.train_mean) {
+                (Some(w), Some(m)) => format!("{w:.3}, {m:.3}"),
+                _ => "held-out bend".to_string(),
+            },
             p.score,
             if p.never_worse { "yes" } else { "no" }
         ));
     }
     out.push_str(&format!(
-        "\nObjective: {} over the points ({}); score {:.3} on the training seeds {:?}, {:.3} on the held-out seeds {:?} (the link's own gains score 1). {} candidates run, {} rejected unrun by the gain check, {} runs.\n\nOpen: `bowden run --link '{}'`\n",
+        "\nObjective: {} over the grid points ({}); score {:.3} on the training seeds {:?} by their worst (what the search minimised), {:.3} by their mean; {:.3} on the held-out seeds {:?} (means){} (the link's own gains score 1). {} candidates run, {} rejected unrun by the gain check, {} runs.\n\nOpen: `bowden run --link '{}'`\n",
         r.options.objective.name(),
         r.options.over.name(),
         r.train_score,
         r.train_seeds,
+        r.train_mean_score,
         r.held_out_score,
         r.held_out_seeds,
+        r.held_out_bends_score
+            .map_or_else(String::new, |v| format!(", {v:.3} at the held-out bends")),
         r.candidates,
         r.rejected,
         r.runs,

@@ -29,19 +29,33 @@ fn a_tune_prints_a_v2_link_of_gains_that_pass_the_gain_check_and_a_report_per_be
         assert!(v["params"][key].is_f64(), "{key}: {}", v["params"]);
     }
     let per_phi = v["per_phi"].as_array().unwrap();
-    let phis: Vec<f64> = per_phi
-        .iter()
-        .map(|p| p["phi_deg"].as_f64().unwrap())
-        .collect();
-    assert_eq!(phis, [0.0, 120.0, 240.0, 360.0]);
+    let phis = |bend: bool| -> Vec<f64> {
+        per_phi
+            .iter()
+            .filter(|p| p["held_out_bend"] == bend)
+            .map(|p| p["phi_deg"].as_f64().unwrap())
+            .collect()
+    };
+    // The grid points, then the held-out bends between them.
+    assert_eq!(phis(false), [0.0, 120.0, 240.0, 360.0]);
+    assert_eq!(phis(true), [60.0, 180.0, 300.0]);
+    assert_eq!(per_phi.len(), 7);
     for p in per_phi {
         let (before, after) = (&p["before"], &p["after"]);
-        assert!(
-            after["itae_deg_s"].as_f64() <= before["itae_deg_s"].as_f64(),
-            "{p}"
-        );
+        let itae = |m: &serde_json::Value| m["itae_deg_s"].as_f64().unwrap();
+        assert!(itae(after) <= itae(before), "{p}");
         assert!(before["joule_ma2s"].is_f64() && after["overshoot_deg"].is_f64());
+        assert_eq!(p["never_worse"], true, "{p}");
+        // Training scores where the search ran, none at a held-out bend.
+        let trained = p["held_out_bend"] == false;
+        assert_eq!(p["train_score"].is_f64(), trained, "{p}");
+        assert_eq!(p["train_mean"].is_f64(), trained, "{p}");
     }
+    // The training seeds' mean beside their worst, to compare with the
+    // held-out means.
+    let score = |key: &str| v[key].as_f64().unwrap();
+    assert!(score("train_mean_score") <= score("train_score"), "{v}");
+    assert!(score("held_out_score") <= 1.0 && score("held_out_bends_score") <= 1.0);
 
     // The link is a v=2 link of the tuned gains, and `bowden run` agrees
     // that they pass the gain check at 360°, where λ0 is largest.

@@ -46,17 +46,74 @@ impl GainCheck {
     }
 }
 
-/// The bound of the disturbance w of (12) over bending angles in
-/// [0, `phi_deg`], with the viscous term neglected as in Fig. 2, in rad/s².
+/// The bound of the disturbance w of (12) at the bending angle `phi_deg`,
+/// with the viscous term neglected as in Fig. 2, in rad/s².
 ///
 /// Fig. 2's w = I⁻¹ F0 (1 − e^{μφ}) r_m, with the plant's whole Coulomb
 /// friction at rest in place of the F0 term alone (the two are the same for
 /// a plant with no pretension friction and no bend-independent friction,
-/// the paper's). It grows with φ, so the bound is its value at φ.
+/// the paper's). For the paper's plant it grows with φ, so it is also the
+/// bound over [0, φ]. With pretension friction it need not: it depends on
+/// μ and φ only through g = e^{μφ}, and the effective inertia (8) grows
+/// with g too, so it can peak inside a range
+/// ([`disturbance_bound_turning_points`]; at the calibrated defaults near
+/// μφ ≈ 0.79 rad).
 pub fn disturbance_bound_rad_s2(s: &Scenario) -> f64 {
     let p = PlantParams::from_scenario(s);
     let inertia = effective_inertia(s.im_kgm2, s.is_kgm2, s.rm_m, s.rs_m, s.mu, p.phi_rad);
     p.static_coulomb_nm() / inertia
+}
+
+/// The values of μφ (rad) where [`disturbance_bound_rad_s2`] of `s`'s plant
+/// (whatever its μ and φ) has a turning point, as a function of μφ: at most
+/// two, smallest first.
+///
+/// The bound is B(g) = (A (g − 1) + C (1 − 1/g) + D) / (a + b g) with
+/// g = e^{μφ}, A = F0 r_m, C = 2 c_pre T_pre r_s (the pretension friction),
+/// D the bend-independent Coulomb friction, a = I_m and b = (r_m/r_s) I_s.
+/// B′(g) = 0 is, times g² (a + b g)², the quadratic
+/// (A (a + b) − b (C + D)) g² + 2 b C g + C a = 0; so over any range of μφ
+/// the bound is largest at an end or at one of these points. Without
+/// pretension friction (C = 0) there are none: B is monotone in g.
+///
+/// ```
+/// use bowden_core::gain_check::{disturbance_bound_rad_s2, disturbance_bound_turning_points};
+/// use bowden_core::Scenario;
+/// // The calibrated defaults: one peak, near μφ = 0.79 rad (452° at μ = 0.1).
+/// let peaks = disturbance_bound_turning_points(&Scenario::default());
+/// assert_eq!(peaks.len(), 1);
+/// let at = |phi_deg: f64| disturbance_bound_rad_s2(&Scenario { phi_deg, ..Scenario::default() });
+/// let peak_deg = peaks[0] / 0.1 * 180.0 / core::f64::consts::PI;
+/// assert!(at(peak_deg) > at(peak_deg - 1.0) && at(peak_deg) > at(peak_deg + 1.0));
+/// // The paper's plant: none, the bound grows with φ.
+/// assert!(disturbance_bound_turning_points(&Scenario::defaults_of("1")).is_empty());
+/// ```
+pub fn disturbance_bound_turning_points(s: &Scenario) -> Vec<f64> {
+    let p = PlantParams::from_scenario(s);
+    let big_a = p.f0_n * p.rm_m;
+    let big_c = p.pre_friction * 2.0 * p.pretension_n * p.rs_m;
+    let big_d = p.coulomb0_nm;
+    let (a, b) = (s.im_kgm2, s.rm_m / s.rs_m * s.is_kgm2);
+    let k = big_a * (a + b) - b * (big_c + big_d);
+    let mut out = Vec::with_capacity(2);
+    if big_c == 0.0 || k == 0.0 {
+        // C = 0: B′ has one sign; K = 0: the one root, −a/(2b), is not a g.
+        return out;
+    }
+    let disc = b * b * big_c * big_c - k * big_c * a;
+    if disc.is_nan() || disc < 0.0 {
+        return out;
+    }
+    // The two roots, without cancellation: q/K and C a/q.
+    let q = -(b * big_c + libm::copysign(libm::sqrt(disc), b * big_c));
+    for g in [q / k, big_c * a / q] {
+        if g.is_finite() && g > 0.0 {
+            out.push(libm::log(g));
+        }
+    }
+    out.sort_by(f64::total_cmp);
+    out.dedup();
+    out
 }
 
 fn condition(

@@ -9,8 +9,9 @@ use crate::metrics::Metrics;
 use super::tuner::{units_name, TuneResult};
 
 /// The tune as JSON: `link`, `params`, `gain_units`, `per_phi` (each grid
-/// point's φ, μ, `before` and `after` metrics on the held-out seeds and
-/// the score), `gain_check_ok`, and what the tune was. What `bowden tune
+/// point's and then each held-out bend's φ, μ, `before` and `after`
+/// metrics on the held-out seeds, the training scores and the held-out
+/// score), `gain_check_ok`, and what the tune was. What `bowden tune
 /// --format json` prints and the page shows; a non-finite number is null.
 #[cfg(feature = "serde")]
 pub fn to_json(r: &TuneResult) -> serde_json::Value {
@@ -28,9 +29,11 @@ pub fn to_json(r: &TuneResult) -> serde_json::Value {
             serde_json::json!({
                 "phi_deg": p.phi_deg,
                 "mu": p.mu,
+                "held_out_bend": p.held_out_bend,
                 "before": metrics(&p.before),
                 "after": metrics(&p.after),
-                "train_score": finite(p.train_score),
+                "train_score": p.train_score.map(finite),
+                "train_mean": p.train_mean.map(finite),
                 "score": finite(p.score),
                 "never_worse": p.never_worse,
             })
@@ -63,7 +66,9 @@ pub fn to_json(r: &TuneResult) -> serde_json::Value {
         "train_seeds": r.train_seeds,
         "held_out_seeds": r.held_out_seeds,
         "train_score": finite(r.train_score),
+        "train_mean_score": finite(r.train_mean_score),
         "held_out_score": finite(r.held_out_score),
+        "held_out_bends_score": r.held_out_bends_score.map(finite),
         "generations": r.options.generations,
         "offspring": r.options.offspring,
         "candidates": r.candidates,

@@ -13,11 +13,14 @@
 //!   is rejected, whatever its aggregate: the tuned gains are meant to be
 //!   no worse than the base's at every bend, with a margin for the seed
 //!   noise. They are then checked on [`HELD_OUT_SEEDS`] other seeds, never
-//!   seen by the search, and the report says, point by point, whether that
-//!   holds.
-//! - **Constraints.** λ0 is the disturbance bound
-//!   ([`crate::gain_check::disturbance_bound_rad_s2`]) at the grid point
-//!   where it is largest, and every candidate is built to satisfy (13),
+//!   seen by the search, at the grid points and at held-out bends between
+//!   them (the midpoints, never run by the search), and the report says,
+//!   point by point, whether that holds.
+//! - **Constraints.** λ0 is the largest disturbance bound
+//!   ([`crate::gain_check::disturbance_bound_rad_s2`]) over the whole box
+//!   of φ and μ the grid spans, not only at its points (the bound can peak
+//!   between them: [`crate::gain_check::disturbance_bound_turning_points`]),
+//!   and every candidate is built to satisfy (13),
 //!   (14), (16) and (19) with that λ0 ([`Gains`], docs/TUNE.md): the
 //!   search moves the margins above the bounds, on a log scale. A
 //!   candidate must then pass [`crate::gain_check::check`] at that point

@@ -10,7 +10,7 @@ use crate::params::{ParamKind, ParamSpec};
 use crate::scenario::GainUnits;
 use crate::text::Shown;
 
-use super::tuner::ACCEPT;
+use super::tuner::{Point, ACCEPT};
 
 /// The most points of a `--phi` or `--mu` range.
 pub const MAX_POINTS: usize = 16;
@@ -288,7 +288,8 @@ impl fmt::Display for TuneError {
                 units,
             } => write!(
                 f,
-                "no gains within the parameter table pass the gain check in {units} units over this range: {condition}, with λ0 = {lambda0:.4} (the disturbance bound at φ = {phi_deg}°, μ = {mu}); allowed: a smaller --phi or --mu range{}",
+                "no gains within the parameter table pass the gain check in {units} units over this range: {condition}, with λ0 = {lambda0:.4} (the disturbance bound at {}); allowed: a smaller --phi or --mu range{}",
+                Point { phi_deg: *phi_deg, mu: *mu },
                 if *units == "deg" { ", or --units rad" } else { "" }
             ),
             Self::OverBudget(message) => write!(f, "{message}"),

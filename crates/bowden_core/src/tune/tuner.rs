@@ -6,8 +6,11 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::encoder::Normal;
-use crate::gain_check::{check, disturbance_bound_rad_s2, GainCheck};
+use crate::gain_check::{
+    check, disturbance_bound_rad_s2, disturbance_bound_turning_points, GainCheck,
+};
 use crate::link;
+use crate::math::{deg_to_rad, rad_to_deg};
 use crate::metrics::Metrics;
 use crate::params::{ParamKind, ParamSpec};
 use crate::scenario::{
@@ -64,7 +67,8 @@ enum SeedRule {
     Mean,
 }
 
-/// One grid point.
+/// One point of the range: a grid point, a held-out bend between them, or
+/// where the disturbance bound is largest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Point {
@@ -74,8 +78,20 @@ pub struct Point {
     pub mu: f64,
 }
 
-/// One grid point of the result: the base's and the tuned gains' metrics on
-/// the held-out seeds (means over them), and the tuned gains' score there.
+impl core::fmt::Display for Point {
+    /// `φ = 452.4°, μ = 0.1`: each to 4 significant digits.
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "φ = {}°, μ = {}",
+            four_digits(self.phi_deg),
+            four_digits(self.mu)
+        )
+    }
+}
+
+/// One point of the result: the base's and the tuned gains' metrics on
+/// the held-out seeds (means over them), and the tuned gains' scores.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PointReport {
@@ -83,13 +99,21 @@ pub struct PointReport {
     pub phi_deg: f64,
     /// The friction coefficient.
     pub mu: f64,
+    /// Whether this is a held-out bend, between the grid points (the
+    /// midpoints), which the search never ran; else a grid point.
+    pub held_out_bend: bool,
     /// The base's gains.
     pub before: Metrics,
     /// The tuned gains.
     pub after: Metrics,
-    /// The tuned gains' score on the training seeds: at most [`ACCEPT`].
-    pub train_score: f64,
-    /// The tuned gains' score on the held-out seeds (the base's is 1).
+    /// The tuned gains' score on the training seeds as the search took it,
+    /// the worst seed's: at most [`ACCEPT`]. `None` at a held-out bend.
+    pub train_score: Option<f64>,
+    /// The same as the mean of the training seeds, as [`Self::score`] is
+    /// taken. `None` at a held-out bend.
+    pub train_mean: Option<f64>,
+    /// The tuned gains' score on the held-out seeds, their mean (the
+    /// base's is 1).
     pub score: f64,
     /// Whether the tuned gains are no worse than the base's here: score ≤ 1.
     pub never_worse: bool,
@@ -121,10 +145,10 @@ pub struct TuneResult {
     pub params: Vec<(&'static str, f64)>,
     /// The units of the tuned gains.
     pub units: GainUnits,
-    /// Per grid point, on the held-out seeds.
+    /// Per grid point, then per held-out bend, on the held-out seeds.
     pub per_point: Vec<PointReport>,
-    /// Whether the tuned gains pass the gain check at every grid point, and
-    /// with the λ0 of the whole range.
+    /// Whether the tuned gains pass the gain check at every grid point and
+    /// held-out bend, and with the λ0 of the whole range.
     pub gain_check_ok: bool,
     /// The gain check with the λ0 of the whole range.
     pub gain_check: GainCheck,
@@ -132,12 +156,20 @@ pub struct TuneResult {
     pub lambda0_ctrl: f64,
     /// λ0 of (19), in the tune's units.
     pub lambda0_obs: f64,
-    /// Where the disturbance bound is largest.
+    /// Where the disturbance bound is largest over the range: a grid point
+    /// or a point between them.
     pub worst_point: Point,
-    /// The tuned gains' aggregate score on the training seeds.
+    /// The tuned gains' aggregate score on the training seeds, each grid
+    /// point's the worst seed's: what the search minimised.
     pub train_score: f64,
-    /// The same on the held-out seeds.
+    /// The same with each grid point's the mean of the training seeds: the
+    /// one to compare with [`Self::held_out_score`].
+    pub train_mean_score: f64,
+    /// The aggregate over the grid points on the held-out seeds (means).
     pub held_out_score: f64,
+    /// The aggregate over the held-out bends on the held-out seeds
+    /// (means); `None` for a range of one point.
+    pub held_out_bends_score: Option<f64>,
     /// The training noise seeds.
     pub train_seeds: Vec<u32>,
     /// The held-out noise seeds.
@@ -153,11 +185,99 @@ pub struct TuneResult {
 }
 
 impl TuneResult {
-    /// Whether the tuned gains are no worse than the base's at every point
-    /// on the held-out seeds.
+    /// Whether the tuned gains are no worse than the base's at every grid
+    /// point and held-out bend on the held-out seeds.
     pub fn never_worse(&self) -> bool {
         self.per_point.iter().all(|p| p.never_worse)
     }
+}
+
+/// The held-out bends of a grid of `phis` × `mus`: the midpoints between
+/// neighbouring φ, at each midpoint between neighbouring μ (so cell
+/// centres on a φ × μ grid; with one μ, the φ midpoints at it). None for a
+/// grid of one point.
+fn midpoints(phis: &[f64], mus: &[f64]) -> Vec<Point> {
+    let mids =
+        |v: &[f64]| -> Vec<f64> { v.windows(2).map(|w| w[0] + (w[1] - w[0]) / 2.0).collect() };
+    let (phi_mids, mu_mids) = (mids(phis), mids(mus));
+    if phi_mids.is_empty() && mu_mids.is_empty() {
+        return Vec::new();
+    }
+    let phis = if phi_mids.is_empty() {
+        phis.to_vec()
+    } else {
+        phi_mids
+    };
+    let mus = if mu_mids.is_empty() {
+        mus.to_vec()
+    } else {
+        mu_mids
+    };
+    phis.iter()
+        .flat_map(|&phi_deg| mus.iter().map(move |&mu| Point { phi_deg, mu }))
+        .collect()
+}
+
+/// The largest disturbance bound (rad/s²) over the whole box of φ and μ
+/// that `points` span, not only at the points, and where it is.
+///
+/// The bound depends on μ and φ only through μφ, which takes every value
+/// from its smallest to its largest in the box (for φ, μ ≥ 0, as the table
+/// has them), so its largest is at the box's corners (grid points) or at a
+/// turning point inside ([`disturbance_bound_turning_points`]), taken at
+/// the largest μ where the φ it needs is in the box, else at the smallest
+/// φ. Each is evaluated as the gain check evaluates it; the grid points
+/// win ties.
+fn largest_bound(base: &Scenario, points: &[Point]) -> (f64, Point) {
+    let bound_at = |p: Point| {
+        let mut s = base.clone();
+        s.phi_deg = p.phi_deg;
+        s.mu = p.mu;
+        disturbance_bound_rad_s2(&s)
+    };
+    let mut worst = (f64::NEG_INFINITY, points[0]);
+    let mut consider = |p: Point| {
+        let b = bound_at(p);
+        if b > worst.0 {
+            worst = (b, p);
+        }
+    };
+    for p in points {
+        consider(*p);
+    }
+    let fold = |f: fn(&Point) -> f64, pick: fn(f64, f64) -> f64, from: f64| {
+        points.iter().map(f).fold(from, pick)
+    };
+    let (phi_lo, phi_hi) = (
+        fold(|p| p.phi_deg, f64::min, f64::INFINITY),
+        fold(|p| p.phi_deg, f64::max, f64::NEG_INFINITY),
+    );
+    let (mu_lo, mu_hi) = (
+        fold(|p| p.mu, f64::min, f64::INFINITY),
+        fold(|p| p.mu, f64::max, f64::NEG_INFINITY),
+    );
+    if phi_lo >= 0.0 && mu_lo >= 0.0 {
+        let (lo, hi) = (mu_lo * deg_to_rad(phi_lo), mu_hi * deg_to_rad(phi_hi));
+        for x in disturbance_bound_turning_points(base) {
+            if !(lo < x && x < hi) {
+                continue;
+            }
+            let phi_deg = rad_to_deg(x / mu_hi);
+            let p = if phi_deg >= phi_lo {
+                Point {
+                    phi_deg: phi_deg.min(phi_hi),
+                    mu: mu_hi,
+                }
+            } else {
+                Point {
+                    phi_deg: phi_lo,
+                    mu: (x / deg_to_rad(phi_lo)).clamp(mu_lo, mu_hi),
+                }
+            };
+            consider(p);
+        }
+    }
+    worst
 }
 
 /// splitmix64: the noise seeds from the tune's seed.
@@ -199,6 +319,8 @@ pub struct Tuner {
     base: Scenario,
     options: TuneOptions,
     points: Vec<Point>,
+    /// The held-out bends: the midpoints between the grid points.
+    between: Vec<Point>,
     worst_point: Point,
     bounds: Bounds,
     seeds: Vec<u32>,
@@ -211,6 +333,8 @@ pub struct Tuner {
     parent: Option<([f64; 7], Gains, Score)>,
     /// The parent's score at each point on the training seeds.
     parent_points: Vec<f64>,
+    /// The same with each point's seeds' mean.
+    parent_means: Vec<f64>,
     start: [f64; 7],
     sigma: f64,
     normal: Normal,
@@ -274,22 +398,12 @@ impl Tuner {
             .iter()
             .flat_map(|&phi_deg| mus.iter().map(move |&mu| Point { phi_deg, mu }))
             .collect();
-        let runs = Self::runs_bound_of(points.len(), &options);
+        let between = midpoints(&options.phis_deg, &mus);
+        let runs = Self::runs_bound_of(points.len(), between.len(), &options);
         crate::budget::check(crate::budget::Command::Tune(runs), &base)
             .map_err(|e| TuneError::OverBudget(e.to_string()))?;
-        // λ0 from the largest disturbance bound over the grid.
-        let mut worst_point = points[0];
-        let mut worst_bound = f64::NEG_INFINITY;
-        for p in &points {
-            let mut s = base.clone();
-            s.phi_deg = p.phi_deg;
-            s.mu = p.mu;
-            let b = disturbance_bound_rad_s2(&s);
-            if b > worst_bound {
-                worst_bound = b;
-                worst_point = *p;
-            }
-        }
+        // λ0 from the largest disturbance bound over the range.
+        let (worst_bound, worst_point) = largest_bound(&base, &points);
         let bounds = Bounds {
             lambda0_ctrl: worst_bound,
             lambda0_obs: worst_bound * options.units.per_rad(),
@@ -301,6 +415,7 @@ impl Tuner {
             seeds: noise_seeds(options.seed),
             base,
             points,
+            between,
             worst_point,
             bounds,
             phase: Phase::Reference,
@@ -309,6 +424,7 @@ impl Tuner {
             reference: Vec::new(),
             parent: None,
             parent_points: Vec::new(),
+            parent_means: Vec::new(),
             start,
             sigma: SIGMA0,
             runs: 0,
@@ -345,6 +461,7 @@ impl Tuner {
             });
         }
         tuner.pending = tuner.runs_of(
+            &tuner.points,
             &Gains::of(&tuner.base),
             tuner.base.gain_units,
             tuner.train(),
@@ -352,15 +469,15 @@ impl Tuner {
         Ok(tuner)
     }
 
-    /// The most runs a tune of `points` grid points with `options` takes.
-    fn runs_bound_of(points: usize, options: &TuneOptions) -> usize {
-        points
-            * (TRAIN_SEEDS * (1 + (options.generations + 1) * options.offspring)
-                + 2 * HELD_OUT_SEEDS)
+    /// The most runs a tune of `points` grid points and `between` held-out
+    /// bends with `options` takes.
+    fn runs_bound_of(points: usize, between: usize, options: &TuneOptions) -> usize {
+        points * TRAIN_SEEDS * (1 + (options.generations + 1) * options.offspring)
+            + (points + between) * 2 * HELD_OUT_SEEDS
     }
 
-    /// λ0 of (14) (rad/s²) and of (19) (in the tune's units), and the grid
-    /// point where the disturbance bound they come from is largest.
+    /// λ0 of (14) (rad/s²) and of (19) (in the tune's units), and the point
+    /// of the range where the disturbance bound they come from is largest.
     pub fn lambda0(&self) -> (f64, f64, Point) {
         (
             self.bounds.lambda0_ctrl,
@@ -371,7 +488,13 @@ impl Tuner {
 
     /// The most runs this tune takes.
     pub fn runs_bound(&self) -> usize {
-        Self::runs_bound_of(self.points.len(), &self.options)
+        Self::runs_bound_of(self.points.len(), self.between.len(), &self.options)
+    }
+
+    /// The held-out bends: the midpoints between neighbouring grid points
+    /// (cell centres on a φ × μ grid), run only in the held-out check.
+    pub fn held_out_bends(&self) -> &[Point] {
+        &self.between
     }
 
     fn train(&self) -> &[u32] {
@@ -418,11 +541,17 @@ impl Tuner {
         check(&s)
     }
 
-    /// The step runs of `gains` in `units` at every point and seed, point
-    /// by point.
-    fn runs_of(&self, gains: &Gains, units: GainUnits, seeds: &[u32]) -> Vec<Scenario> {
-        let mut out = Vec::with_capacity(self.points.len() * seeds.len());
-        for p in &self.points {
+    /// The step runs of `gains` in `units` at every point of `points` and
+    /// seed, point by point.
+    fn runs_of(
+        &self,
+        points: &[Point],
+        gains: &Gains,
+        units: GainUnits,
+        seeds: &[u32],
+    ) -> Vec<Scenario> {
+        let mut out = Vec::with_capacity(points.len() * seeds.len());
+        for p in points {
             for &seed in seeds {
                 let mut s = self.base.clone();
                 gains.apply(&mut s, units);
@@ -518,16 +647,21 @@ impl Tuner {
             points.push(v);
         }
         let worst = points.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let value = match self.options.over {
-            Over::Worst => worst,
-            Over::Mean => points.iter().sum::<f64>() / points.len() as f64,
-        };
+        let value = self.aggregate(&points);
         let violation = if worst.is_finite() {
             libm::fmax(worst - ACCEPT, 0.0)
         } else {
             f64::INFINITY
         };
         (Score { violation, value }, points)
+    }
+
+    /// The points' scores made one by [`TuneOptions::over`].
+    fn aggregate(&self, points: &[f64]) -> f64 {
+        match self.options.over {
+            Over::Worst => points.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            Over::Mean => points.iter().sum::<f64>() / points.len() as f64,
+        }
     }
 
     /// The metrics of the pending runs, in order; moves to the next step.
@@ -592,7 +726,7 @@ impl Tuner {
         let mut pending = Vec::new();
         for (gains, _, ok) in &self.candidates {
             if *ok {
-                pending.extend(self.runs_of(gains, units, self.train()));
+                pending.extend(self.runs_of(&self.points, gains, units, self.train()));
             }
         }
         self.pending = pending;
@@ -606,26 +740,26 @@ impl Tuner {
         let mut successes = 0;
         let parent_score = self.parent.as_ref().map_or(Score::REJECTED, |p| p.2);
         let mut best: Option<([f64; 7], Gains, Score)> = self.parent;
-        let mut best_points = self.parent_points.clone();
+        let mut best_at = None;
         for (gains, u, ok) in &self.candidates {
             if !*ok {
                 continue;
             }
             self.ran += 1;
-            let (score, points) = self.score(
+            let (score, _) = self.score(
                 &metrics[at..at + per],
                 TRAIN_SEEDS,
                 &self.reference,
                 SeedRule::Worst,
             );
-            at += per;
             if score.better_than(&parent_score) {
                 successes += 1;
             }
             if best.as_ref().is_none_or(|b| score.better_than(&b.2)) {
                 best = Some((*u, *gains, score));
-                best_points = points;
+                best_at = Some(at);
             }
+            at += per;
         }
         if self.parent.is_some() {
             let rate = successes as f64 / self.candidates.len() as f64;
@@ -633,15 +767,31 @@ impl Tuner {
                 (self.sigma * libm::exp(0.8 * (rate - 0.2) / 0.8)).clamp(SIGMA_MIN, SIGMA_MAX);
         }
         self.parent = best;
-        self.parent_points = best_points;
+        // A new best: its points' scores by both of the seed rules.
+        if let Some(at) = best_at {
+            let runs = &metrics[at..at + per];
+            self.parent_points = self
+                .score(runs, TRAIN_SEEDS, &self.reference, SeedRule::Worst)
+                .1;
+            self.parent_means = self
+                .score(runs, TRAIN_SEEDS, &self.reference, SeedRule::Mean)
+                .1;
+        }
+    }
+
+    /// The grid points, then the held-out bends.
+    fn held_out_points(&self) -> Vec<Point> {
+        self.points.iter().chain(&self.between).copied().collect()
     }
 
     fn ask_held_out(&mut self) {
         let held = self.held_out().to_vec();
-        let mut pending = self.runs_of(&Gains::of(&self.base), self.base.gain_units, &held);
+        let points = self.held_out_points();
+        let mut pending =
+            self.runs_of(&points, &Gains::of(&self.base), self.base.gain_units, &held);
         if let Some((_, gains, score)) = self.parent {
             if score.violation == 0.0 {
-                pending.extend(self.runs_of(&gains, self.options.units, &held));
+                pending.extend(self.runs_of(&points, &gains, self.options.units, &held));
             }
         }
         self.pending = pending;
@@ -651,25 +801,43 @@ impl Tuner {
         let Some((_, gains, train)) = self.parent.filter(|p| p.2.violation == 0.0) else {
             return;
         };
-        let n = self.points.len() * HELD_OUT_SEEDS;
+        let points = self.held_out_points();
+        let n = points.len() * HELD_OUT_SEEDS;
         if metrics.len() < 2 * n {
             return;
         }
         let (before, after) = metrics.split_at(n);
-        let (held, scores) = self.score(after, HELD_OUT_SEEDS, before, SeedRule::Mean);
-        let per_point = self
-            .points
+        // The grid points and the held-out bends, each aggregated alone.
+        let grid = self.points.len() * HELD_OUT_SEEDS;
+        let (held, mut scores) = self.score(
+            &after[..grid],
+            HELD_OUT_SEEDS,
+            &before[..grid],
+            SeedRule::Mean,
+        );
+        let (bends, bend_scores) = self.score(
+            &after[grid..],
+            HELD_OUT_SEEDS,
+            &before[grid..],
+            SeedRule::Mean,
+        );
+        scores.extend(bend_scores);
+        let train_mean = self.aggregate(&self.parent_means);
+        let per_point = points
             .iter()
+            .enumerate()
             .zip(
                 before
                     .chunks(HELD_OUT_SEEDS)
                     .zip(after.chunks(HELD_OUT_SEEDS)),
             )
-            .zip(scores.iter().zip(&self.parent_points))
-            .map(|((p, (b, a)), (&score, &train_score))| PointReport {
+            .zip(&scores)
+            .map(|(((i, p), (b, a)), &score)| PointReport {
                 phi_deg: p.phi_deg,
                 mu: p.mu,
-                train_score,
+                held_out_bend: i >= self.points.len(),
+                train_score: self.parent_points.get(i).copied(),
+                train_mean: self.parent_means.get(i).copied(),
                 before: mean_metrics(b),
                 after: mean_metrics(a),
                 score,
@@ -677,11 +845,8 @@ impl Tuner {
             })
             .collect();
         let gain_check = self.check_at(&gains, self.worst_point);
-        let gain_check_ok = gain_check.all_hold()
-            && self
-                .points
-                .iter()
-                .all(|p| self.check_at(&gains, *p).all_hold());
+        let gain_check_ok =
+            gain_check.all_hold() && points.iter().all(|p| self.check_at(&gains, *p).all_hold());
         let mut tuned = self.base.clone();
         gains.apply(&mut tuned, self.options.units);
         let mut params: Vec<(&'static str, f64)> =
@@ -698,7 +863,9 @@ impl Tuner {
             lambda0_obs: self.bounds.lambda0_obs,
             worst_point: self.worst_point,
             train_score: train.value,
+            train_mean_score: train_mean,
             held_out_score: held.value,
+            held_out_bends_score: (!self.between.is_empty()).then_some(bends.value),
             train_seeds: self.train().to_vec(),
             held_out_seeds: self.held_out().to_vec(),
             candidates: self.ran,
