@@ -29,10 +29,10 @@ function readForm() {
   };
 }
 
-/** The shell command that computes the same tune. */
+/** The shell command that computes the same tune; the ranges quoted, as typed. */
 export function tuneCommand(link, f) {
-  const parts = ['bowden tune', `--link '${link}'`, `--phi ${f.phi}`];
-  if (f.mu) parts.push(`--mu ${f.mu}`);
+  const parts = ['bowden tune', `--link '${link}'`, `--phi '${f.phi}'`];
+  if (f.mu) parts.push(`--mu '${f.mu}'`);
   parts.push(`--objective ${f.objective}`, `--over ${f.over}`, `--seed ${f.seed}`, `--units ${f.units}`, `--generations ${f.generations}`, '--format json');
   return parts.join(' ');
 }
