@@ -205,6 +205,29 @@ impl Experiment {
         }
     }
 
+    /// The position of the sweep's command at `t`, rad: the
+    /// [`reference`](Self::reference)'s `pos_rad`, bit for bit, without the
+    /// velocity and acceleration (a `cos`) that the motor's position mode
+    /// never reads. The sweep asks for it at every plant sub-step.
+    ///
+    /// ```
+    /// use bowden_core::experiment::Experiment;
+    /// let e = Experiment::Sweep { amp_rad: 0.03, f0_hz: 0.5, f1_hz: 2.0, dur_s: 4.0 };
+    /// assert_eq!(e.sweep_position(1.3), e.reference(1.3).pos_rad);
+    /// ```
+    #[inline]
+    pub fn sweep_position(&self, t: f64) -> f64 {
+        match *self {
+            Self::Sweep {
+                amp_rad,
+                f0_hz,
+                f1_hz,
+                dur_s,
+            } => amp_rad * libm::sin(chirp(f0_hz, f1_hz, dur_s, t).0),
+            _ => self.reference(t).pos_rad,
+        }
+    }
+
     /// True for the sweep, where the motor's own position loop drives.
     pub fn is_open_loop(&self) -> bool {
         matches!(self, Self::Sweep { .. })

@@ -86,7 +86,7 @@ fn run_with(scenario: &Scenario, mut plant: AnyPlant) -> Trajectory {
             traj.push(row(t, reference.pos_rad, &plant, &out, amps_per_nm));
             if k < steps.periods {
                 for j in 1..=steps.substeps {
-                    let command = experiment.reference(t + j as f64 * steps.dt_secs).pos_rad;
+                    let command = experiment.sweep_position(t + j as f64 * steps.dt_secs);
                     position_tau = plant.step_position(command, steps.dt_secs);
                 }
             }

@@ -1,6 +1,6 @@
 //! Motor side and secondary side coupled by the two pretensioned cables.
 
-use super::friction::{friction_step, friction_step_scaled, stribeck, stribeck_cut};
+use super::friction::{friction_step_scaled, stribeck, stribeck_cut};
 use super::{Plant, PlantParams};
 
 /// The two-mass model. With ρ = r_m/r_s and the cable stretch seen at the
@@ -109,6 +109,9 @@ struct Coefficients {
     rc_over_am: f64,
     /// 1 / D.
     inv_d: f64,
+    /// 1 / (b + f(φ) + C): the secondary's D when the motor's position is
+    /// prescribed ([`Plant::step_position`]).
+    inv_d_position: f64,
 }
 
 /// The cable's states: inside the backlash gap, both cables taut, one slack.
@@ -146,6 +149,7 @@ impl TwoMass {
                     inv_am: 1.0 / am,
                     rc_over_am: self.rho * c / am,
                     inv_d: 1.0 / d,
+                    inv_d_position: 1.0 / (b + self.viscous + c),
                 }
             };
             let k = p.k_cable_nm_per_rad;
@@ -187,6 +191,27 @@ impl TwoMass {
 }
 
 impl TwoMass {
+    /// The secondary's new rate ω_s' from D ω_s' = Q − T_f (`inv_d` = 1/D)
+    /// under the set-valued friction at the last cable torque.
+    #[inline(always)]
+    fn rate_under_friction(&self, q: f64, inv_d: f64) -> f64 {
+        let (stick, coulomb) = self.friction_levels();
+        if libm::fabs(q) <= stick {
+            // It sticks: the Stribeck level, the one costly call of the
+            // sub-step, cannot change the outcome (`friction_step`).
+            0.0
+        } else {
+            let slide = stribeck(
+                coulomb,
+                stick,
+                self.per_stribeck,
+                self.stribeck_cut,
+                self.omega_s,
+            );
+            friction_step_scaled(q, inv_d, stick, slide)
+        }
+    }
+
     /// One sub-step, the table prepared for `dt`.
     #[inline(always)]
     fn substep(&mut self, tau_nm: f64, dt: f64) {
@@ -200,6 +225,7 @@ impl TwoMass {
             inv_am,
             rc_over_am,
             inv_d,
+            ..
         } = self.table.sets[state as usize];
         let p = &self.params;
         // Motor: (a + ρ²C) ω_m' = a ω_m + τa − ρ spring + ρ C ω_s'.
@@ -215,21 +241,7 @@ impl TwoMass {
                 q * inv_d
             }
         } else {
-            let (stick, coulomb) = self.friction_levels();
-            if libm::fabs(q) <= stick {
-                // It sticks: the Stribeck level, the one costly call of the
-                // sub-step, cannot change the outcome (`friction_step`).
-                0.0
-            } else {
-                let slide = stribeck(
-                    coulomb,
-                    stick,
-                    self.per_stribeck,
-                    self.stribeck_cut,
-                    self.omega_s,
-                );
-                friction_step_scaled(q, inv_d, stick, slide)
-            }
+            self.rate_under_friction(q, inv_d)
         };
         let omega_m = (m0 + rho * c * omega_s) * inv_am;
 
@@ -277,20 +289,15 @@ impl Plant for TwoMass {
         // The motor side is prescribed; the secondary is implicit as in `step`.
         let (spring, state) = self.cable(rho * theta_m_rad - self.theta_s);
         self.prepare(dt);
-        let c = self.table.sets[state as usize].c;
+        let Coefficients {
+            c,
+            b,
+            inv_d_position,
+            ..
+        } = self.table.sets[state as usize];
         let p = &self.params;
-        let b = p.is_kgm2 / dt;
-        let d = b + self.viscous + c;
         let q = b * self.omega_s + spring + c * rho * omega_m - p.load_torque(self.theta_s);
-        let (stick, coulomb) = self.friction_levels();
-        let slide = stribeck(
-            coulomb,
-            stick,
-            self.per_stribeck,
-            self.stribeck_cut,
-            self.omega_s,
-        );
-        let omega_s = friction_step(q, d, stick, slide);
+        let omega_s = self.rate_under_friction(q, inv_d_position);
         self.tau_c = spring + c * (rho * omega_m - omega_s);
         let tau = p.im_kgm2 * (omega_m - self.omega_m) / dt + rho * self.tau_c;
         self.theta_m = theta_m_rad;
