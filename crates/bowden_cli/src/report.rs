@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use bowden_core::calibrate::{self, JouleReading, OvershootReading, Readings};
-use bowden_core::figures::{fig11, fig6, FIG6_FREQS_HZ, PAPER_PHIS_DEG};
+use bowden_core::figures::{fig11, fig6_at_link_substep, FIG6_FREQS_HZ, PAPER_PHIS_DEG};
 use bowden_core::params::V1_DEFAULTS;
 use bowden_core::table1::{table1, Table1, Trend, CONTROLLERS, PAPER, PAPER_SIGMA};
 use bowden_core::{gain_check, ControllerKind, Metrics, Scenario};
@@ -230,7 +230,8 @@ pub fn reproduction() -> String {
     out.push_str(FIG11_NOTES);
 
     out.push_str("\n## Fig. 6: amplitude response θs/θm\n\n| f (Hz) |");
-    let fig = fig6(&base);
+    // At the link's own sub-step throughout, as the calibration computes it.
+    let fig = fig6_at_link_substep(&base);
     for phi in PAPER_PHIS_DEG {
         write!(out, " φ = {phi}° |").ok();
     }

@@ -157,6 +157,9 @@ pub fn cost(command: Command<'_>, base: &Scenario) -> Cost {
     match command {
         Command::Run => Cost::of_run(base),
         Command::Table1 => table1_cost(base),
+        // Every run at the link's own sub-step: `fig6` takes a coarser one
+        // for its slow sines (`figures::fig6_scenario`), so this bounds it,
+        // and the steps a refusal names keep their meaning.
         Command::Figure("fig6") => PAPER_PHIS_DEG
             .iter()
             .flat_map(|&phi| FIG6_FREQS_HZ.iter().map(move |&f| (phi, f)))

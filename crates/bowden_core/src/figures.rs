@@ -251,12 +251,53 @@ pub fn amplitude_ratio_scenario(base: &Scenario, phi_deg: f64, freq_hz: f64) -> 
     s
 }
 
+/// The frequencies at and below which Fig. 6 runs its sines at a coarser
+/// plant sub-step, Hz: the 0.01–0.1 Hz runs, 380 of the 418 s simulated per
+/// bend.
+pub const FIG6_SLOW_HZ: f64 = 0.1;
+
+/// How many times the link's plant sub-step Fig. 6 takes for its slow sines
+/// (at most one sub-step a control period).
+pub const FIG6_SLOW_SUBSTEP_FACTOR: f64 = 10.0;
+
+/// How far, in percentage points, a Fig. 6 ratio at the coarser sub-step may
+/// lie from the same ratio at the link's own sub-step (ten times finer), at
+/// the defaults: tested for every bend and slow frequency
+/// (`tests/fig6_coarse_step_stays_within_its_tolerance.rs`). Measured: at
+/// most 0.52 points (φ = 360°, 0.01 Hz). The link's own 0.1 ms sub-step is
+/// itself up to 1.05 points from a 0.01 ms one at these bends: stick-slip at
+/// the reversals makes θs's peak depend on the step at this level.
+pub const FIG6_TOLERANCE_PCT: f64 = 0.75;
+
+/// The run behind one point of Fig. 6 as [`fig6`] computes it:
+/// [`amplitude_ratio_scenario`], and at and below [`FIG6_SLOW_HZ`] the plant
+/// sub-step [`FIG6_SLOW_SUBSTEP_FACTOR`] times the link's, whose ratios stay
+/// within [`FIG6_TOLERANCE_PCT`] of the link's own sub-step at the defaults.
+/// The faster sines keep the link's sub-step, bit for bit.
+pub fn fig6_scenario(base: &Scenario, phi_deg: f64, freq_hz: f64) -> Scenario {
+    let mut s = amplitude_ratio_scenario(base, phi_deg, freq_hz);
+    if freq_hz <= FIG6_SLOW_HZ {
+        s.plant_dt_ms *= FIG6_SLOW_SUBSTEP_FACTOR;
+    }
+    s
+}
+
 /// The amplitude ratio θs/θm in % at one frequency: the motor's position
 /// loop drives a steady sine; amplitudes are half the peak-to-peak over the
-/// last full period.
+/// last full period. Every run at the link's own sub-step: what the
+/// calibration trains on.
 pub fn amplitude_ratio_pct(base: &Scenario, phi_deg: f64, freq_hz: f64) -> f64 {
-    let s = amplitude_ratio_scenario(base, phi_deg, freq_hz);
-    let traj = run(&s);
+    ratio_pct_of(&amplitude_ratio_scenario(base, phi_deg, freq_hz), freq_hz)
+}
+
+/// One point of [`fig6`]: [`amplitude_ratio_pct`] on [`fig6_scenario`].
+pub fn fig6_ratio_pct(base: &Scenario, phi_deg: f64, freq_hz: f64) -> f64 {
+    ratio_pct_of(&fig6_scenario(base, phi_deg, freq_hz), freq_hz)
+}
+
+/// The amplitude ratio of the sweep run `s` at `freq_hz`.
+fn ratio_pct_of(s: &Scenario, freq_hz: f64) -> f64 {
+    let traj = run(s);
     let period = 1.0 / freq_hz;
     let t_end = traj.t_s.last().copied().unwrap_or(0.0);
     let span = |col: &[f64]| {
@@ -270,7 +311,7 @@ pub fn amplitude_ratio_pct(base: &Scenario, phi_deg: f64, freq_hz: f64) -> f64 {
             });
         hi - lo
     };
-    let motor = span(&traj.theta_m_rad) * base.rm_m / base.rs_m;
+    let motor = span(&traj.theta_m_rad) * s.rm_m / s.rs_m;
     if motor == 0.0 {
         return 0.0;
     }
@@ -278,8 +319,23 @@ pub fn amplitude_ratio_pct(base: &Scenario, phi_deg: f64, freq_hz: f64) -> f64 {
 }
 
 /// Fig. 6: the amplitude response θs/θm in % against frequency at φ = 0°,
-/// 90°, 180° and 360°.
+/// 90°, 180° and 360°, each point by [`fig6_ratio_pct`]: the slow sines
+/// (≤ [`FIG6_SLOW_HZ`]) at ten times the link's plant sub-step, within
+/// [`FIG6_TOLERANCE_PCT`] points of the link's own at the defaults. The
+/// page and `bowden figure fig6` compute this; [`fig6_at_link_substep`] is
+/// every point at the link's own sub-step (the reproduction report's table).
 pub fn fig6(base: &Scenario) -> Figure {
+    fig6_by(base, fig6_ratio_pct)
+}
+
+/// Fig. 6 with every run at the link's own plant sub-step,
+/// [`amplitude_ratio_pct`]: the calibration's computation, and the table of
+/// `docs/REPRODUCTION.md`.
+pub fn fig6_at_link_substep(base: &Scenario) -> Figure {
+    fig6_by(base, amplitude_ratio_pct)
+}
+
+fn fig6_by(base: &Scenario, ratio: fn(&Scenario, f64, f64) -> f64) -> Figure {
     let mut columns = vec![Series {
         name: "freq_hz".into(),
         values: FIG6_FREQS_HZ.to_vec(),
@@ -287,10 +343,7 @@ pub fn fig6(base: &Scenario) -> Figure {
     for phi in PAPER_PHIS_DEG {
         columns.push(Series {
             name: format!("ratio_phi_{phi}_pct"),
-            values: FIG6_FREQS_HZ
-                .iter()
-                .map(|&f| amplitude_ratio_pct(base, phi, f))
-                .collect(),
+            values: FIG6_FREQS_HZ.iter().map(|&f| ratio(base, phi, f)).collect(),
         });
     }
     Figure {

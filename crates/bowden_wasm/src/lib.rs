@@ -139,9 +139,11 @@ pub fn table1_assemble(link: &str, cells: JsValue) -> Result<JsValue, JsError> {
 #[wasm_bindgen(js_name = amplitudeRatio)]
 pub fn amplitude_ratio(link: &str, phi_deg: f64, freq_hz: f64) -> Result<f64, JsError> {
     let base = link::decode(link).map_err(|e| JsError::new(&e.to_string()))?;
+    // The budget is checked at the link's own sub-step, as `fig6`'s is: the
+    // run itself may take a coarser one (`figures::fig6_scenario`).
     let one = bowden_core::figures::amplitude_ratio_scenario(&base, phi_deg, freq_hz);
     budget::check(budget::Command::Run, &one).map_err(|e| JsError::new(&e.to_string()))?;
-    Ok(bowden_core::figures::amplitude_ratio_pct(
+    Ok(bowden_core::figures::fig6_ratio_pct(
         &base, phi_deg, freq_hz,
     ))
 }
