@@ -523,7 +523,10 @@ test('Fig. 6, Table I and Compare run in the workers: the main thread has no lon
 });
 
 test('Fig. 6 shows its progress and can be cancelled, keeping the curves it had', async () => {
-  const { page, errors } = await open();
+  // A finer sub-step than the default, near the budget's edge, so that the
+  // 48 runs last long enough to be cancelled: at the defaults they can end
+  // within a few hundred milliseconds, before the click on Cancel.
+  const { page, errors } = await open('#v=2&plant_dt_ms=0.04');
   await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
   await page.click('#compute-fig6');
   await page.waitForFunction(() => /Computing: \d+ of 48 sine runs/.test(document.getElementById('fig6-status').textContent));
