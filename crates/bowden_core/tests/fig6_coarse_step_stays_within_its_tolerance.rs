@@ -33,7 +33,13 @@ fn slow_points_against_the_finer_step(l: &str) -> (f64, Vec<String>) {
 
 #[test]
 fn every_slow_ratio_is_within_the_tolerance_of_the_ten_times_finer_step_at_the_defaults() {
-    for l in ["v=2", "v=1"] {
+    // Each model at the calibrated defaults, and the version-1 plant.
+    for l in [
+        "v=2",
+        "v=2&model=rigid",
+        "v=2&model=double_integrator",
+        "v=1",
+    ] {
         let (worst, outside) = slow_points_against_the_finer_step(l);
         assert!(outside.is_empty(), "{outside:#?}");
         // The coarse step does change them: the test compares two different
