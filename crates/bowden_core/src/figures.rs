@@ -14,7 +14,7 @@ use crate::math::{deg_to_rad, rad_to_deg, sig_pow, sign};
 use crate::metrics::Metrics;
 use crate::plant::friction::{disturbance_w, effective_inertia};
 use crate::scenario::{ExperimentKind, Scenario};
-use crate::sim::run;
+use crate::sim::{self, run};
 
 /// One column of a figure.
 #[derive(Clone, Debug, PartialEq)]
@@ -295,27 +295,52 @@ pub fn fig6_ratio_pct(base: &Scenario, phi_deg: f64, freq_hz: f64) -> f64 {
     ratio_pct_of(&fig6_scenario(base, phi_deg, freq_hz), freq_hz)
 }
 
-/// The amplitude ratio of the sweep run `s` at `freq_hz`.
+/// The amplitude ratio of the sweep run `s` at `freq_hz`: the spans of θs
+/// and θm over the samples of the last period, from the sweep's angles
+/// alone ([`sim::sweep_angles`]: the same bits as the run's).
 fn ratio_pct_of(s: &Scenario, freq_hz: f64) -> f64 {
-    let traj = run(s);
-    let period = 1.0 / freq_hz;
-    let t_end = traj.t_s.last().copied().unwrap_or(0.0);
-    let span = |col: &[f64]| {
-        let (lo, hi) = traj
-            .t_s
-            .iter()
-            .zip(col)
-            .filter(|(t, _)| **t >= t_end - period)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, v)| {
-                (lo.min(*v), hi.max(*v))
-            });
-        hi - lo
-    };
-    let motor = span(&traj.theta_m_rad) * s.rm_m / s.rs_m;
+    let steps = sim::Steps::of(s);
+    let h = s.h_secs();
+    let t_end = steps.periods as f64 * h;
+    let from = t_end - 1.0 / freq_hz;
+    let (mut motor, mut secondary) = (Span::default(), Span::default());
+    sim::sweep_angles(s, |t, theta_m, theta_s| {
+        if t >= from {
+            motor.take(theta_m);
+            secondary.take(theta_s);
+        }
+    });
+    let motor = motor.width() * s.rm_m / s.rs_m;
     if motor == 0.0 {
         return 0.0;
     }
-    100.0 * span(&traj.theta_s_rad) / motor
+    100.0 * secondary.width() / motor
+}
+
+/// The least and the greatest of the values taken.
+struct Span {
+    lo: f64,
+    hi: f64,
+}
+
+impl Default for Span {
+    fn default() -> Self {
+        Self {
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+        }
+    }
+}
+
+impl Span {
+    fn take(&mut self, v: f64) {
+        self.lo = self.lo.min(v);
+        self.hi = self.hi.max(v);
+    }
+
+    fn width(&self) -> f64 {
+        self.hi - self.lo
+    }
 }
 
 /// Fig. 6: the amplitude response θs/θm in % against frequency at φ = 0°,

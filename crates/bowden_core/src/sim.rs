@@ -85,10 +85,7 @@ fn run_with(scenario: &Scenario, mut plant: AnyPlant) -> Trajectory {
             let out = control.observe_open_loop(y, position_tau);
             traj.push(row(t, reference.pos_rad, &plant, &out, amps_per_nm));
             if k < steps.periods {
-                for j in 1..=steps.substeps {
-                    let command = experiment.sweep_position(t + j as f64 * steps.dt_secs);
-                    position_tau = plant.step_position(command, steps.dt_secs);
-                }
+                position_tau = follow_period(&mut plant, &experiment, t, &steps);
             }
             continue;
         }
@@ -102,6 +99,54 @@ fn run_with(scenario: &Scenario, mut plant: AnyPlant) -> Trajectory {
         }
     }
     traj
+}
+
+/// One period of the sweep: the motor's position mode moves the main joint
+/// along the command, sub-step by sub-step, from the sample at `t`. Returns
+/// the torque of the last sub-step.
+#[inline]
+fn follow_period(plant: &mut AnyPlant, experiment: &Experiment, t: f64, steps: &Steps) -> f64 {
+    let mut tau = 0.0;
+    for j in 1..=steps.substeps {
+        let command = experiment.sweep_position(t + j as f64 * steps.dt_secs);
+        tau = plant.step_position(command, steps.dt_secs);
+    }
+    tau
+}
+
+/// The angles of a sweep (`exp=sweep`) at its samples, without the rest of
+/// the run: `each(t, θm, θs)` at every row [`run`] records, with the same
+/// bits as its `t_s`, `theta_m_rad` and `theta_s_rad`. In the sweep the
+/// motor's position mode drives the plant, so the encoder, the observers
+/// and the torque they watch cannot change these; they are not computed.
+/// For any other experiment it calls nothing.
+///
+/// ```
+/// use bowden_core::{link, sim};
+/// let s = link::decode("v=2&exp=sweep&phi_deg=180&dur_s=2").unwrap();
+/// let traj = sim::run(&s);
+/// let mut rows = Vec::new();
+/// sim::sweep_angles(&s, |t, m, th| rows.push((t, m, th)));
+/// assert_eq!(rows.len(), traj.t_s.len());
+/// for (i, (t, m, th)) in rows.into_iter().enumerate() {
+///     assert_eq!((t, m, th), (traj.t_s[i], traj.theta_m_rad[i], traj.theta_s_rad[i]));
+/// }
+/// ```
+pub fn sweep_angles(scenario: &Scenario, mut each: impl FnMut(f64, f64, f64)) {
+    let experiment = Experiment::from_scenario(scenario);
+    if !experiment.is_open_loop() {
+        return;
+    }
+    let steps = Steps::of(scenario);
+    let h = scenario.h_secs();
+    let mut plant = AnyPlant::from_scenario(scenario);
+    for k in 0..=steps.periods {
+        let t = k as f64 * h;
+        each(t, plant.motor_angle_rad(), plant.angle_rad());
+        if k < steps.periods {
+            follow_period(&mut plant, &experiment, t, &steps);
+        }
+    }
 }
 
 /// When each closed-loop sample is really taken: δ_k after its nominal time
