@@ -523,15 +523,19 @@ test('Fig. 6, Table I and Compare run in the workers: the main thread has no lon
 });
 
 test('Fig. 6 shows its progress and can be cancelled, keeping the curves it had', async () => {
-  // A finer sub-step than the default, near the budget's edge, so that the
-  // 48 runs last long enough to be cancelled: at the defaults they can end
-  // within a few hundred milliseconds, before the click on Cancel.
-  const { page, errors } = await open('#v=2&plant_dt_ms=0.04');
+  const { page, errors } = await open();
   await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
-  await page.click('#compute-fig6');
-  await page.waitForFunction(() => /Computing: \d+ of 48 sine runs/.test(document.getElementById('fig6-status').textContent));
-  assert.equal(await page.isVisible('#cancel-fig6'), true);
-  await page.click('#cancel-fig6');
+  // Compute, read the progress, and Cancel in one task: the 48 runs can end
+  // within about 100 ms, before a separate click on Cancel would land.
+  const running = await page.evaluate(() => {
+    document.getElementById('compute-fig6').click();
+    const cancel = document.getElementById('cancel-fig6');
+    const seen = { status: document.getElementById('fig6-status').textContent, cancelShown: !cancel.hidden };
+    cancel.click();
+    return seen;
+  });
+  assert.match(running.status, /Computing: \d+ of 48 sine runs/);
+  assert.equal(running.cancelShown, true);
   await page.waitForFunction(() => /Cancelled/.test(document.getElementById('fig6-status').textContent));
   assert.equal(await page.isVisible('#cancel-fig6'), false);
   // The page goes on: a new computation finishes.
