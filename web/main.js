@@ -389,9 +389,15 @@ async function compare() {
     return;
   }
   endWork('');
+  // The reference of the run compared, whatever an edit meanwhile changes.
+  const ref = cols.ref;
   const panel = $('compare-panel');
   panel.hidden = false;
-  makeComparePlot().setData([runs[0].t, cols.ref, ...runs.map((r) => toDegrees(r.theta))]);
+  // The panel's layout, its plot (built on first use) and its table, a
+  // task each: together they can hold the main thread past 50 ms.
+  await yieldTask();
+  makeComparePlot().setData([runs[0].t, ref, ...runs.map((r) => toDegrees(r.theta))]);
+  await yieldTask();
   const rows = METRIC_ROWS.filter(([key]) => runs.some((r) => r.metrics[key] !== null)).map(([key, name]) => [
     name,
     ...runs.map((r) => formatMetric(key, r.metrics[key])),
