@@ -165,16 +165,7 @@ impl Experiment {
                 f0_hz,
                 f1_hz,
                 dur_s,
-            } => {
-                let (phase, freq) = chirp(f0_hz, f1_hz, dur_s, t);
-                let w = 2.0 * core::f64::consts::PI * freq;
-                let (s, c) = (libm::sin(phase), libm::cos(phase));
-                Reference {
-                    pos_rad: amp_rad * s,
-                    vel_rad_s: amp_rad * w * c,
-                    acc_rad_s2: -amp_rad * w * w * s,
-                }
-            }
+            } => chirp_reference(amp_rad, f0_hz, f1_hz, dur_s, t),
             Self::Ident {
                 amp_rad,
                 vmax_rad_s,
@@ -192,15 +183,7 @@ impl Experiment {
                 if tc >= dur {
                     return Reference::default();
                 }
-                let a = amp_rad / 4.0;
-                let (phase, freq) = chirp(f0, f1, dur, tc);
-                let w = 2.0 * core::f64::consts::PI * freq;
-                let (s, c) = (libm::sin(phase), libm::cos(phase));
-                Reference {
-                    pos_rad: a * s,
-                    vel_rad_s: a * w * c,
-                    acc_rad_s2: -a * w * w * s,
-                }
+                chirp_reference(amp_rad / 4.0, f0, f1, dur, tc)
             }
         }
     }
@@ -231,6 +214,19 @@ impl Experiment {
     /// True for the sweep, where the motor's own position loop drives.
     pub fn is_open_loop(&self) -> bool {
         matches!(self, Self::Sweep { .. })
+    }
+}
+
+/// The reference of a chirp of amplitude `amp_rad` ([`chirp`]'s phase and
+/// frequency), with the derivatives of a sine at that frequency.
+fn chirp_reference(amp_rad: f64, f0_hz: f64, f1_hz: f64, dur_s: f64, t: f64) -> Reference {
+    let (phase, freq) = chirp(f0_hz, f1_hz, dur_s, t);
+    let w = 2.0 * core::f64::consts::PI * freq;
+    let (s, c) = (libm::sin(phase), libm::cos(phase));
+    Reference {
+        pos_rad: amp_rad * s,
+        vel_rad_s: amp_rad * w * c,
+        acc_rad_s2: -amp_rad * w * w * s,
     }
 }
 

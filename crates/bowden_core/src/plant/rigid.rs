@@ -72,13 +72,17 @@ impl Rigid {
         }
     }
 
+    /// One sub-step; true when the joint was at rest and stuck again (so
+    /// every later sub-step under the same torque changes no bit).
     #[inline(always)]
-    fn substep(&mut self, tau_nm: f64, dt_secs: f64) {
+    fn substep(&mut self, tau_nm: f64, dt_secs: f64) -> bool {
         let q = self.a * self.omega + tau_nm - self.load_gain * self.params.load_torque(self.theta);
         let stick = self.stick_nm;
-        self.omega = if libm::fabs(q) <= stick {
+        let stuck_at_rest = if libm::fabs(q) <= stick {
             // It sticks: the Stribeck level cannot change the outcome.
-            0.0
+            let resting = self.omega == 0.0;
+            self.omega = 0.0;
+            resting
         } else {
             let slide = stribeck(
                 self.coulomb_nm,
@@ -87,9 +91,11 @@ impl Rigid {
                 self.stribeck_cut,
                 self.omega,
             );
-            friction_step_scaled(q, self.inv_d, stick, slide)
+            self.omega = friction_step_scaled(q, self.inv_d, stick, slide);
+            false
         };
         self.theta += dt_secs * self.omega;
+        stuck_at_rest
     }
 }
 
@@ -102,14 +108,12 @@ impl Plant for Rigid {
     fn step_many(&mut self, tau_nm: f64, dt_secs: f64, count: usize) {
         self.prepare(dt_secs);
         for _ in 0..count {
-            let resting = self.omega == 0.0;
-            self.substep(tau_nm, dt_secs);
             // At rest and still stuck under the same held torque: every
             // later sub-step of the period meets the same q (ω = 0, θ
             // unchanged, the same τ) and sticks again, changing no bit
             // (this one already made θ = −0 into +0). At 360° most periods
-            // end here.
-            if resting && self.omega == 0.0 {
+            // end here. Only the sticking branch pays for the check.
+            if self.substep(tau_nm, dt_secs) {
                 break;
             }
         }

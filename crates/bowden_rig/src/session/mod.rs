@@ -401,7 +401,8 @@ impl RigSession {
         self.clock_secs = now_secs;
         self.expect(SessionState::Armed, "start")?;
         let source = Source::Experiment(Experiment::from_scenario(&self.scenario));
-        self.begin_run(source, self.scenario.dur_s, now_secs);
+        let y0 = self.measured_angle();
+        self.begin_run(source, y0, self.scenario.dur_s, now_secs);
         Ok(())
     }
 
@@ -414,7 +415,7 @@ impl RigSession {
     pub fn start_jog(&mut self, now_secs: f64) -> Result<(), SessionError> {
         self.clock_secs = now_secs;
         self.expect(SessionState::Armed, "jog")?;
-        let y0 = self.feedback().map_or(0.0, |f| f.theta_rad);
+        let y0 = self.measured_angle();
         let c = &self.config;
         let jog = Jog::new(
             y0,
@@ -424,7 +425,7 @@ impl RigSession {
             c.jog_step_rad,
         );
         // A minute's room up front; a longer jog grows as it goes.
-        self.begin_run(Source::Jog(jog), 60.0, now_secs);
+        self.begin_run(Source::Jog(jog), y0, 60.0, now_secs);
         Ok(())
     }
 
@@ -475,8 +476,13 @@ impl RigSession {
         }
     }
 
-    fn begin_run(&mut self, source: Source, room_s: f64, now_secs: f64) {
-        let y0 = self.feedback().map_or(0.0, |f| f.theta_rad);
+    /// The angle a run starts from: the latest feedback's (0 before any).
+    fn measured_angle(&self) -> f64 {
+        self.feedback().map_or(0.0, |f| f.theta_rad)
+    }
+
+    /// Running from `y0`, the measured angle, with the reference `source`.
+    fn begin_run(&mut self, source: Source, y0: f64, room_s: f64, now_secs: f64) {
         self.last_run_jog = matches!(source, Source::Jog(_));
         self.run = Some(Run {
             control: ControlLoop::from_scenario(&self.scenario, y0),
