@@ -27,6 +27,12 @@ pub struct FitArgs {
     /// How many of the best points Levenberg–Marquardt descends from.
     #[arg(long, default_value_t = CalibrationOptions::default().descents)]
     descents: usize,
+    /// Also fit the comparisons the paper states in words between trained
+    /// cells (twisting within 0.24°, PID's growth, twisting below PID, the
+    /// falling overshoot, the rise times), each a row that is zero while it
+    /// holds. Off for the defaults' fit (docs/REPRODUCTION.md).
+    #[arg(long)]
+    trend_rows: bool,
 }
 
 impl FitArgs {
@@ -69,12 +75,14 @@ impl FitArgs {
             b.hi = hi;
         }
         bowden_core::calibrate::check_fit(&fit).map_err(|e| e.to_string())?;
-        Ok(CalibrationOptions {
+        let mut options = CalibrationOptions {
             fit,
             samples: self.samples,
             descents: self.descents,
             ..CalibrationOptions::default()
-        })
+        };
+        options.readings.trend_rows = self.trend_rows;
+        Ok(options)
     }
 }
 

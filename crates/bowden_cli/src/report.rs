@@ -188,6 +188,7 @@ pub fn reproduction() -> String {
         ti.trends.iter().filter(|t| t.holds).count()
     )
     .ok();
+    seeds_section(&mut out, &base, &t);
     reasons(&mut out, &t.trends);
     out.push_str(IMPLICIT_NOTES);
     for tr in ti
@@ -212,18 +213,22 @@ pub fn reproduction() -> String {
 
     out.push_str("\n## Fig. 11: 1 Hz sine tracking\n\n");
     let (_, cases) = fig11(&base);
+    let mut unknown = base.clone();
+    unknown.set("load_comp", "none").ok();
+    let (_, cases_unknown) = fig11(&unknown);
     out.push_str(
-        "| φ | load | mean \\|error\\| sim (paper) | max delay |\n|---:|---:|---:|---:|\n",
+        "| φ | load | mean \\|error\\| sim (paper) | max delay | with `load_comp=none` |\n|---:|---:|---:|---:|---:|\n",
     );
-    for c in &cases {
+    for (c, u) in cases.iter().zip(&cases_unknown) {
         writeln!(
             out,
-            "| {}° | {} kg | **{}°** ({}°) | {} s |",
+            "| {}° | {} kg | **{}°** ({}°) | {} s | {}° |",
             c.phi_deg,
             c.load_kg,
             fmt(c.metrics.mae_deg),
             c.paper_mae_deg,
-            fmt(c.metrics.max_delay_s)
+            fmt(c.metrics.max_delay_s),
+            fmt(u.metrics.mae_deg)
         )
         .ok();
     }
@@ -326,6 +331,51 @@ fn calibration_section(out: &mut String, base: &Scenario, readings: Readings) {
     for (role, title) in crate::calibrate::TITLES {
         crate::calibrate::observation_table(out, &obs, role, title);
     }
+}
+
+/// Each trend at seeds 1–8: the encoder noise and the jitter drawn again.
+fn seeds_section(out: &mut String, base: &Scenario, t: &Table1) {
+    const SEEDS: [u32; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
+    let runs: Vec<Table1> = SEEDS
+        .iter()
+        .map(|&seed| {
+            let mut s = base.clone();
+            s.seed = f64::from(seed);
+            table1(&s)
+        })
+        .collect();
+    writeln!(
+        out,
+        "\nA joint sticks where the noise and the jitter leave it, so each trend is also checked with them drawn again, at seeds 1–8 (the default is seed {}):\n",
+        base.seed
+    )
+    .ok();
+    out.push_str("| trend | holds at seeds 1–8 |\n|---|---|\n");
+    for (i, tr) in t.trends.iter().enumerate() {
+        let marks: Vec<&str> = runs
+            .iter()
+            .map(|r| if r.trends[i].holds { "✓" } else { "✗" })
+            .collect();
+        let n = runs.iter().filter(|r| r.trends[i].holds).count();
+        writeln!(
+            out,
+            "| `{}` | {} ({n} of {}) |",
+            tr.key,
+            marks.join(" "),
+            SEEDS.len()
+        )
+        .ok();
+    }
+    let counts: Vec<String> = runs
+        .iter()
+        .map(|r| r.trends.iter().filter(|t| t.holds).count().to_string())
+        .collect();
+    writeln!(
+        out,
+        "\nTrends that hold at seeds 1–8: {}.",
+        counts.join(", ")
+    )
+    .ok();
 }
 
 /// The training cost at the calibrated plant under each alternative reading.
@@ -541,6 +591,23 @@ fit ends in a less frictional plant, where two more trends hold and the
 twisting law is slower. The implicit observer's σ is a hundredth of the
 paper's, which rules it out as what the paper ran.
 
+**Fitting the trends too, and what the rig says about it.** With the
+paper's stated comparisons between trained cells as rows of the objective
+(`bowden calibrate --trend-rows`, zero while each holds), the observer fed
+the law's number and the load left to the law as a disturbance (`bowden
+calibrate --trend-rows --link
+'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'`,
+11 s), the fit reaches cost 185.6 and 13 of 17 trends, every one but the
+four argued below: twisting's ITAE 71 % and 77 % below PID's at 180° and
+360°, and Fig. 11 1.60° with no load, 1.90° with 0.25 kg. It holds 12 or 13
+at each of seeds 1–8. It is not adopted: the virtual rig's feedback is one
+period old (the motor's reply to the command before), and there the law's
+number as the observer's input leaves the default step oscillating and
+ending 8.8° short (6.2° short on this plant), where the model's input ends
+within 0.1°. The simulation reads the encoder at the sample itself, so it
+cannot see this; a model of that delay in the simulation is what a fit
+under that reading needs first.
+
 ";
 
 const NOISE_NOTES: &str = "The AMT102 is a capacitive quadrature encoder: it reads whole counts and
@@ -563,7 +630,10 @@ Held out. The amplitude is 30° (Fig. 11 does not state it); φ_ref is 90° at
 both bends, λ1 = 6 and k1 = 600, as the paper gives. The model's feedback
 linearisation knows the load exactly (τd in (11)), so the load changes the
 error much less than on the rig, where the paper attributes the growth to the
-cable stretching under load.
+cable stretching under load. The last column is the other reading
+(`load_comp=none`): the law does not know the load, whose gravity torque is
+then a disturbance it rejects, as the paper's \"robustness against external
+loading\" may mean; the error then grows with the mass.
 ";
 
 const FIG6_NOTES: &str = "

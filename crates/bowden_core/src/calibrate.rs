@@ -114,6 +114,11 @@ pub struct Readings {
     pub overshoot: OvershootReading,
     /// The Joule row.
     pub joule: JouleReading,
+    /// Whether the comparisons the paper states in words between trained
+    /// cells (the trends of Table I whose cells are all trained) are rows of
+    /// the objective too, zero while each holds ([`trend_rows`]). Off for
+    /// the defaults' fit; `bowden calibrate --trend-rows` turns it on.
+    pub trend_rows: bool,
 }
 
 impl Default for Readings {
@@ -122,6 +127,7 @@ impl Default for Readings {
         Self {
             overshoot: OvershootReading::PercentOfStep,
             joule: JouleReading::AmpSquaredMilliseconds,
+            trend_rows: false,
         }
     }
 }
@@ -149,6 +155,9 @@ impl Tolerance {
     /// ratio: how a controller degrades with the bend is the paper's point,
     /// so it weighs more than the level.
     pub const ITAE_TREND_LOG: f64 = 0.2;
+    /// A comparison the paper states between trained cells (a trend), as a
+    /// log ratio past its threshold: 10 %.
+    pub const TREND_LOG: f64 = 0.1;
     /// σ (22), as a log ratio.
     pub const SIGMA_LOG: f64 = 0.5;
     /// Fig. 6 amplitude ratio, percentage points.
@@ -302,6 +311,8 @@ fn collect(s: &Scenario, readings: Readings, held_out: bool) -> Vec<Observation>
             (ControllerKind::Pid, "pid", 1),
         ]
     };
+    // Each trained controller's metrics at each bend, for the trend rows.
+    let mut cells: [[Option<Metrics>; 4]; 2] = [[None; 4]; 2];
     for &(ctrl, key, row) in controllers {
         let paper = PAPER[row];
         let mut itae_at_0 = f64::NAN;
@@ -314,6 +325,9 @@ fn collect(s: &Scenario, readings: Readings, held_out: bool) -> Vec<Observation>
             let cell = table1::scenario(s, ctrl, phi);
             let traj = run(&cell);
             let m = Metrics::of(&traj, &cell);
+            if row < 2 {
+                cells[row][i] = Some(m);
+            }
             let at = |name: &str, unit: &str| format!("{key} {name} at φ = {phi}° ({unit})");
 
             let sse = m.sse_deg.unwrap_or(f64::NAN);
@@ -463,6 +477,20 @@ fn collect(s: &Scenario, readings: Readings, held_out: bool) -> Vec<Observation>
         }
     }
 
+    if readings.trend_rows {
+        for row in trend_rows(&cells) {
+            push(
+                row.what.into(),
+                row.threshold,
+                row.threshold,
+                row.sim,
+                Form::Band(row.lo, row.hi, row.tol),
+                Role::Training,
+                "a comparison the paper states (Sec. V-C, VI): zero inside its band".into(),
+            );
+        }
+    }
+
     // Fig. 6, as Sec. V-B states it.
     for phi in PAPER_PHIS_DEG {
         let at10 = amplitude_ratio_pct(s, phi, 10.0);
@@ -531,6 +559,151 @@ fn collect(s: &Scenario, readings: Readings, held_out: bool) -> Vec<Observation>
                 "the paper's curve is drawn with F0 = 1 N; the model's is its Coulomb friction at rest over I".into(),
             );
         }
+    }
+    out
+}
+
+/// One of the paper's stated comparisons as a row of the objective.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrendRow {
+    /// What it compares, with its threshold.
+    pub what: &'static str,
+    /// The paper's threshold, in the row's terms.
+    pub threshold: f64,
+    /// The simulated value.
+    pub sim: f64,
+    /// The band the comparison holds in.
+    pub lo: f64,
+    /// The band's upper edge.
+    pub hi: f64,
+    /// The distance past the band that counts as one unit.
+    pub tol: f64,
+}
+
+/// The paper's stated comparisons between trained cells (twisting and PID,
+/// `cells[0]` and `cells[1]`, at 0, 90, 180 and 360°), with the thresholds
+/// of [`table1`]'s trends: each row is zero while its comparison holds, so
+/// it only weighs where the cells' own rows leave a comparison false.
+pub fn trend_rows(cells: &[[Option<Metrics>; 4]; 2]) -> Vec<TrendRow> {
+    let get = |c: usize, i: usize, f: fn(&Metrics) -> Option<f64>| {
+        cells[c][i].as_ref().and_then(f).unwrap_or(f64::NAN)
+    };
+    let itae = |c, i| get(c, i, |m| Some(m.itae_deg_s));
+    let sse = |c, i| libm::fabs(get(c, i, |m| m.sse_deg));
+    let rise = |c, i| get(c, i, |m| m.rise_time_s);
+    let os = |i| get(0, i, |m| m.overshoot_deg);
+    let ln = libm::log;
+    let inf = f64::INFINITY;
+    let row = |what, threshold, sim, lo, hi, tol| TrendRow {
+        what,
+        threshold,
+        sim,
+        lo,
+        hi,
+        tol,
+    };
+    let (t, r) = (Tolerance::TREND_LOG, Tolerance::RISE_LOG);
+    let mut out = Vec::new();
+    for (i, what) in [
+        "trend: twisting |sse| at 0° under 0.24° (deg)",
+        "trend: twisting |sse| at 90° under 0.24° (deg)",
+        "trend: twisting |sse| at 180° under 0.24° (deg)",
+        "trend: twisting |sse| at 360° under 0.24° (deg)",
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        out.push(row(what, 0.24, sse(0, i), -inf, 0.24, Tolerance::SSE_DEG));
+    }
+    let growth = |a: f64, b: f64| ln(a.max(1e-9) / b.max(1e-9));
+    out.push(row(
+        "trend: ln of PID |sse| at 360° over 0°, at least ln 3",
+        ln(3.0),
+        growth(sse(1, 3), sse(1, 0)),
+        ln(3.0),
+        inf,
+        t,
+    ));
+    out.push(row(
+        "trend: ln of PID ITAE at 360° over 0°, at least ln 3",
+        ln(3.0),
+        growth(itae(1, 3), itae(1, 0)),
+        ln(3.0),
+        inf,
+        t,
+    ));
+    for (i, what, hi) in [
+        (
+            1,
+            "trend: ln of twisting over PID ITAE at 90°, below 0",
+            0.0,
+        ),
+        (
+            2,
+            "trend: ln of twisting over PID ITAE at 180°, below ln 0.46",
+            ln(0.46),
+        ),
+        (
+            3,
+            "trend: ln of twisting over PID ITAE at 360°, below ln 0.46",
+            ln(0.46),
+        ),
+    ] {
+        out.push(row(what, hi, growth(itae(0, i), itae(1, i)), -inf, hi, t));
+    }
+    out.push(row(
+        "trend: ln of PID over twisting ITAE at 0°, below 0",
+        0.0,
+        growth(itae(1, 0), itae(0, 0)),
+        -inf,
+        0.0,
+        t,
+    ));
+    for (i, what) in [
+        (1, "trend: ln of twisting ITAE at 90° over 0°, below 0"),
+        (2, "trend: ln of twisting ITAE at 180° over 0°, below 0"),
+        (3, "trend: ln of twisting ITAE at 360° over 0°, below 0"),
+    ] {
+        out.push(row(what, 0.0, growth(itae(0, i), itae(0, 0)), -inf, 0.0, t));
+    }
+    for (i, what) in [
+        (
+            1,
+            "trend: twisting overshoot at 90° less that at 0°, below 0 (deg)",
+        ),
+        (
+            2,
+            "trend: twisting overshoot at 180° less that at 90°, below 0 (deg)",
+        ),
+        (
+            3,
+            "trend: twisting overshoot at 360° less that at 180°, below 0 (deg)",
+        ),
+    ] {
+        out.push(row(
+            what,
+            0.0,
+            os(i) - os(i - 1),
+            -inf,
+            0.0,
+            Tolerance::OVERSHOOT_DEG,
+        ));
+    }
+    out.push(row(
+        "trend: ln of twisting rise at 360° over 0°, at least ln 1.1",
+        ln(1.1),
+        growth(rise(0, 3), rise(0, 0)),
+        ln(1.1),
+        inf,
+        r,
+    ));
+    for (i, what) in [
+        (0, "trend: ln of PID over twisting rise at 0°, below 0"),
+        (1, "trend: ln of PID over twisting rise at 90°, below 0"),
+        (2, "trend: ln of PID over twisting rise at 180°, below 0"),
+        (3, "trend: ln of PID over twisting rise at 360°, below 0"),
+    ] {
+        out.push(row(what, 0.0, growth(rise(1, i), rise(0, i)), -inf, 0.0, r));
     }
     out
 }

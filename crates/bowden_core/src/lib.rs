@@ -62,8 +62,8 @@ pub mod tune;
 pub use metrics::Metrics;
 pub use params::{ParamKind, ParamSpec, PARAMS};
 pub use scenario::{
-    ControllerKind, ExperimentKind, GainUnits, Lambda0Source, ModelKind, ObserverInput,
-    ObserverKind, ParamError, PidUnits, PidVelocity, Scenario,
+    ControllerKind, ExperimentKind, GainUnits, Lambda0Source, LoadCompensation, ModelKind,
+    ObserverInput, ObserverKind, ParamError, PidUnits, PidVelocity, Scenario,
 };
 pub use sim::run;
 pub use trajectory::Trajectory;

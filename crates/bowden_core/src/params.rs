@@ -415,6 +415,19 @@ pub const PARAMS: &[ParamSpec] = &[
         matters_when: &[],
     },
     ParamSpec {
+        key: "load_comp",
+        label: "Load in the linearisation",
+        unit: "",
+        group: "assumptions",
+        kind: ParamKind::Choice {
+            options: &["known", "none"],
+            default: "known",
+        },
+        equation: "(11)",
+        doc: "Whether the feedback linearisation (11), and so the observer's input, know the arm's load. known: (11) feeds the exact m g ℓ sin θ forward, the τd of (3), as the paper writes it. none: the law does not know the load, so its gravity torque is a disturbance the law must reject, a reading of Fig. 11, which the paper offers as proof of 'robustness against external loading'. Table I has no load, so it is the same under both.",
+        matters_when: &[("ctrl", &["twisting", "adaptive"])],
+    },
+    ParamSpec {
         key: "phi_ref_deg",
         label: "Assumed bending φ_ref",
         unit: "deg",

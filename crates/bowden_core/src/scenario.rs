@@ -120,6 +120,15 @@ pub enum PhiRefSource {
     True,
 }
 
+/// Whether the feedback linearisation (11) knows the arm's load.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoadCompensation {
+    /// (11) feeds the exact m g ℓ sin θ forward.
+    Known,
+    /// The load is a disturbance the law does not know.
+    None,
+}
+
 /// What the super-twisting observer (15) is given as its known input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ObserverInput {
@@ -228,6 +237,7 @@ scenario_fields! {
         obs: ObserverKind { "sto_implicit" => StoImplicit, "sto_explicit" => StoExplicit, "diff" => Diff },
         obs_input: ObserverInput { "model" => Model, "law" => Law },
         phi_ref_src: PhiRefSource { "given" => Given, "true" => True },
+        load_comp: LoadCompensation { "known" => Known, "none" => None },
         gain_units: GainUnits { "deg" => Degrees, "rad" => Radians },
         lambda0_src: Lambda0Source { "derived" => Derived, "given" => Given },
     }

@@ -183,3 +183,17 @@ fn a_run_of_known_length_records_without_reallocating() {
         (iq_at, iq_room)
     );
 }
+
+#[test]
+fn the_observer_fed_the_laws_number_does_not_settle_on_feedback_one_period_old() {
+    // docs/REPRODUCTION.md: the rig's angle is the reply to the command
+    // before, one period old. The observer fed the nominal model's
+    // acceleration (the default) settles the step on it; fed the law's own
+    // number (`obs_input=law`) it leaves the step oscillating and short.
+    let model = Scenario::default();
+    let mut law = model.clone();
+    law.set("obs_input", "law").unwrap();
+    let settle = |s: &Scenario| run_to_completion(&mut Bench::with_adapter(s, AdapterKind::Slcan));
+    assert!(settle(&model).abs() < 0.5);
+    assert!(settle(&law).abs() > 2.0);
+}

@@ -4,7 +4,7 @@
 use crate::math::deg_to_rad;
 use crate::plant::friction::effective_inertia;
 use crate::plant::GRAVITY_M_S2;
-use crate::scenario::Scenario;
+use crate::scenario::{LoadCompensation, Scenario};
 
 /// What the feedback linearisation (11) believes: the inertia (8) and the
 /// load gain (r_m/r_s) e^{μφ}, both with φ_ref and μ_ref rather than the
@@ -30,7 +30,10 @@ impl NominalModel {
                 s.im_kgm2, s.is_kgm2, s.rm_m, s.rs_m, s.mu_ref, phi_ref,
             ),
             load_gain: s.rm_m / s.rs_m * libm::exp(s.mu_ref * phi_ref),
-            load_amplitude_nm: s.load_kg * GRAVITY_M_S2 * s.arm_m,
+            load_amplitude_nm: match s.load_comp {
+                LoadCompensation::Known => s.load_kg * GRAVITY_M_S2 * s.arm_m,
+                LoadCompensation::None => 0.0,
+            },
         }
     }
 
