@@ -604,9 +604,18 @@ at each of seeds 1–8. It is not adopted: the virtual rig's feedback is one
 period old (the motor's reply to the command before), and there the law's
 number as the observer's input leaves the default step oscillating and
 ending 8.8° short (6.2° short on this plant), where the model's input ends
-within 0.1°. The simulation reads the encoder at the sample itself, so it
-cannot see this; a model of that delay in the simulation is what a fit
-under that reading needs first.
+within 0.1°. The simulation reads the encoder at the sample itself unless
+told otherwise: with `meas_delay=1` it sees what the rig sees (a rig test
+checks that it then follows the rig's recording of that run, and without
+it does not). Fitted with that delay (`bowden calibrate --link
+'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&meas_delay=1'`), the paper's
+numbers fit much worse: cost 339.0 and 11 of 17 trends (Fig. 11 holds,
+PID's growth and twisting's lead over it do not), 348.3 and 8 with the
+trend rows. The paper's numbers are those of a loop that reads the angle
+within its period, which is what these defaults keep (`meas_delay=0`); that
+the paper's host read the angle afresh each period, rather than taking the
+motor's reply to its last command as this project's rig does, is an
+inference from this fit, not something the paper states.
 
 ";
 

@@ -799,6 +799,16 @@ pub const PARAMS: &[ParamSpec] = &[
         matters_when: &[],
     },
     ParamSpec {
+        key: "meas_delay",
+        label: "Feedback delay",
+        unit: "periods",
+        group: "sampling",
+        kind: integer(0.0, 0.0, 4.0),
+        equation: "Sec. V-A",
+        doc: "How many control periods old the measured angle is when the laws use it. 0: the encoder is read at the sample itself. 1: as on an LK motor driven by its torque command, whose reply carries the angle measured when that command arrived, so each period's law sees the reply to the command before (the rig's own timing, docs/IDENTIFY.md). Until the run has that many readings, the first is used. A simulation key: the rig has its own timing, always 1.",
+        matters_when: &[],
+    },
+    ParamSpec {
         key: "seed",
         label: "Noise seed",
         unit: "",

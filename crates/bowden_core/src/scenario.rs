@@ -227,7 +227,7 @@ macro_rules! scenario_fields {
 }
 
 scenario_fields! {
-    numbers { dur_s, ref_deg, amp_deg, freq_hz, sweep_f0_hz, sweep_f1_hz, sweep_amp_deg, ident_amp_deg, ident_vmax_deg_s, phi_deg, mu, f0_n, load_kg, arm_m, rm_m, rs_m, im_kgm2, rotor_kgm2, is_kgm2, k_cable_nm_per_rad, c_cable_nms_per_rad, pretension_n, pre_friction, backlash_deg, coulomb0_nm, visc0_nms_per_rad, visc1_nms_per_rad, stiction_ratio, stribeck_rad_s, phi_ref_deg, mu_ref, l1, l2, alpha, kp, ki, kd, ad_lambda, ad_kd, ad_gamma_i, ad_gamma_c, ad_gamma_v, ad_i0_kgm2, ad_fc0_nm, ad_fv0_nms_per_rad, ad_veps_rad_s, k1, k2, k3, k4, eps, lambda0, h_ms, plant_dt_ms, cpr, noise_counts, jitter_ms, seed, tau_max_nm, kt_nm_per_a, gear }
+    numbers { dur_s, ref_deg, amp_deg, freq_hz, sweep_f0_hz, sweep_f1_hz, sweep_amp_deg, ident_amp_deg, ident_vmax_deg_s, phi_deg, mu, f0_n, load_kg, arm_m, rm_m, rs_m, im_kgm2, rotor_kgm2, is_kgm2, k_cable_nm_per_rad, c_cable_nms_per_rad, pretension_n, pre_friction, backlash_deg, coulomb0_nm, visc0_nms_per_rad, visc1_nms_per_rad, stiction_ratio, stribeck_rad_s, phi_ref_deg, mu_ref, l1, l2, alpha, kp, ki, kd, ad_lambda, ad_kd, ad_gamma_i, ad_gamma_c, ad_gamma_v, ad_i0_kgm2, ad_fc0_nm, ad_fv0_nms_per_rad, ad_veps_rad_s, k1, k2, k3, k4, eps, lambda0, h_ms, plant_dt_ms, cpr, noise_counts, jitter_ms, meas_delay, seed, tau_max_nm, kt_nm_per_a, gear }
     choices {
         exp: ExperimentKind { "step" => Step, "sine" => Sine, "sweep" => Sweep, "ident" => Ident },
         model: ModelKind { "two_mass" => TwoMass, "rigid" => Rigid, "double_integrator" => DoubleIntegrator },

@@ -74,10 +74,12 @@ fn run_with(scenario: &Scenario, mut plant: AnyPlant) -> Trajectory {
 
     let mut traj = Trajectory::with_capacity(steps.periods + 1);
     let mut position_tau = 0.0;
+    let mut late = LateReadings::of(scenario);
     for k in 0..=steps.periods {
         let t = k as f64 * h;
         let reference = experiment.reference(t);
-        let y = encoder.read(plant.angle_rad());
+        let read = encoder.read(plant.angle_rad());
+        let y = late.as_mut().map_or(read, |l| l.push(read));
         if experiment.is_open_loop() {
             // The sweep: the motor's position mode moves the main joint along
             // the command, sub-step by sub-step; the observers watch. The
@@ -99,6 +101,38 @@ fn run_with(scenario: &Scenario, mut plant: AnyPlant) -> Trajectory {
         }
     }
     traj
+}
+
+/// The readings of the last `meas_delay` periods: the laws see the one that
+/// many periods old (the first reading until there are that many).
+struct LateReadings {
+    ring: [f64; 5],
+    delay: usize,
+    count: usize,
+}
+
+impl LateReadings {
+    /// `None` without a delay: the run then uses each reading as it comes,
+    /// bit for bit as before the key existed.
+    fn of(s: &Scenario) -> Option<Self> {
+        // `meas_delay` is a whole number 0–4 by the parameter table.
+        let delay = s.meas_delay as usize;
+        (delay > 0).then_some(Self {
+            ring: [0.0; 5],
+            delay: delay.min(4),
+            count: 0,
+        })
+    }
+
+    /// Stores this period's reading and returns the one the laws see.
+    fn push(&mut self, y: f64) -> f64 {
+        let n = self.ring.len();
+        self.ring[self.count % n] = y;
+        self.count += 1;
+        let newest = self.count - 1;
+        let at = newest.saturating_sub(self.delay);
+        self.ring[at % n]
+    }
 }
 
 /// One period of the sweep: the motor's position mode moves the main joint

@@ -197,3 +197,31 @@ fn the_observer_fed_the_laws_number_does_not_settle_on_feedback_one_period_old()
     assert!(settle(&model).abs() < 0.5);
     assert!(settle(&law).abs() > 2.0);
 }
+
+#[test]
+fn the_simulation_with_a_one_period_feedback_delay_follows_the_rig_the_plain_one_does_not() {
+    // The rig's law sees the reply to the command before (`meas_delay=1` in
+    // the simulation's terms). Where that delay decides the run, as with the
+    // observer fed the law's number, the simulation with it follows the
+    // rig's recording and the one without it does not.
+    let mut scenario = Scenario::default();
+    scenario.set("obs_input", "law").unwrap();
+    let mut b = Bench::with_adapter(&scenario, AdapterKind::Slcan);
+    run_to_completion(&mut b);
+    let r = b.session.recording();
+    let gap = |delay: &str| {
+        let mut s = scenario.clone();
+        s.set("meas_delay", delay).unwrap();
+        let sim = bowden_core::sim::run(&s);
+        let theta = sim.column("theta_s_rad").unwrap();
+        // A rig row's angle is one period old: row k + 1 holds the angle at k.
+        let n = theta.len().min(r.len()) - 1;
+        (0..n)
+            .map(|k| (r.theta_rad[k + 1] - theta[k]).to_degrees().abs())
+            .sum::<f64>()
+            / n as f64
+    };
+    let (plain, delayed) = (gap("0"), gap("1"));
+    assert!(delayed < 2.5, "{delayed}");
+    assert!(plain > 2.0 * delayed, "{plain} vs {delayed}");
+}

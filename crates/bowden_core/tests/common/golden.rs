@@ -20,6 +20,8 @@ pub const CASES: &[(&str, &str)] = &[
         "f00be3e7a1dbf35a",
     ),
     ("v=2&ctrl=adaptive&phi_deg=180", "589acd306bc150c0"),
+    // The rig's feedback timing: the laws see the angle one period old.
+    ("v=2&meas_delay=1", "108496e45e810eda"),
     ("v=1", "328dcb7f7ab533cc"),
     ("v=1&model=rigid", "408c5552fa8fab7e"),
     ("v=1&model=double_integrator", "c80097af142a98db"),
