@@ -79,8 +79,19 @@ const PLOT_MAKERS = {
   ),
 };
 
-/** Lets the browser run other tasks (input, paint) before going on. */
-const yieldTask = () => new Promise((resolve) => setTimeout(resolve, 0));
+/**
+ * Lets the browser run other tasks (input, paint) before going on. Not a
+ * timer: the browser throttles timers in a page it considers hidden (to one
+ * a second, or less), and the set-up yields more than ten times.
+ */
+const yieldTask = () =>
+  globalThis.scheduler?.yield
+    ? globalThis.scheduler.yield()
+    : new Promise((resolve) => {
+        const channel = new MessageChannel();
+        channel.port1.onmessage = () => resolve();
+        channel.port2.postMessage(null);
+      });
 
 /** Gives plot `name` its data, drawn now if it is on screen, else when it is. */
 function setPlotData(name, data) {
@@ -564,6 +575,9 @@ async function main() {
   }
   plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
   refreshControls = buildControls($('controls'), table, { onChange, getValue: (key) => sim.get(key) });
+  // Each step of the set-up a task of its own, for the same reason: together
+  // the steps below held the main thread for over 50 ms on a cold load.
+  await yieldTask();
   lessonPanel = new LessonPanel({
     list: lessons(),
     pool,
@@ -574,15 +588,23 @@ async function main() {
   setupPresets(presets(), openPreset);
   presentation = new Presentation({ rebuild: rebuildPlots, mechanism });
   await yieldTask();
-  if (loadFromUrl()) simulate();
+  const loaded = loadFromUrl();
+  await yieldTask();
+  if (loaded) simulate();
+  // A page that says it is ready shows its run's link already, not a
+  // quarter of a second later.
+  if (loaded && !keepLinkUntilEdit) followAddress.now();
+  await yieldTask();
   wire();
   performance.mark('bowden-first-plot');
   requestAnimationFrame(tick);
   await yieldTask();
   const identify = setupIdentify({ pool, open: openFragment });
   setupRigPanel({ getLink: () => sim.link(), download, identify: identify.addStored });
+  await yieldTask();
   setupEmbedDialog({ getLink: () => sim.link() });
   setupCalibration({ pool, getLink: () => sim.link(), get: (key) => sim.get(key), open: openFragment });
+  await yieldTask();
   setupTune({ pool, getLink: () => sim.link(), open: openFragment });
   document.body.dataset.ready = 'true';
   // After the page is up: the worker then caches this build for offline use.

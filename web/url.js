@@ -15,14 +15,24 @@ export function fragmentOf(loc) {
  */
 export function addressFollower(getLink, ms = 250) {
   let timer = null;
-  return () => {
+  const write = () => {
+    const hash = `#${getLink()}`;
+    if (location.hash !== hash) history.replaceState(null, '', hash);
+  };
+  const follow = () => {
     if (timer !== null) return;
     timer = setTimeout(() => {
       timer = null;
-      const hash = `#${getLink()}`;
-      if (location.hash !== hash) history.replaceState(null, '', hash);
+      write();
     }, ms);
   };
+  /** Brings the address to the link now, dropping a pending update. */
+  follow.now = () => {
+    if (timer !== null) clearTimeout(timer);
+    timer = null;
+    write();
+  };
+  return follow;
 }
 
 /** The page URL for `link` (a canonical `v=2&…` fragment), on `base`. */

@@ -1,0 +1,55 @@
+// Benchmark of the page's cold load (not a test: it asserts nothing and
+// prints figures for docs/BENCHMARKS.md): the longest main-thread task
+// (PerformanceObserver, type `longtask`, the browser's own 50 ms threshold;
+// 0 when there is none) from navigation until the page is ready, each load
+// in a fresh browser profile (no cache, no service worker), the builds
+// alternating load by load so that they share the machine's load.
+//
+//   node tests/bench/cold_load_bench.mjs [LOADS] URL [URL…]
+//
+// Serve each build on its own port first (`cargo xtask serve --port N`, or
+// any static server on a copy of target/site).
+
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+
+const args = process.argv.slice(2);
+const loads = /^\d+$/.test(args[0] ?? '') ? Number(args.shift()) : 10;
+const urls = args.length ? args : [process.env.BOWDEN_URL ?? 'http://127.0.0.1:8000/'];
+const longest = Object.fromEntries(urls.map((u) => [u, []]));
+for (let i = 0; i < loads; i++) {
+  for (const url of urls) {
+    const profile = mkdtempSync(join(tmpdir(), 'bowden-cold-'));
+    const context = await chromium.launchPersistentContext(profile, {
+      executablePath: process.env.BOWDEN_CHROMIUM ?? '/usr/bin/chromium',
+      headless: true,
+      args: ['--headless', '--no-sandbox', '--disable-gpu'],
+      viewport: { width: 1440, height: 900 },
+    });
+    try {
+      const page = await context.newPage();
+      await page.addInitScript(() => {
+        window.__longTasks = [];
+        new PerformanceObserver((list) => {
+          for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+        }).observe({ type: 'longtask', buffered: true });
+      });
+      await page.goto(url);
+      await page.waitForSelector('body[data-ready="true"]', { timeout: 60000 });
+      await page.waitForTimeout(800);
+      const tasks = await page.evaluate(() => window.__longTasks);
+      longest[url].push(tasks.length ? Math.round(Math.max(...tasks)) : 0);
+    } finally {
+      await context.close();
+      rmSync(profile, { recursive: true, force: true });
+    }
+  }
+}
+for (const url of urls) {
+  const xs = longest[url];
+  const sorted = [...xs].sort((a, b) => a - b);
+  const over = xs.filter((x) => x > 50).length;
+  console.log(`${url}: longest task per load (ms) ${xs.join(', ')}; median ${sorted[Math.floor(xs.length / 2)]}, worst ${sorted.at(-1)}, ${over} of ${xs.length} loads over 50 ms`);
+}
