@@ -253,7 +253,7 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
             let push = twisting_push_nm(base, 360.0, 0.23);
             let hold = (push * amps_per_nm) * (push * amps_per_nm) * (base.dur_s - 0.2) * 1e3;
             format!(
-                "The calibrated plant rubs {:.2} N·m at rest at 360° against {:.2} N·m at 0°, and the twisting law pushes against it, which draws current a straight sheath does not need. The paper's twisting draws less at 360° than at 0° while ending 0.23° off there, where its own law pushes {:.2} N·m: holding that for the {:.1} s after the rise alone takes {:.0} A²·ms, against the paper's total of 1,917.",
+                "The calibrated plant rubs {:.2} N·m at rest at 360° against {:.2} N·m at 0°, and the twisting law pushes against it, which draws current a straight sheath does not need. The paper's twisting draws less at 360° than at 0° while ending 0.23° off there, where its own law pushes {:.2} N·m: holding that for the {:.1} s after the rise alone takes {:.0} A²·ms, against the paper's total of 1,917. That rules out the paper's 360° cell, not the trend: a twisting law that ends nearer the target at 360° can draw least there, as the fit with the trend rows and the linearisation at φ_ref = 0° does at 7 of seeds 1–8 (`bowden calibrate --trend-rows --link 'v=1&phi_ref_src=given&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'`, which holds 9–14 of the 17 trends from seed to seed). Under these defaults it is a shortfall of the fit.",
                 at360.static_coulomb_nm(),
                 crate::plant::PlantParams::from_scenario(&{
                     let mut s0 = base.clone();
