@@ -10,10 +10,7 @@
 // Serve each build on its own port first (`cargo xtask serve --port N`, or
 // any static server on a copy of target/site).
 
-import { mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { chromium } from 'playwright-core';
+import { launch, longTaskMs, watchLongTasks } from '../e2e/browser.mjs';
 
 const args = process.argv.slice(2);
 const loads = /^\d+$/.test(args[0] ?? '') ? Number(args.shift()) : 10;
@@ -21,29 +18,19 @@ const urls = args.length ? args : [process.env.BOWDEN_URL ?? 'http://127.0.0.1:8
 const longest = Object.fromEntries(urls.map((u) => [u, []]));
 for (let i = 0; i < loads; i++) {
   for (const url of urls) {
-    const profile = mkdtempSync(join(tmpdir(), 'bowden-cold-'));
-    const context = await chromium.launchPersistentContext(profile, {
-      executablePath: process.env.BOWDEN_CHROMIUM ?? '/usr/bin/chromium',
-      headless: true,
-      args: ['--headless', '--no-sandbox', '--disable-gpu'],
-      viewport: { width: 1440, height: 900 },
-    });
+    // `launch` gives a fresh profile each time, removed on close.
+    const browser = await launch();
     try {
-      const page = await context.newPage();
-      await page.addInitScript(() => {
-        window.__longTasks = [];
-        new PerformanceObserver((list) => {
-          for (const e of list.getEntries()) window.__longTasks.push(e.duration);
-        }).observe({ type: 'longtask', buffered: true });
-      });
+      const page = await browser.context.newPage();
+      await page.setViewportSize({ width: 1440, height: 900 });
+      await watchLongTasks(page);
       await page.goto(url);
       await page.waitForSelector('body[data-ready="true"]', { timeout: 60000 });
       await page.waitForTimeout(800);
-      const tasks = await page.evaluate(() => window.__longTasks);
+      const tasks = await longTaskMs(page);
       longest[url].push(tasks.length ? Math.round(Math.max(...tasks)) : 0);
     } finally {
-      await context.close();
-      rmSync(profile, { recursive: true, force: true });
+      await browser.close();
     }
   }
 }

@@ -12,6 +12,7 @@ import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { longTaskMs, watchLongTasks } from '../e2e/browser.mjs';
 
 const url = process.argv[2] ?? process.env.BOWDEN_URL ?? 'http://127.0.0.1:8000/';
 const quantile = (xs, q) => {
@@ -33,17 +34,12 @@ try {
     const page = await context.newPage();
     // Long tasks (over 50 ms, the browser's own definition) from navigation
     // until the page is ready and its first Fig. 6 is in.
-    await page.addInitScript(() => {
-      window.__longTasks = [];
-      new PerformanceObserver((list) => {
-        for (const e of list.getEntries()) window.__longTasks.push(e.duration);
-      }).observe({ type: 'longtask', buffered: true });
-    });
+    await watchLongTasks(page);
     await page.goto(url);
     await page.waitForSelector('body[data-ready="true"]');
     firstPlot.push(await page.evaluate(() => performance.getEntriesByName('bowden-first-plot')[0].startTime));
     await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 60000 });
-    const tasks = await page.evaluate(() => [...window.__longTasks]);
+    const tasks = await longTaskMs(page);
     loadTasks.push(tasks.length === 0 ? 0 : Math.max(...tasks));
     await page.close();
   }

@@ -6,7 +6,7 @@
 // Measures the default 4-angle tune (φ = 0:360:4, 24 generations) in the
 // page's worker pool, from the click on Tune to the result, for seeds 1 to
 // 5, and the main thread's long tasks (over 50 ms) meanwhile.
-import { launch } from '../e2e/browser.mjs';
+import { launch, longTaskMs, watchLongTasks } from '../e2e/browser.mjs';
 
 const url = process.argv[2] ?? process.env.BOWDEN_URL ?? 'http://127.0.0.1:8000/';
 const browser = await launch();
@@ -14,12 +14,7 @@ const { context } = browser;
 try {
   const page = await context.newPage();
   await page.setViewportSize({ width: 1366, height: 900 });
-  await page.addInitScript(() => {
-    window.__longTasks = [];
-    new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
-    }).observe({ type: 'longtask', buffered: true });
-  });
+  await watchLongTasks(page);
   await page.goto(url);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
   const workers = await page.evaluate(() => Math.max(1, Math.min(8, navigator.hardwareConcurrency || 2)));
@@ -37,7 +32,7 @@ try {
     const wall = (Date.now() - t0) / 1000;
     const inPage = Number(await page.getAttribute('#tune-panel', 'data-seconds'));
     const r = JSON.parse(await page.getAttribute('#tune-panel', 'data-result'));
-    const long = await page.evaluate(() => [...window.__longTasks]);
+    const long = await longTaskMs(page);
     rows.push({ seed, wall, inPage, runs: r.runs, worst: Math.max(...r.per_phi.map((p) => p.score)), longest: long.length ? Math.max(...long) : 0, long: long.length });
   }
   const med = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];

@@ -48,6 +48,25 @@ export async function launch({ serviceWorkers = 'allow' } = {}) {
 }
 
 /** Records console errors and page errors of `page` into the returned array. */
+/**
+ * Records the page's long tasks (the browser's own: over 50 ms) from its
+ * next navigation on, as `{ start, ms }` in `window.__longTasks`; set it to
+ * `[]` to start again.
+ */
+export async function watchLongTasks(page) {
+  await page.addInitScript(() => {
+    window.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, ms: e.duration });
+    }).observe({ type: 'longtask', buffered: true });
+  });
+}
+
+/** The durations (ms) of the long tasks recorded since the last restart. */
+export function longTaskMs(page) {
+  return page.evaluate(() => window.__longTasks.map((t) => t.ms));
+}
+
 export function collectErrors(page) {
   const errors = [];
   page.on('console', (msg) => {

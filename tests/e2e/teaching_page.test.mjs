@@ -7,7 +7,7 @@ import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { join } from 'node:path';
-import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, sharedBrowser } from './browser.mjs';
+import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, longTaskMs, sharedBrowser, watchLongTasks } from './browser.mjs';
 
 const shared = sharedBrowser();
 const open = shared.open;
@@ -486,12 +486,7 @@ async function openWatchingLongTasks(fragment = '') {
   const page = await shared.browser.context.newPage();
   await page.setViewportSize({ width: 1440, height: 900 });
   const errors = collectErrors(page);
-  await page.addInitScript(() => {
-    window.__longTasks = [];
-    new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, ms: e.duration });
-    }).observe({ type: 'longtask', buffered: true });
-  });
+  await watchLongTasks(page);
   await goto(page, `${BASE_URL}${fragment}`);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
   return { page, errors };
@@ -501,7 +496,7 @@ test('Fig. 6, Table I and Compare run in the workers: the main thread has no lon
   const { page, errors } = await openWatchingLongTasks();
   // Fig. 6 starts itself after the first paint, in the workers.
   await page.waitForFunction(() => /off the main thread/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
-  const onLoad = await page.evaluate(() => window.__longTasks.map((t) => t.ms));
+  const onLoad = await longTaskMs(page);
   // The old page froze 2.3–2.5 s on Fig. 6; what is left on load is the
   // first layout and the modules' evaluation (docs/BENCHMARKS.md).
   assert.ok(onLoad.every((ms) => ms < 150), `long tasks on load: ${onLoad}`);
@@ -516,7 +511,7 @@ test('Fig. 6, Table I and Compare run in the workers: the main thread has no lon
   await page.locator('#compare-panel').waitFor({ state: 'visible' });
   await page.click('#compute-fig6');
   await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
-  const afterEdit = await page.evaluate(() => window.__longTasks.map((t) => t.ms));
+  const afterEdit = await longTaskMs(page);
   assert.deepEqual(afterEdit.filter((ms) => ms > 50), [], `long tasks after the edit: ${afterEdit}`);
   assert.deepEqual(errors, []);
   await page.close();

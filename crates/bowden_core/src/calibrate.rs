@@ -35,7 +35,7 @@ use crate::params::{ParamKind, ParamSpec};
 use crate::plant::PlantParams;
 use crate::scenario::{ControllerKind, Scenario};
 use crate::sim::run;
-use crate::table1::{self, Trend, PAPER, PAPER_SIGMA};
+use crate::table1::{self, threshold, Trend, PAPER, PAPER_SIGMA};
 use crate::text::Shown;
 
 /// The parameters fitted by default, with their bounds and scales. The
@@ -613,22 +613,23 @@ pub fn trend_rows(cells: &[[Option<Metrics>; 4]; 2]) -> Vec<TrendRow> {
     .into_iter()
     .enumerate()
     {
-        out.push(row(what, 0.24, sse(0, i), -inf, 0.24, Tolerance::SSE_DEG));
+        let max = threshold::TW_SSE_DEG;
+        out.push(row(what, max, sse(0, i), -inf, max, Tolerance::SSE_DEG));
     }
     let growth = |a: f64, b: f64| ln(a.max(1e-9) / b.max(1e-9));
     out.push(row(
         "trend: ln of PID |sse| at 360° over 0°, at least ln 3",
-        ln(3.0),
+        ln(threshold::PID_GROWTH),
         growth(sse(1, 3), sse(1, 0)),
-        ln(3.0),
+        ln(threshold::PID_GROWTH),
         inf,
         t,
     ));
     out.push(row(
         "trend: ln of PID ITAE at 360° over 0°, at least ln 3",
-        ln(3.0),
+        ln(threshold::PID_GROWTH),
         growth(itae(1, 3), itae(1, 0)),
-        ln(3.0),
+        ln(threshold::PID_GROWTH),
         inf,
         t,
     ));
@@ -641,12 +642,12 @@ pub fn trend_rows(cells: &[[Option<Metrics>; 4]; 2]) -> Vec<TrendRow> {
         (
             2,
             "trend: ln of twisting over PID ITAE at 180°, below ln 0.46",
-            ln(0.46),
+            ln(threshold::TW_OVER_PID_ITAE),
         ),
         (
             3,
             "trend: ln of twisting over PID ITAE at 360°, below ln 0.46",
-            ln(0.46),
+            ln(threshold::TW_OVER_PID_ITAE),
         ),
     ] {
         out.push(row(what, hi, growth(itae(0, i), itae(1, i)), -inf, hi, t));
@@ -691,9 +692,9 @@ pub fn trend_rows(cells: &[[Option<Metrics>; 4]; 2]) -> Vec<TrendRow> {
     }
     out.push(row(
         "trend: ln of twisting rise at 360° over 0°, at least ln 1.1",
-        ln(1.1),
+        ln(threshold::TW_RISE_GROWTH),
         growth(rise(0, 3), rise(0, 0)),
-        ln(1.1),
+        ln(threshold::TW_RISE_GROWTH),
         inf,
         r,
     ));

@@ -285,6 +285,21 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
     }
 }
 
+/// The trends' thresholds, shared with the calibration's trend rows
+/// ([`crate::calibrate::trend_rows`]) so the two cannot drift apart.
+pub mod threshold {
+    /// Twisting's |steady-state error| stays under this, deg (0.4 % of the
+    /// 60° step).
+    pub const TW_SSE_DEG: f64 = 0.24;
+    /// PID's |sse| and ITAE at 360° are at least this many times those at 0°.
+    pub const PID_GROWTH: f64 = 3.0;
+    /// Twisting's ITAE over PID's at 180° and 360° stays under this (over
+    /// 54 % below).
+    pub const TW_OVER_PID_ITAE: f64 = 0.46;
+    /// Twisting's rise time at 360° is at least this many times that at 0°.
+    pub const TW_RISE_GROWTH: f64 = 1.1;
+}
+
 fn trends(cells: &[Cell], base: &Scenario) -> Vec<Trend> {
     let mut out = Vec::new();
     let mut push = |key: &'static str, claim, holds, detail| {
@@ -304,14 +319,14 @@ fn trends(cells: &[Cell], base: &Scenario) -> Vec<Trend> {
     push(
         "tw_sse",
         "Twisting holds its accuracy: |steady-state error| under 0.4 % of the step (0.24°) at every φ (Sec. V-C, VI)",
-        tw_sse.iter().all(|e| *e < 0.24),
+        tw_sse.iter().all(|e| *e < threshold::TW_SSE_DEG),
         format!("|sse| at 0/90/180/360°: {} deg", list(&tw_sse)),
     );
     let pid_sse = metric(cells, "pid", |m| m.sse_deg.map(libm::fabs));
     push(
         "pid_sse",
         "PID's |steady-state error| grows with φ: at 360° at least 3× that at 0° (Sec. V-C: 83×)",
-        pid_sse[3] >= 3.0 * pid_sse[0],
+        pid_sse[3] >= threshold::PID_GROWTH * pid_sse[0],
         format!("|sse| at 0/90/180/360°: {} deg", list(&pid_sse)),
     );
     let tw_itae = metric(cells, "twisting", |m| Some(m.itae_deg_s));
@@ -319,7 +334,7 @@ fn trends(cells: &[Cell], base: &Scenario) -> Vec<Trend> {
     push(
         "pid_itae",
         "PID's ITAE grows with φ: at 360° at least 3× that at 0° (Sec. V-C: over six times)",
-        pid_itae[3] >= 3.0 * pid_itae[0],
+        pid_itae[3] >= threshold::PID_GROWTH * pid_itae[0],
         format!("PID ITAE at 0/90/180/360°: {} deg·s", list(&pid_itae)),
     );
     push(
@@ -336,7 +351,9 @@ fn trends(cells: &[Cell], base: &Scenario) -> Vec<Trend> {
     push(
         "tw_itae_54",
         "At 180° and 360° twisting's ITAE is over 54 % below PID's (Sec. VI)",
-        reduction.iter().all(|r| *r > 0.54),
+        reduction
+            .iter()
+            .all(|r| *r > 1.0 - threshold::TW_OVER_PID_ITAE),
         format!("reduction at 180/360°: {}", list(&reduction)),
     );
     push(
@@ -367,7 +384,7 @@ fn trends(cells: &[Cell], base: &Scenario) -> Vec<Trend> {
     push(
         "tw_rise",
         "The twisting rise time grows with φ: at 360° at least 10 % longer than at 0° (Sec. V-C: 23 %)",
-        tw_rise[3] >= 1.1 * tw_rise[0],
+        tw_rise[3] >= threshold::TW_RISE_GROWTH * tw_rise[0],
         format!("twisting rise at 0/90/180/360°: {} s", list(&tw_rise)),
     );
     push(
