@@ -43,6 +43,7 @@ export function setupRigPanel({ getLink, download, identify }) {
   // The session's last report (bowden_rig's Snapshot), null when closed.
   let snapshot = null;
   let connectedLink = null;
+  let connectedAngleRead = null;
   let transport = 'virtual';
   let recordedVia = 'virtual';
   let lastStatus = null;
@@ -114,7 +115,11 @@ export function setupRigPanel({ getLink, download, identify }) {
     transport = $('rig-transport').value;
     const adapter = settings.adapter();
     connectedLink = getLink();
-    const msg = { type: 'open', link: connectedLink, options: settings.values(), adapter: adapter.name };
+    const options = settings.values();
+    // How the runs of this connection read their angle: their stored rows
+    // export it in the CSV's first line, for the identifier.
+    connectedAngleRead = options.angle_read;
+    const msg = { type: 'open', link: connectedLink, options, adapter: adapter.name };
     if (transport === 'virtual') {
       msg.transport = 'virtual';
     } else if (adapter.link === 'usb') {
@@ -157,7 +162,7 @@ export function setupRigPanel({ getLink, download, identify }) {
   /** Starts a recorded run: the experiment, or (`jog`) a jog. */
   async function begin(type) {
     const isJog = type === 'jog';
-    await recordings.begin({ link: connectedLink, transport: recordedVia, jog: isJog });
+    await recordings.begin({ link: connectedLink, transport: recordedVia, jog: isJog, angleRead: connectedAngleRead });
     plot.begin(connectedLink, { jog: isJog });
     send({ type });
   }

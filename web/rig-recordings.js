@@ -54,9 +54,9 @@ export function rigRecordings({ list, ncols, say, show, download, identify }) {
       li.textContent = `#${run.id} · ${run.started.replace('T', ' ').slice(0, 19)} · ${run.samples} samples · ${run.transport}${run.jog ? ' · jog' : ''}`;
       const showButton = button('Show', async () => show(Recording.fromRows(await store.rows(run.id)), run.link, run));
       const name = `bowden-rig-run-${run.id}.csv`;
-      const csv = button('CSV', async () => download(name, recordingCsv(await store.rows(run.id)), 'text/csv'));
+      const csv = button('CSV', async () => download(name, recordingCsv(await store.rows(run.id), angleRead(run)), 'text/csv'));
       // What is known of it is the link it ran: its φ, its experiment.
-      const ident = button('Identify', async () => identify(name, recordingCsv(await store.rows(run.id)), run.link));
+      const ident = button('Identify', async () => identify(name, recordingCsv(await store.rows(run.id), angleRead(run)), run.link));
       ident.title = 'Identify friction and inertia from this recording (with any others added)';
       const del = button('Delete', async () => {
         await store.remove(run.id);
@@ -68,7 +68,7 @@ export function rigRecordings({ list, ncols, say, show, download, identify }) {
   }
 
   return {
-    /** A new stored run, described by `meta` ({link, transport, jog}). */
+    /** A new stored run, described by `meta` ({link, transport, jog, angleRead}). */
     async begin(meta) {
       runId = store ? await store.begin(meta) : null;
     },
@@ -92,4 +92,13 @@ function button(text, onClick) {
   b.textContent = text;
   b.addEventListener('click', onClick);
   return b;
+}
+
+/**
+ * How a stored run read its angle (`fresh` or `reply`, the rig table's
+ * angle_read). A run stored before the rig could read a fresh angle has
+ * none: its angles were replies, one period old.
+ */
+function angleRead(run) {
+  return run.angleRead ?? 'reply';
 }

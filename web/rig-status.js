@@ -16,7 +16,8 @@ export function rigStatus(say) {
     const state = m.state;
     const stop = m.snapshot?.stop;
     const jitter = m.jitter?.n > 0 ? `, period jitter p99 ${m.jitter.p99Ms.toFixed(2)} ms (max period ${m.jitter.maxPeriodMs.toFixed(1)} ms)` : '';
-    const stats = m.stats ? `; ${m.stats.replies} replies, ${m.stats.garbage_bytes} garbage bytes` : '';
+    const late = m.stats?.late_reads ? `, ${m.stats.late_reads} periods commanded late` : '';
+    const stats = m.stats ? `; ${m.stats.replies} replies, ${m.stats.garbage_bytes} garbage bytes${late}` : '';
     if (m.event === 'disconnected') lostDetail = m.detail;
     if (state === 'running') lastStop = null;
     // Idle is said once, when it comes: the worker reports every few

@@ -159,6 +159,7 @@ async function usbReadLoop() {
       linkFault('stall', setup.endpointIn, true);
     } else if (result.data?.byteLength) {
       inbox.push(new Uint8Array(result.data.buffer, result.data.byteOffset, result.data.byteLength));
+      arrived();
     }
   }
 }
@@ -371,31 +372,60 @@ function jitterStats() {
   };
 }
 
-/** Sets the timer for when the pacing says: the next period, or the watchdog. */
+/**
+ * Bytes came in while a period waits for its fresh read (angle_read
+ * fresh): they go to the session at once, and the period's command goes
+ * out now rather than at the next wake-up, which is then the next period.
+ */
+function arrived() {
+  if (!rig || !pacing || closing || !rig.awaitingRead()) return;
+  const s = now();
+  guarded(() => {
+    take(s);
+    flush();
+  });
+}
+
+/** Sets the timer for when the pacing says: the next period, a fresh read's deadline, or the watchdog. */
 function loop() {
   if (!rig || !pacing || closing) return;
-  timer.at(t0 + pacing.wakeAt(rig.watchdogDeadline()) * 1000, wake);
+  timer.at(t0 + pacing.wakeAt(rig.wakeDeadline()) * 1000, wake);
+}
+
+/**
+ * Runs one turn of the loop, then sets the timer again; if the turn
+ * throws, the loop ends with the motor off, and Connect starts a new one.
+ */
+function guarded(turn) {
+  try {
+    turn();
+  } catch (err) {
+    timer.stop();
+    emergency(err);
+    return;
+  }
+  loop();
 }
 
 /** Woken at `tMs` (performance.now()): the pacing says what for. */
 function wake(tMs) {
   if (!rig || !pacing || closing) return;
   const s = (tMs - t0) / 1000;
-  try {
+  guarded(() => {
     take(s);
-    const due = pacing.due(s, rig.watchdogDeadline(), rig.isRunning());
+    const due = pacing.due(s, rig.wakeDeadline(), rig.isRunning());
     if (due === Due.Period) step(s);
     else if (due === Due.Watchdog) rig.watch(s);
     // What the session answered, whatever the wake-up was for (as bowden
     // drive writes it after every wake-up).
     flush();
-  } catch (err) {
-    // The loop ends with the motor off; Connect starts a new one.
-    timer.stop();
-    emergency(err);
-    return;
-  }
-  loop();
+    // The virtual rig answers a fresh read within the write: the period's
+    // command goes out now. A port's answer comes through arrived().
+    if (virtualRig && rig.awaitingRead()) {
+      take(s);
+      flush();
+    }
+  });
 }
 
 /** Any failure in the worker: stop the motor first, then report. */
@@ -418,7 +448,10 @@ async function readLoop() {
     for (;;) {
       const { value, done } = await reader.read();
       if (done) break;
-      if (value?.length) inbox.push(value);
+      if (value?.length) {
+        inbox.push(value);
+        arrived();
+      }
     }
   } catch (err) {
     // NetworkError: the device was unplugged. Other errors: the line broke.

@@ -35,11 +35,25 @@ async function open(profile = {}) {
   return { page, errors };
 }
 
-/** Tells the fake what the device is, and waits until it knows. */
+/**
+ * Tells the fake what the device is, and waits until it knows. The fake
+ * lives in the rig worker, whose module may still be loading when the page
+ * is ready (a BroadcastChannel message sent before its listener exists is
+ * lost), so the profile is sent again until the fake answers; setting it
+ * twice is the same as once.
+ */
 async function setProfile(page, profile) {
   const k = await page.evaluate(() => window.__usb.length);
-  await page.evaluate((p) => new BroadcastChannel('bowden-fake-usb').postMessage({ type: 'profile', profile: p }), profile);
-  await page.waitForFunction((n) => window.__usb.slice(n).some((m) => m.type === 'profile-set'), k);
+  const deadline = Date.now() + 30_000;
+  for (;;) {
+    await page.evaluate((p) => new BroadcastChannel('bowden-fake-usb').postMessage({ type: 'profile', profile: p }), profile);
+    try {
+      await page.waitForFunction((n) => window.__usb.slice(n).some((m) => m.type === 'profile-set'), k, { timeout: 500 });
+      return;
+    } catch (err) {
+      if (Date.now() > deadline) throw new Error(`the fake candleLight never answered its profile (${err.message})`);
+    }
+  }
 }
 
 const stateIs = (page, state, timeout = 8000) =>

@@ -571,7 +571,7 @@ test("the simulated overlay starts from the recording's first measured angle", a
           rows[i * names.length + j] = columns[c][i] + (c === 'theta_rad' || c === 'theta_motor_rad' ? shift : 0);
         });
       }
-      return recordingCsv(rows);
+      return recordingCsv(rows, 'fresh');
     });
   }, cols);
   await page.setInputFiles('#rig-open', { name: 'rearmed.csv', mimeType: 'text/csv', buffer: Buffer.from(csv) });
@@ -590,11 +590,14 @@ test('a stored rig recording is identified from the Recordings list, to the numb
   await page.click('#rig-run');
   await stateIs(page, 'idle', 10000);
   const { run } = await storedColumns(page);
-  // The CSV the Identify button hands over is the one its CSV button saves.
+  // The CSV the Identify button hands over is the one its CSV button saves:
+  // the run read fresh angles (the default), and its first line says so.
+  assert.equal(run.angleRead, 'fresh');
   const csv = await page.evaluate(async (id) => {
     const [{ openStore }, { recordingCsv }] = await Promise.all([import('./web/recording-store.js'), import('./pkg/bowden_wasm.js')]);
-    return recordingCsv(await (await openStore()).rows(id));
+    return recordingCsv(await (await openStore()).rows(id), 'fresh');
   }, run.id);
+  assert.match(csv, /^# angle_read=fresh\n/);
   const path = join(mkdtempSync(join(tmpdir(), 'bowden-rig-identify-')), `bowden-rig-run-${run.id}.csv`);
   writeFileSync(path, csv);
   const want = JSON.parse(execFileSync(CLI, ['identify', `${path}#${run.link}`, '--format', 'json'], { encoding: 'utf8' }));

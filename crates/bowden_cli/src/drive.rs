@@ -151,9 +151,15 @@ struct CsvOut {
 }
 
 impl CsvOut {
-    fn create(path: &std::path::Path) -> std::io::Result<Self> {
+    /// The file, with its head: how the run reads its angle, and the header.
+    fn create(path: &std::path::Path, angle_read: bowden_rig::AngleRead) -> std::io::Result<Self> {
         let mut file = File::create(path)?;
-        writeln!(file, "{}", bowden_rig::session::CSV_HEADER)?;
+        let head = bowden_rig::Recording {
+            angle_read,
+            ..bowden_rig::Recording::default()
+        }
+        .csv_head();
+        file.write_all(head.as_bytes())?;
         Ok(Self {
             file,
             rows: 0,
@@ -217,8 +223,8 @@ pub fn drive(args: &DriveArgs) -> Result<ExitCode, String> {
             ))
         }
     };
-    let mut out =
-        CsvOut::create(&args.out).map_err(|e| format!("--out {}: {e}", args.out.display()))?;
+    let mut out = CsvOut::create(&args.out, config.angle_read)
+        .map_err(|e| format!("--out {}: {e}", args.out.display()))?;
     let interrupt = Interrupt::install()?;
 
     let start = Instant::now();
@@ -279,6 +285,10 @@ fn link_failed(
     }
 }
 
+/// How often the loop looks for a fresh read's reply while a period waits
+/// for it, s: a small part of the read's wait (half a period).
+const READ_POLL_SECS: f64 = 0.000_2;
+
 /// The 200 Hz loop, from connect to Idle.
 fn run(
     session: &mut RigSession,
@@ -301,8 +311,14 @@ fn run(
     let mut stopping = false;
     loop {
         // Wake for the next period, or sooner for the watchdog when a
-        // period is longer than it (h_ms > watchdog_ms): the pacing says.
-        let wake = pacing.wake_secs(session.watchdog_deadline());
+        // period is longer than it (h_ms > watchdog_ms), or for a fresh
+        // read's deadline: the pacing says. A fresh read's reply is polled
+        // for, not slept through, so that the period's command goes out
+        // as soon as the reply is in.
+        let mut wake = pacing.wake_secs(session.wake_deadline());
+        if session.awaiting_read() {
+            wake = wake.min(secs(Instant::now()) + READ_POLL_SECS);
+        }
         let deadline = start + Duration::from_secs_f64(wake.max(0.0));
         if let Some(wait) = deadline.checked_duration_since(Instant::now()) {
             std::thread::sleep(wait);
@@ -314,7 +330,7 @@ fn run(
             }
         }
         let measuring = session.state() == SessionState::Running;
-        match pacing.due(now, session.watchdog_deadline(), measuring) {
+        match pacing.due(now, session.wake_deadline(), measuring) {
             Due::Early => {}
             Due::Watchdog => session.watch(now),
             Due::Period { .. } => {
@@ -372,7 +388,8 @@ fn summary(session: &RigSession, pacing: &Pacing, ending: &Ending) -> String {
     let periods = pacing.stats();
     format!(
         "drive: {} samples, final angle {angle}, {reason}, period jitter p99 {:.2} ms, max {:.2} ms \
-         ({} periods skipped, {} late starts moved the grid; {} replies, {} garbage bytes)",
+         ({} periods skipped, {} late starts moved the grid; {} replies, {} garbage bytes, \
+         {} periods commanded late)",
         r.len(),
         periods.p99_jitter_secs.unwrap_or(0.0) * 1e3,
         periods.max_jitter_secs * 1e3,
@@ -380,5 +397,6 @@ fn summary(session: &RigSession, pacing: &Pacing, ending: &Ending) -> String {
         periods.regridded,
         stats.replies,
         stats.garbage_bytes,
+        stats.late_reads,
     )
 }

@@ -600,22 +600,25 @@ calibrate --trend-rows --link
 11 s), the fit reaches cost 185.6 and 13 of 17 trends, every one but the
 four argued below: twisting's ITAE 71 % and 77 % below PID's at 180° and
 360°, and Fig. 11 1.60° with no load, 1.90° with 0.25 kg. It holds 12 or 13
-at each of seeds 1–8. It is not adopted: the virtual rig's feedback is one
-period old (the motor's reply to the command before), and there the law's
-number as the observer's input leaves the default step oscillating and
-ending 8.8° short (6.2° short on this plant), where the model's input ends
-within 0.1°. The simulation reads the encoder at the sample itself unless
-told otherwise: with `meas_delay=1` it sees what the rig sees (a rig test
-checks that it then follows the rig's recording of that run, and without
-it does not). Fitted with that delay (`bowden calibrate --link
+at each of seeds 1–8. It was not adopted while the rig's feedback was one
+period old (the motor's reply to the command before, the rig's
+`angle_read=reply`): there the law's number as the observer's input leaves
+the default step oscillating and ending 8.8° short (6.2° short on this
+plant), where the model's input ends within 0.1°. The simulation reads the
+encoder at the sample itself unless told otherwise: with `meas_delay=1` it
+sees what such a rig sees (a rig test checks that it then follows the rig's
+recording of that run, and without it does not). Fitted with that delay
+(`bowden calibrate --link
 'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&meas_delay=1'`), the paper's
 numbers fit much worse: cost 339.0 and 11 of 17 trends (Fig. 11 holds,
 PID's growth and twisting's lead over it do not), 348.3 and 8 with the
 trend rows. The paper's numbers are those of a loop that reads the angle
-within its period, which is what these defaults keep (`meas_delay=0`); that
-the paper's host read the angle afresh each period, rather than taking the
-motor's reply to its last command as this project's rig does, is an
-inference from this fit, not something the paper states.
+within its period (an inference from this fit, not something the paper
+states), so the rig now reads it so too: by default (`angle_read=fresh`)
+each period reads state 2 (0x9C) and commands on its reply. On the virtual
+rig the law's number as the observer's input then settles the step within
+0.5°, and the simulation without a delay follows the rig's recording of
+that run, with a delay it does not (rig tests).
 
 ";
 

@@ -143,6 +143,8 @@ fn out_path(name: &str) -> PathBuf {
 fn read_csv(path: &Path) -> (String, f64, f64) {
     let csv = std::fs::read_to_string(path).expect("the recording was written");
     let mut lines = csv.lines();
+    // The loop reads a fresh angle each period (the default), and says so.
+    assert_eq!(lines.next(), Some("# angle_read=fresh"));
     let header = lines.next().unwrap_or_default().to_string();
     let last = lines.last().expect("at least one sample");
     let fields: Vec<f64> = last
@@ -170,6 +172,19 @@ fn converges_through(adapter: &str) {
         String::from_utf8_lossy(&stderr)
     );
     assert!(summary.contains("the experiment finished"), "{summary}");
+    // Each period read the angle (0x9C) and then commanded (0xA1): the
+    // motor answered both, whether or not a reply came back in time.
+    let count = |what: &str| -> usize {
+        let at = summary
+            .find(what)
+            .unwrap_or_else(|| panic!("{what}: {summary}"));
+        let digits = summary[..at].trim_end().rsplit(' ').next().unwrap_or("");
+        digits
+            .parse()
+            .unwrap_or_else(|_| panic!("{what}: {summary}"))
+    };
+    let (samples, replies) = (count("samples"), count("replies"));
+    assert!(replies >= 2 * (samples - 1), "{summary}");
     let (header, theta_deg, t_s) = read_csv(&out);
     assert_eq!(header, CSV_HEADER);
     assert!((theta_deg - 60.0).abs() < 4.0, "final angle {theta_deg}°");
@@ -295,6 +310,7 @@ fn a_torque_limit_above_the_motors_is_refused_before_anything_is_sent() {
 fn rows(path: &Path) -> Vec<Vec<f64>> {
     let csv = std::fs::read_to_string(path).expect("the recording exists");
     let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("# angle_read=fresh"));
     assert_eq!(lines.next(), Some(CSV_HEADER));
     lines
         .map(|l| l.split(',').map(|f| f.parse().expect("a number")).collect())

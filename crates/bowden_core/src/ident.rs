@@ -206,12 +206,15 @@ fn column(header: &[&str], names: &[&str]) -> Option<usize> {
 /// `tau_nm`) or the rig's (`t_s`, `theta_deg`, `tau_cmd_nm`). Lines that
 /// start with `#` are comments.
 ///
-/// A rig recording's angle is one period old: each row holds the torque
-/// its period commanded and the angle of the motor's reply to the command
-/// before, which the loop computed it from (bowden_rig's session runs on
-/// feedback one period old). So the angle of row k + 1 is the angle at row
-/// k's time, and it is read so; the last row's torque, whose angle no row
-/// holds, is dropped.
+/// A rig recording says in a first comment, `# angle_read=fresh` or
+/// `# angle_read=reply`, when its angles were read. A fresh angle was read
+/// at its row's own time and is read so. A reply's angle is one period old:
+/// each row holds the torque its period commanded and the angle of the
+/// motor's reply to the command before, which the loop computed it from.
+/// So the angle of row k + 1 is the angle at row k's time, and it is read
+/// so; the last row's torque, whose angle no row holds, is dropped. A rig
+/// recording without the comment comes from before the rig read fresh
+/// angles, and is a reply's.
 ///
 /// ```
 /// use bowden_core::ident::parse_csv;
@@ -223,8 +226,16 @@ fn column(header: &[&str], names: &[&str]) -> Option<usize> {
 /// assert_eq!(d.t_s.len(), 59);
 /// assert_eq!(d.theta_rad[0], 1f64.to_radians()); // row 1's angle, at row 0's time
 /// assert_eq!(d.t_s[0], 0.0);
+/// let fresh = format!("# angle_read=fresh\n{rig}");
+/// let d = parse_csv("rig.csv", &fresh).unwrap();
+/// assert_eq!(d.t_s.len(), 60);
+/// assert_eq!(d.theta_rad[1], 1f64.to_radians()); // row 1's angle, at its time
 /// ```
 pub fn parse_csv(file: &str, text: &str) -> Result<RunData, IdentError> {
+    let fresh = text
+        .lines()
+        .take_while(|l| l.starts_with('#'))
+        .any(|l| l.trim() == "# angle_read=fresh");
     let mut lines = text
         .lines()
         .enumerate()
@@ -284,7 +295,7 @@ pub fn parse_csv(file: &str, text: &str) -> Result<RunData, IdentError> {
         d.theta_rad.push(deg_to_rad(value(ith)?));
         d.tau_nm.push(value(itau)?);
     }
-    if rig && !d.t_s.is_empty() {
+    if rig && !fresh && !d.t_s.is_empty() {
         d.theta_rad.remove(0);
         d.t_s.pop();
         d.tau_nm.pop();

@@ -99,8 +99,8 @@ pub use lk::{EncoderUnwrapper, LkCommand, LkReply, MotorId, MotorModel};
 pub use pacing::{Due, Pacing, PacingStats};
 pub use params::{RigParam, RigParamKind, RigParamSpec, RIG_PARAMS};
 pub use session::{
-    Actions, ConfigError, Counts, Feedback, FeedbackSource, InputTimeoutCheck, JogReport,
-    LinkFault, LinkStats, OptionsError, Recording, RigConfig, RigOptions, RigParamError, RigSample,
-    RigSession, RigValue, SessionError, SessionState, Snapshot, StopKind, StopReason,
+    Actions, AngleRead, ConfigError, Counts, Feedback, FeedbackSource, InputTimeoutCheck,
+    JogReport, LinkFault, LinkStats, OptionsError, Recording, RigConfig, RigOptions, RigParamError,
+    RigSample, RigSession, RigValue, SessionError, SessionState, Snapshot, StopKind, StopReason,
 };
 pub use virtual_rig::{VirtualRig, VirtualRigConfig};

@@ -39,6 +39,8 @@ pub enum RigParam {
     WatchdogMs,
     /// See [`FEEDBACK`].
     Feedback,
+    /// See [`ANGLE_READ`].
+    AngleRead,
     /// See [`SECONDARY_ENCODER_ID`].
     SecondaryEncoderId,
     /// See [`SECONDARY_ENCODER_CPR`].
@@ -350,6 +352,30 @@ pub const FEEDBACK: RigParamSpec = RigParamSpec {
     matters_when: None,
 };
 
+/// When in its period the loop reads the angle it commands on.
+pub const ANGLE_READ: RigParamSpec = RigParamSpec {
+    id: RigParam::AngleRead,
+    key: "angle_read",
+    label: "Angle read",
+    unit: "",
+    group: "feedback",
+    kind: RigParamKind::Choice {
+        options: &[
+            ChoiceOption {
+                name: "fresh",
+                label: "at the period's start, then the command (two frames)",
+            },
+            ChoiceOption {
+                name: "reply",
+                label: "from the last command's reply (one frame, a period old)",
+            },
+        ],
+        default: "fresh",
+    },
+    doc: "fresh: each period reads state 2 (0x9C) and commands on its reply, so the law sees the angle of its own sample, as the simulation does; a reply not back within half a period is commanded on the latest angle and counted late. reply: one torque command a period, on the angle its predecessor's reply carried, one period old (the simulation's meas_delay=1).",
+    matters_when: None,
+};
+
 /// The secondary-encoder node's id.
 pub const SECONDARY_ENCODER_ID: RigParamSpec = RigParamSpec {
     id: RigParam::SecondaryEncoderId,
@@ -436,6 +462,7 @@ pub const RIG_PARAMS: &[RigParamSpec] = &[
     VELOCITY_LIMIT_DEG_S,
     WATCHDOG_MS,
     FEEDBACK,
+    ANGLE_READ,
     SECONDARY_ENCODER_ID,
     SECONDARY_ENCODER_CPR,
     SKIP_INPUT_TIMEOUT_CHECK,

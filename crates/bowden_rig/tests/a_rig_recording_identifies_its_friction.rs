@@ -3,16 +3,17 @@
 //! session at the times a loop really ticks, its CSV read by the core's
 //! identifier with what an experimenter knows of it. The identifier
 //! recovers μ, F0 and the viscous terms, with periods as even as a
-//! simulation's and with a Linux loop's jitter on the stamps. (Read with
-//! each angle at its own row's time, one period late, the inertia went to
-//! its lower bound and b0 to zero: the identifier reads the rig's angle as
-//! the reply to the command before, which it is.)
+//! simulation's and with a Linux loop's jitter on the stamps, whichever
+//! way the loop read its angle: fresh at each period's start, or from the
+//! reply to the command before. (The CSV says which; read with a reply's
+//! angle at its own row's time, one period late, the inertia went to its
+//! lower bound and b0 to zero.)
 
 mod common;
 
 use bowden_core::ident::{identify, parse_csv, DEFAULT_FIT};
 use bowden_core::link;
-use bowden_rig::{RigConfig, SessionState, VirtualRigConfig};
+use bowden_rig::{AngleRead, RigConfig, SessionState, VirtualRigConfig};
 use common::Bench;
 
 /// The truth the virtual rig runs with: every value away from its default.
@@ -25,9 +26,13 @@ fn told(phi: u32) -> String {
 
 /// The recording's CSV of an `exp=ident` run at `phi` on the virtual rig,
 /// each period `h + jitter(k)` after the last.
-fn rig_recording(phi: u32, jitter: impl Fn(usize) -> f64) -> String {
+fn rig_recording(phi: u32, read: AngleRead, jitter: impl Fn(usize) -> f64) -> String {
     let scenario = link::decode(&format!("{}&{TRUTH}", told(phi))).unwrap();
-    let mut b = Bench::new(&scenario, RigConfig::default(), VirtualRigConfig::default());
+    let config = RigConfig {
+        angle_read: read,
+        ..RigConfig::default()
+    };
+    let mut b = Bench::new(&scenario, config, VirtualRigConfig::default());
     b.arm();
     b.session.start(b.now).unwrap();
     b.pump();
@@ -43,15 +48,16 @@ fn rig_recording(phi: u32, jitter: impl Fn(usize) -> f64) -> String {
         "{:?}",
         b.session.stop_reason()
     );
+    assert_eq!(b.session.stats().late_reads, 0);
     b.session.recording().to_csv()
 }
 
 /// Identifies the recordings at 90° and 270° and checks each term.
-fn recovers(jitter: impl Fn(usize) -> f64 + Copy) {
+fn recovers(read: AngleRead, jitter: impl Fn(usize) -> f64 + Copy) {
     let runs: Vec<_> = [90, 270]
         .into_iter()
         .map(|phi| {
-            let data = parse_csv("rig.csv", &rig_recording(phi, jitter)).unwrap();
+            let data = parse_csv("rig.csv", &rig_recording(phi, read, jitter)).unwrap();
             ("rig.csv", data, link::decode(&told(phi)).unwrap())
         })
         .collect();
@@ -74,14 +80,19 @@ fn recovers(jitter: impl Fn(usize) -> f64 + Copy) {
 
 #[test]
 fn an_even_rig_recording_recovers_the_friction_within_ten_percent() {
-    recovers(|_| 0.0);
+    recovers(AngleRead::Fresh, |_| 0.0);
+}
+
+#[test]
+fn an_even_rig_recording_on_one_period_old_replies_recovers_the_friction_within_ten_percent() {
+    recovers(AngleRead::Reply, |_| 0.0);
 }
 
 #[test]
 fn a_rig_recording_with_a_loops_jitter_recovers_the_friction_within_ten_percent() {
     // Up to ±1.5 ms a period, a deterministic pseudo-random sequence; the
     // stamps are the times the periods really ran.
-    recovers(|k| {
+    recovers(AngleRead::Fresh, |k| {
         let x = (k as u64)
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);

@@ -6,7 +6,7 @@ mod common;
 use bowden_core::Scenario;
 use bowden_rig::lk::LkCommand;
 use bowden_rig::session::CSV_HEADER;
-use bowden_rig::{AdapterKind, Recording};
+use bowden_rig::{AdapterKind, AngleRead, Recording};
 use common::{wrote, Bench, Wrote};
 
 /// A 0.5 s step on SLCAN, run past its end.
@@ -33,6 +33,7 @@ fn csv_has_the_documented_header_and_one_row_per_period() {
     assert_eq!(r.len(), 101);
     let csv = r.to_csv();
     let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("# angle_read=fresh"));
     assert_eq!(
         lines.next(),
         Some("t_s,ref_deg,theta_deg,theta_motor_deg,omega_deg_s,vel_hat_deg_s,tau_cmd_nm,iq_control,iq_a,temperature_c")
@@ -81,4 +82,31 @@ fn recorded_commands_are_the_torque_commands_on_the_wire() {
         let error = (model.torque_nm(iq) - tau).abs();
         assert!(error <= 0.5 * model.nm_per_lsb(), "{iq} LSB for {tau} N·m");
     }
+}
+
+#[test]
+fn a_csv_says_when_its_angles_were_read_and_one_without_the_comment_reads_as_replies() {
+    let b = half_second_run();
+    let r = b.session.recording();
+    let back = Recording::from_csv(&r.to_csv()).unwrap();
+    assert_eq!(back.len(), r.len());
+    assert_eq!(back.angle_read, AngleRead::Fresh);
+    // A recording from before the comment: one period old, as it was.
+    let old = r.to_csv().split_once('\n').unwrap().1.to_string();
+    assert!(old.starts_with(CSV_HEADER));
+    assert_eq!(
+        Recording::from_csv(&old).unwrap().angle_read,
+        AngleRead::Reply
+    );
+    let reply = old.replacen("t_s,", "# angle_read=reply\nt_s,", 1);
+    assert_eq!(
+        Recording::from_csv(&reply).unwrap().angle_read,
+        AngleRead::Reply
+    );
+    // A bad row's line number counts the comment.
+    let bad = format!("# angle_read=fresh\n{CSV_HEADER}\n1,2\n");
+    assert_eq!(
+        Recording::from_csv(&bad).unwrap_err().to_string(),
+        "line 3: expected 10 finite numbers separated by commas"
+    );
 }

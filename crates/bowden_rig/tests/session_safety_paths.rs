@@ -9,7 +9,7 @@ use bowden_rig::lk::{ErrorFlags, LkCommand, LkReply, MotorState, State1};
 use bowden_rig::secondary_encoder::{SecondaryEncoderFrame, SecondaryFlags};
 use bowden_rig::virtual_rig::SecondaryNode;
 use bowden_rig::{
-    AdapterKind, FeedbackSource, RigConfig, SessionState, StopReason, VirtualRigConfig,
+    AdapterKind, AngleRead, FeedbackSource, RigConfig, SessionState, StopReason, VirtualRigConfig,
 };
 use common::{armed, assert_exit, reply, state1_ok, state2, wrote, Bench, Wrote};
 
@@ -176,25 +176,41 @@ fn exceeding_the_velocity_limit_stops() {
 
 #[test]
 fn three_silent_periods_trip_the_watchdog_while_running() {
-    for adapter in BOTH {
-        let mut b = bench(&Scenario::default(), adapter, RigConfig::default());
-        b.start();
-        run(&mut b, 10);
-        b.take_written();
-        // The next three torque commands go unanswered; the motor answers
-        // again by the time motor off arrives.
-        b.rig.drop_replies(3);
-        for _ in 0..3 {
+    // Replying to the command before: three torque commands unanswered. A
+    // fresh read: three reads unanswered, and the two periods whose read
+    // had waited half a period commanded on the last angle there was (the
+    // bench's host wakes only at ticks, so they go out at the next one).
+    for (angle_read, silent_frames, commands) in
+        [(AngleRead::Reply, 3, 3), (AngleRead::Fresh, 5, 2)]
+    {
+        for adapter in BOTH {
+            let config = RigConfig {
+                angle_read,
+                ..RigConfig::default()
+            };
+            let mut b = bench(&Scenario::default(), adapter, config);
+            b.start();
+            run(&mut b, 10);
+            b.take_written();
+            // The motor answers again by the time motor off arrives.
+            b.rig.drop_replies(silent_frames);
+            for _ in 0..3 {
+                b.step();
+                assert_eq!(b.session.state(), SessionState::Running);
+            }
             b.step();
-            assert_eq!(b.session.state(), SessionState::Running);
+            assert_eq!(
+                b.session.stop_reason(),
+                Some(StopReason::Watchdog { ms: 15.0 }),
+                "{angle_read:?}"
+            );
+            assert_exit(&b.session, adapter, &b.written);
+            assert_eq!(
+                torques(adapter, &b.written).len(),
+                commands,
+                "{angle_read:?}"
+            );
         }
-        b.step();
-        assert_eq!(
-            b.session.stop_reason(),
-            Some(StopReason::Watchdog { ms: 15.0 })
-        );
-        assert_exit(&b.session, adapter, &b.written);
-        assert_eq!(torques(adapter, &b.written).len(), 3);
     }
 }
 
@@ -406,9 +422,14 @@ fn a_silent_secondary_encoder_trips_its_watchdog() {
 /// A session at `link`'s scenario, Armed and started at t = 0 with a motor
 /// that answered the arming and nothing after.
 fn started_silent(link: &str) -> bowden_rig::RigSession {
+    started_silent_reading(link, AngleRead::Fresh)
+}
+
+fn started_silent_reading(link: &str, angle_read: AngleRead) -> bowden_rig::RigSession {
     let scenario = bowden_core::link::decode(link).unwrap();
     let config = RigConfig {
         input_timeout_check: bowden_rig::InputTimeoutCheck::Skipped,
+        angle_read,
         ..RigConfig::default()
     };
     let mut s = bowden_rig::RigSession::new(&scenario, config).unwrap();
@@ -446,7 +467,7 @@ fn the_watchdog_counts_time_at_20_hz_between_ticks() {
     // At h = 50 ms a period is longer than the watchdog: the host watches
     // at the deadline the session names, and the motor is off 15 ms after
     // the unanswered command, not 50.
-    let mut s = started_silent("v=2&h_ms=50");
+    let mut s = started_silent_reading("v=2&h_ms=50", AngleRead::Reply);
     // The first command went out at t = 0 and the motor answers at 1 ms:
     // nothing is awaited until the next command.
     s.receive_frame(&reply(state2(0, 0)), 0.001);
@@ -462,6 +483,68 @@ fn the_watchdog_counts_time_at_20_hz_between_ticks() {
     assert_eq!(s.state(), SessionState::Stopping);
     s.receive_frame(&reply(LkReply::MotorOff), 0.066);
     assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}
+
+#[test]
+fn a_fresh_read_unanswered_at_20_hz_stops_15_ms_after_it_and_commands_nothing() {
+    // At h = 50 ms a fresh read waits half a period for its reply, 25 ms:
+    // longer than the watchdog, which stops first. No command goes out on
+    // an angle from before the period.
+    let mut s = started_silent("v=2&h_ms=50");
+    assert!(s.awaiting_read());
+    assert_eq!(s.wake_deadline(), Some(0.015));
+    s.watch(0.0149);
+    assert_eq!(s.state(), SessionState::Running);
+    s.watch(0.015);
+    assert_eq!(s.stop_reason(), Some(StopReason::Watchdog { ms: 15.0 }));
+    assert!(!s.awaiting_read());
+    let out = s.clone().poll_output().unwrap();
+    assert_eq!(
+        torques(AdapterKind::Slcan, &out),
+        Vec::<i16>::new(),
+        "no torque command"
+    );
+    assert_eq!(s.recording().len(), 0);
+    s.receive_frame(&reply(LkReply::MotorOff), 0.016);
+    assert_exit(&s, AdapterKind::Slcan, &s.clone().poll_output().unwrap());
+}
+
+#[test]
+fn a_fresh_read_answered_late_is_commanded_on_the_latest_angle_and_counted() {
+    // At 200 Hz the read's wait (2.5 ms) comes before the watchdog (15 ms):
+    // the period is commanded then, on the angle of the reply before.
+    let mut s = started_silent("v=2");
+    assert_eq!(s.wake_deadline(), Some(0.0025));
+    s.poll_output();
+    s.watch(0.0025);
+    assert_eq!(s.state(), SessionState::Running);
+    assert!(!s.awaiting_read());
+    assert_eq!(s.stats().late_reads, 1);
+    assert_eq!(
+        torques(AdapterKind::Slcan, &s.poll_output().unwrap()).len(),
+        1
+    );
+    let r = s.recording();
+    assert_eq!(
+        (r.len(), r.t_s[0]),
+        (1, 0.0),
+        "the sample is the period's, at its start"
+    );
+    // The late reply, then the next period on time: one more torque, and
+    // no more late periods.
+    s.receive_frame(&reply(state2(0, 0)), 0.003);
+    assert!(
+        s.poll_output().is_none(),
+        "a reply with no period waiting commands nothing"
+    );
+    s.tick(0.005);
+    s.receive_frame(&reply(state2(0, 0)), 0.0055);
+    assert_eq!(
+        torques(AdapterKind::Slcan, &s.poll_output().unwrap()).len(),
+        1
+    );
+    assert_eq!(s.stats().late_reads, 1);
+    assert_eq!(s.recording().len(), 2);
 }
 
 #[test]

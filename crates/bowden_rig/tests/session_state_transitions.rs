@@ -7,8 +7,8 @@ use bowden_core::Scenario;
 use bowden_rig::lk::{LkCommand, LkReply, MotorId, ReplyIdBase};
 use bowden_rig::usbcana::Settings;
 use bowden_rig::{
-    AdapterKind, Bitrate, ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig, RigSession,
-    SessionError, SessionState, StopReason, VirtualRigConfig,
+    AdapterKind, AngleRead, Bitrate, ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig,
+    RigSession, SessionError, SessionState, StopReason, VirtualRigConfig,
 };
 use common::{armed, assert_exit, command_bytes, reply, state1_ok, state2, wrote, Bench, Wrote};
 
@@ -85,8 +85,43 @@ fn armed_reads_state2_every_period_and_state1_every_20() {
 }
 
 #[test]
-fn start_sends_torque_at_once_and_every_period() {
+fn start_reads_the_angle_then_commands_on_its_reply_every_period() {
+    // The default, a fresh read: each period sends state 2 (0x9C) at its
+    // start, and its torque command only when the reply is in, on the
+    // angle that reply carries; the sample is recorded at the period's
+    // start.
     let mut s = armed(&Scenario::default(), RigConfig::default(), 100);
+    s.start(1.0).unwrap();
+    assert_eq!(s.state(), SessionState::Running);
+    for k in 0..=5 {
+        let t = 1.0 + k as f64 * 0.005;
+        if k > 0 {
+            s.tick(t);
+        }
+        let w = wrote(AdapterKind::Slcan, &s.poll_output().unwrap());
+        assert_eq!(w, [Wrote::Command(LkCommand::ReadState2)], "period {k}");
+        assert!(s.awaiting_read());
+        assert_eq!(s.recording().len(), k);
+        // The arm has moved by 10 counts of the rotor's encoder.
+        s.receive_frame(&reply(state2(110, 0)), t + 0.0004);
+        let w = wrote(AdapterKind::Slcan, &s.poll_output().unwrap());
+        assert!(matches!(w[0], Wrote::Command(LkCommand::Torque(iq)) if iq.get() > 0));
+        let r = s.recording();
+        assert_eq!(r.len(), k + 1);
+        assert!((r.t_s[k] - k as f64 * 0.005).abs() < 1e-12);
+        assert!(r.theta_rad[k] > 0.0, "the angle of this period's read");
+    }
+    assert_eq!(s.stats().late_reads, 0);
+    assert_eq!(s.recording().angle_read, AngleRead::Fresh);
+}
+
+#[test]
+fn start_sends_torque_at_once_and_every_period_on_replies() {
+    let config = RigConfig {
+        angle_read: AngleRead::Reply,
+        ..RigConfig::default()
+    };
+    let mut s = armed(&Scenario::default(), config, 100);
     s.start(1.0).unwrap();
     assert_eq!(s.state(), SessionState::Running);
     let w = wrote(AdapterKind::Slcan, &s.poll_output().unwrap());

@@ -9,7 +9,7 @@ use bowden_core::Scenario;
 use bowden_rig::lk::ReplyIdBase;
 use bowden_rig::virtual_rig::{SecondaryNode, SlcanFlavor};
 use bowden_rig::{
-    AdapterKind, FeedbackSource, RigConfig, SessionState, StopReason, VirtualRigConfig,
+    AdapterKind, AngleRead, FeedbackSource, RigConfig, SessionState, StopReason, VirtualRigConfig,
 };
 use common::Bench;
 
@@ -184,18 +184,39 @@ fn a_run_of_known_length_records_without_reallocating() {
     );
 }
 
+/// A bench on SLCAN whose loop reads its angle as `read` says.
+fn reading(scenario: &Scenario, read: AngleRead) -> Bench {
+    Bench::new(
+        scenario,
+        RigConfig {
+            angle_read: read,
+            ..RigConfig::default()
+        },
+        VirtualRigConfig::default(),
+    )
+}
+
 #[test]
-fn the_observer_fed_the_laws_number_does_not_settle_on_feedback_one_period_old() {
-    // docs/REPRODUCTION.md: the rig's angle is the reply to the command
-    // before, one period old. The observer fed the nominal model's
-    // acceleration (the default) settles the step on it; fed the law's own
-    // number (`obs_input=law`) it leaves the step oscillating and short.
+fn the_observer_fed_the_laws_number_settles_on_a_fresh_angle_not_on_one_period_old() {
+    // docs/REPRODUCTION.md: on the reply to the command before, one period
+    // old, the observer fed the nominal model's acceleration (the default)
+    // settles the step, and fed the law's own number (`obs_input=law`) it
+    // leaves the step oscillating and short. Read fresh at each period's
+    // start, as the simulation reads it, both settle.
     let model = Scenario::default();
     let mut law = model.clone();
     law.set("obs_input", "law").unwrap();
-    let settle = |s: &Scenario| run_to_completion(&mut Bench::with_adapter(s, AdapterKind::Slcan));
-    assert!(settle(&model).abs() < 0.5);
-    assert!(settle(&law).abs() > 2.0);
+    let settle = |s: &Scenario, read| {
+        let mut b = reading(s, read);
+        let error = run_to_completion(&mut b);
+        assert_eq!(b.session.stats().late_reads, 0);
+        error
+    };
+    assert!(settle(&model, AngleRead::Reply).abs() < 0.5);
+    assert!(settle(&law, AngleRead::Reply).abs() > 2.0);
+    assert!(settle(&model, AngleRead::Fresh).abs() < 0.5);
+    let fresh = settle(&law, AngleRead::Fresh);
+    assert!(fresh.abs() < 0.5, "{fresh}°");
 }
 
 #[test]
@@ -206,22 +227,44 @@ fn the_simulation_with_a_one_period_feedback_delay_follows_the_rig_the_plain_one
     // rig's recording and the one without it does not.
     let mut scenario = Scenario::default();
     scenario.set("obs_input", "law").unwrap();
-    let mut b = Bench::with_adapter(&scenario, AdapterKind::Slcan);
+    let mut b = reading(&scenario, AngleRead::Reply);
     run_to_completion(&mut b);
-    let r = b.session.recording();
-    let gap = |delay: &str| {
-        let mut s = scenario.clone();
-        s.set("meas_delay", delay).unwrap();
-        let sim = bowden_core::sim::run(&s);
-        let theta = sim.column("theta_s_rad").unwrap();
-        // A rig row's angle is one period old: row k + 1 holds the angle at k.
-        let n = theta.len().min(r.len()) - 1;
-        (0..n)
-            .map(|k| (r.theta_rad[k + 1] - theta[k]).to_degrees().abs())
-            .sum::<f64>()
-            / n as f64
-    };
+    // A rig row's angle is one period old: row k + 1 holds the angle at k.
+    let gap = |delay| mean_gap_deg(&b, &scenario, delay, 1);
     let (plain, delayed) = (gap("0"), gap("1"));
     assert!(delayed < 2.5, "{delayed}");
     assert!(plain > 2.0 * delayed, "{plain} vs {delayed}");
+}
+
+#[test]
+fn a_fresh_read_rig_follows_the_simulation_without_a_delay() {
+    // Read at each period's start, the rig's angle is the sample's own, as
+    // in the simulation at `meas_delay=0`: row k is the angle at row k's
+    // time. With the observer fed the law's number, where a period's delay
+    // decides the run, the plain simulation follows the rig's recording
+    // closely and the delayed one does not.
+    let mut scenario = Scenario::default();
+    scenario.set("obs_input", "law").unwrap();
+    let mut b = reading(&scenario, AngleRead::Fresh);
+    run_to_completion(&mut b);
+    let gap = |delay| mean_gap_deg(&b, &scenario, delay, 0);
+    let (plain, delayed) = (gap("0"), gap("1"));
+    assert!(plain < 2.5, "{plain} vs {delayed}");
+    assert!(delayed > 2.0 * plain, "{delayed} vs {plain}");
+}
+
+/// The mean |θ| gap, degrees, between the rig's recording in `b` and the
+/// simulation of `scenario` with `meas_delay=delay`, the rig's row
+/// `k + shift` against the simulation's row k.
+fn mean_gap_deg(b: &Bench, scenario: &Scenario, delay: &str, shift: usize) -> f64 {
+    let r = b.session.recording();
+    let mut s = scenario.clone();
+    s.set("meas_delay", delay).unwrap();
+    let sim = bowden_core::sim::run(&s);
+    let theta = sim.column("theta_s_rad").unwrap();
+    let n = theta.len().min(r.len()) - shift;
+    (0..n)
+        .map(|k| (r.theta_rad[k + shift] - theta[k]).to_degrees().abs())
+        .sum::<f64>()
+        / n as f64
 }

@@ -216,8 +216,26 @@ impl Rig {
         self.session.watchdog_deadline()
     }
 
-    /// The watchdog alone, between periods (at its deadline): stops with
-    /// motor off if a request has gone unanswered for its time.
+    /// When the worker must wake between periods: the watchdog's deadline,
+    /// or a fresh read's (`angle_read` `fresh`) if that comes first;
+    /// `undefined` when neither is pending.
+    #[wasm_bindgen(js_name = wakeDeadline)]
+    pub fn wake_deadline(&self) -> Option<f64> {
+        self.session.wake_deadline()
+    }
+
+    /// Whether a period waits for its fresh read's reply: bytes that
+    /// arrive now go to `receive` at once, and `takeOutput` then holds the
+    /// period's torque command.
+    #[wasm_bindgen(js_name = awaitingRead)]
+    pub fn awaiting_read(&self) -> bool {
+        self.session.awaiting_read()
+    }
+
+    /// Between periods (at `wakeDeadline`): stops with motor off if a
+    /// request has gone unanswered for the watchdog's time; otherwise a
+    /// fresh read unanswered by its deadline has its period commanded on
+    /// the latest angle, and counted late.
     pub fn watch(&mut self, now_secs: f64) {
         self.session.watch(now_secs);
     }
@@ -355,6 +373,7 @@ impl Rig {
                 "garbageBytes": c.garbage_bytes,
                 "adapterErrors": c.adapter_errors,
                 "ignoredFrames": c.ignored_frames,
+                "lateReads": c.late_reads,
             },
         }))
     }
@@ -407,7 +426,7 @@ impl Rig {
         ))
     }
 
-    /// Link counters: `{frames, replies, garbage_bytes, adapter_errors, ignored_frames}`.
+    /// Link counters: `{frames, replies, garbage_bytes, adapter_errors, ignored_frames, late_reads}`.
     pub fn stats(&self) -> Result<JsValue, JsError> {
         let s = self.session.stats();
         let out = js_sys::Object::new();
@@ -417,6 +436,7 @@ impl Rig {
             ("garbage_bytes", s.garbage_bytes),
             ("adapter_errors", s.adapter_errors),
             ("ignored_frames", s.ignored_frames),
+            ("late_reads", s.late_reads),
         ] {
             js_sys::Reflect::set(&out, &k.into(), &JsValue::from(v as f64))
                 .map_err(|_| JsError::new("cannot build the stats object"))?;
@@ -766,11 +786,19 @@ fn from_rows(rows: &[f64]) -> Result<bowden_rig::Recording, JsError> {
 }
 
 /// The recording CSV of flat rows in `bowden_rig::Recording::COLUMNS` order
-/// (SI, as the worker streams them), exactly as `Rig.csv()` writes it: so a
+/// (SI, as the worker streams them), read as `angle_read` says (`fresh` or
+/// `reply`, the rig table's), exactly as `Rig.csv()` writes it: so a
 /// recording kept in the browser exports the same bytes as the live one.
 #[wasm_bindgen(js_name = recordingCsv)]
-pub fn recording_csv(rows: &[f64]) -> Result<String, JsError> {
-    Ok(from_rows(rows)?.to_csv())
+pub fn recording_csv(rows: &[f64], angle_read: &str) -> Result<String, JsError> {
+    let read = bowden_rig::AngleRead::from_name(angle_read).ok_or_else(|| {
+        JsError::new(&format!(
+            "angle read `{angle_read}` is not one; allowed: fresh, reply"
+        ))
+    })?;
+    let mut r = from_rows(rows)?;
+    r.angle_read = read;
+    Ok(r.to_csv())
 }
 
 /// The recording's column names, in the order the worker streams them.

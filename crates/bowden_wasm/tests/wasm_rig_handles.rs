@@ -16,6 +16,17 @@ fn pump(rig: &mut Rig, device: &mut VirtualRig, t: f64) {
     if let Some(bytes) = rig.take_output() {
         device.receive(&bytes, t);
     }
+    // A fresh read is answered within the write, as the worker sees it
+    // (unless the motor has stopped replying): the period's command goes
+    // out at once.
+    if rig.awaiting_read() {
+        if let Some(bytes) = device.take_output() {
+            rig.receive(&bytes, t);
+        }
+        if let Some(bytes) = rig.take_output() {
+            device.receive(&bytes, t);
+        }
+    }
 }
 
 #[wasm_bindgen_test]
@@ -76,7 +87,9 @@ fn rig_and_virtual_rig_step_to_sixty_degrees_in_wasm() {
                 "{adapter}: {c}"
             );
         }
-        assert_eq!(bowden_wasm::recording_csv(&rows).unwrap(), rig.csv());
+        assert_eq!(bowden_wasm::recording_csv(&rows, "fresh").unwrap(), rig.csv());
+        assert!(message(bowden_wasm::recording_csv(&rows, "late"))
+            .starts_with("angle read `late` is not one; allowed: fresh, reply"));
     }
 }
 
@@ -142,7 +155,7 @@ fn a_bad_adapter_motor_id_link_or_csv_is_an_error_that_names_it() {
     );
     assert_eq!(
         message(Recording::from_csv("not,a,recording\n1,2,3\n")),
-        format!("not a Bowden Lab rig recording: the first line must be `{CSV_HEADER}`")
+        format!("not a Bowden Lab rig recording: the first line that is not a `#` comment must be `{CSV_HEADER}`")
     );
     assert_eq!(
         message(Recording::from_csv(&format!("{CSV_HEADER}\n1,2,3\n"))),

@@ -46,6 +46,43 @@ impl FeedbackSource {
     }
 }
 
+/// When in its period the loop reads the angle it commands on (the rig
+/// table's [`ANGLE_READ`](crate::params::ANGLE_READ)).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum AngleRead {
+    /// Each period sends state 2 (0x9C) at its start and the torque command
+    /// on its reply: the law sees the angle of its own sample, as the
+    /// simulation does (`meas_delay=0`). Two frames a period each way. A
+    /// reply not back within [`FRESH_WAIT_PERIODS`] of a period is
+    /// commanded on the latest angle there is, and counted late.
+    #[default]
+    Fresh,
+    /// One torque command (0xA1) a period, computed from the reply to the
+    /// one before: the angle is one period old (`meas_delay=1`).
+    Reply,
+}
+
+impl AngleRead {
+    /// Its name in the rig table and in a recording's CSV.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Fresh => "fresh",
+            Self::Reply => "reply",
+        }
+    }
+
+    /// The read of `name` ([`AngleRead::name`]), if it is one.
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Self::Fresh, Self::Reply]
+            .into_iter()
+            .find(|r| r.name() == name)
+    }
+}
+
+/// How long, in periods, a fresh read waits for its reply before the
+/// period is commanded on the latest angle there is.
+pub const FRESH_WAIT_PERIODS: f64 = 0.5;
+
 /// The set-up of a [`RigSession`](super::RigSession). The defaults suit the
 /// paper's rig: SLCAN at 1 Mbit/s, motor ID 1, the MG4005E-i10, the motor's
 /// encoder as feedback; every field a user sets has its default and its
@@ -69,6 +106,8 @@ pub struct RigConfig {
     pub motor: MotorModel,
     /// Where the angle comes from.
     pub feedback: FeedbackSource,
+    /// When in its period the angle is read.
+    pub angle_read: AngleRead,
     /// Every command is clamped to ±this, N·m at the output, and also to the
     /// scenario's `tau_max_nm`. Must be in (0, `motor.peak_torque_nm`].
     pub torque_limit_nm: f64,
@@ -146,6 +185,7 @@ impl Default for RigConfig {
             motor_id: MotorId::default(),
             motor: MotorModel::MG4005E_I10,
             feedback: FeedbackSource::MotorEncoder,
+            angle_read: AngleRead::Fresh,
             torque_limit_nm: 0.0,
             angle_min_rad: 0.0,
             angle_max_rad: 0.0,

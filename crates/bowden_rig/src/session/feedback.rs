@@ -32,4 +32,8 @@ pub struct LinkStats {
     /// Frames that were neither our motor's replies nor the secondary
     /// encoder's (other nodes, or malformed).
     pub ignored_frames: usize,
+    /// Periods whose fresh read ([`AngleRead::Fresh`](super::AngleRead))
+    /// was not answered by its deadline, and were commanded on the latest
+    /// angle there was.
+    pub late_reads: usize,
 }

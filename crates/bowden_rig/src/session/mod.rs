@@ -8,10 +8,22 @@
 //! period, and writes whatever [`RigSession::poll_output`] returns. Every
 //! call takes the caller's time `now_secs`.
 //!
-//! Each period sends one torque command (0xA1) and the motor answers it with
-//! its state at that moment; the next period's command is computed from that
-//! answer. So the loop runs on feedback one period old, a transport delay the
-//! simulator does not have (it measures and applies at the same instant).
+//! How a period reads its angle is the rig table's `angle_read`
+//! ([`AngleRead`]):
+//! - **fresh** (the default): the period starts by reading state 2 (0x9C);
+//!   its reply arrives in [`RigSession::receive`], which computes the
+//!   command and queues the torque frame (0xA1) at once, so a host writes
+//!   [`RigSession::poll_output`] after `receive` as well as after `tick`.
+//!   The law sees the angle of its own sample, as the simulation does
+//!   (`meas_delay=0`), late only by the read's round trip. A reply not back
+//!   by [`RigSession::wake_deadline`] (half a period) is commanded on the
+//!   latest angle there is, when the host calls [`RigSession::watch`] then,
+//!   and counted in [`LinkStats::late_reads`].
+//! - **reply**: each period sends one torque command and the motor answers
+//!   it with its state at that moment; the next period's command is
+//!   computed from that answer, so the loop runs on feedback one period old
+//!   (`meas_delay=1` in the simulation's terms).
+//!
 //! Angles are zeroed at arming: the experiment's 60° step is relative to
 //! where the arm rested.
 //!
@@ -48,12 +60,15 @@ mod recording;
 mod snapshot;
 mod state;
 
-pub use config::{ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig, MAX_WATCHDOG_MS};
+pub use config::{
+    AngleRead, ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig, FRESH_WAIT_PERIODS,
+    MAX_WATCHDOG_MS,
+};
 pub use feedback::{Feedback, LinkStats};
 pub use frame_log::{Direction, FrameLog, LoggedFrame, FRAME_LOG_LEN};
 pub use jog::{JogReport, JOG_MARGIN_RAD, JOG_MAX_S};
 pub use options::{OptionsError, RigOptions, RigParamError, RigValue};
-pub use recording::{CsvError, Recording, RigSample, CSV_HEADER, MAX_CSV_ROWS};
+pub use recording::{CsvError, Recording, RigSample, ANGLE_READ_COMMENT, CSV_HEADER, MAX_CSV_ROWS};
 pub use snapshot::{Actions, Counts, Snapshot, StopKind};
 pub use state::{LinkFault, SessionError, SessionState, StopReason};
 
@@ -103,6 +118,16 @@ enum Preflight {
     Reading,
     /// Proven, or skipped: run echo and state 2, then Armed.
     Ready,
+}
+
+/// A fresh read sent at a period's start: the period's command waits for
+/// its reply, until the deadline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PendingRead {
+    /// The period's start: its sample's time.
+    period_secs: f64,
+    /// When the command goes out on the latest angle if no reply has come.
+    deadline_secs: f64,
 }
 
 /// The latest motor reply, as received.
@@ -196,6 +221,8 @@ pub struct RigSession {
     last_state1: Option<State1>,
     preflight: Preflight,
     last_run_jog: bool,
+    /// The period waiting for its fresh read's reply ([`AngleRead::Fresh`]).
+    pending_read: Option<PendingRead>,
 }
 
 impl RigSession {
@@ -244,6 +271,7 @@ impl RigSession {
             last_state1: None,
             preflight: Preflight::Ready,
             last_run_jog: false,
+            pending_read: None,
         })
     }
 
@@ -277,6 +305,7 @@ impl RigSession {
                 garbage_bytes: s.garbage_bytes,
                 adapter_errors: s.adapter_errors,
                 ignored_frames: s.ignored_frames,
+                late_reads: s.late_reads,
             },
         }
     }
@@ -490,6 +519,7 @@ impl RigSession {
             t0_secs: now_secs,
         });
         self.recording.clear();
+        self.recording.angle_read = self.config.angle_read;
         // Room for the whole run up front (an experiment ends at dur_s), so
         // the loop's memory does not grow as it records. dur_s is at most
         // 60 s today; past the most rows a recording can be read back with,
@@ -498,7 +528,7 @@ impl RigSession {
         self.recording
             .reserve((periods.min(MAX_CSV_ROWS as f64) as usize).saturating_add(2));
         self.state = SessionState::Running;
-        self.control_period(now_secs);
+        self.period(now_secs);
     }
 
     /// Stops the motor (0x80) and ends the session: through Stopping, then
@@ -547,7 +577,12 @@ impl RigSession {
                 if self.watchdog_expired(now_secs) {
                     return;
                 }
-                self.control_period(now_secs);
+                // A read that was not answered and not woken for: its
+                // period is commanded now, before the next one reads.
+                self.command_late();
+                if self.state == SessionState::Running {
+                    self.period(now_secs);
+                }
             }
             SessionState::Stopping => {
                 if self.off_sent >= self.config.off_attempts {
@@ -578,13 +613,41 @@ impl RigSession {
             .reduce(f64::min)
     }
 
-    /// The watchdog alone, between ticks: stops (sending motor off) if a
-    /// request has gone unanswered for the watchdog's time. Sends nothing
+    /// When the host should wake between ticks, in the caller's time: the
+    /// watchdog's deadline ([`watchdog_deadline`](Self::watchdog_deadline))
+    /// or, with [`AngleRead::Fresh`], the deadline of a read not yet
+    /// answered, whichever comes first; `None` when neither is pending.
+    /// A host sleeps until the next period or this, and calls
+    /// [`watch`](Self::watch) when this comes first.
+    pub fn wake_deadline(&self) -> Option<f64> {
+        let read = self.pending_read.map(|p| p.deadline_secs);
+        match (self.watchdog_deadline(), read) {
+            (Some(w), Some(r)) => Some(w.min(r)),
+            (w, r) => w.or(r),
+        }
+    }
+
+    /// Whether a period waits for its fresh read's reply: a host that can
+    /// wake on bytes arriving hands them to [`receive`](Self::receive) at
+    /// once and writes what it then has to say (the period's command).
+    pub fn awaiting_read(&self) -> bool {
+        self.pending_read.is_some()
+    }
+
+    /// Between ticks: stops (sending motor off) if a request has gone
+    /// unanswered for the watchdog's time; otherwise, a fresh read still
+    /// unanswered at its deadline has its period commanded on the latest
+    /// angle there is (counted in [`LinkStats::late_reads`]). Sends nothing
     /// otherwise.
     pub fn watch(&mut self, now_secs: f64) {
         self.clock_secs = now_secs;
-        if self.is_armed() {
-            self.watchdog_expired(now_secs);
+        if self.is_armed()
+            && !self.watchdog_expired(now_secs)
+            && self
+                .pending_read
+                .is_some_and(|p| now_secs >= p.deadline_secs - 1e-9)
+        {
+            self.command_late();
         }
     }
 
@@ -721,17 +784,76 @@ impl RigSession {
         false
     }
 
-    /// Computes and sends one torque command, and records the sample.
-    fn control_period(&mut self, now_secs: f64) {
-        if self.adapter.tx_full() {
-            // The adapter holds every frame it may and has echoed none: the
-            // bus is not taking them. No further command; motor off.
-            self.begin_stop(StopReason::LinkFault(LinkFault::Backlog {
-                frames: self.adapter.tx_in_flight(),
-            }));
+    /// A period of a run that starts at `now_secs`: its command at once on
+    /// the latest reply ([`AngleRead::Reply`]), or a fresh read whose reply
+    /// the command waits for ([`AngleRead::Fresh`]).
+    fn period(&mut self, now_secs: f64) {
+        match self.config.angle_read {
+            AngleRead::Reply => self.control_period(now_secs),
+            AngleRead::Fresh => {
+                if self.backlogged() || self.run_over(now_secs) {
+                    return;
+                }
+                self.send(LkCommand::ReadState2);
+                self.expect_reply(now_secs);
+                let wait = FRESH_WAIT_PERIODS * self.scenario.h_secs();
+                self.pending_read = Some(PendingRead {
+                    period_secs: now_secs,
+                    deadline_secs: now_secs + wait,
+                });
+            }
+        }
+    }
+
+    /// The period whose fresh read is still unanswered, if one is: its
+    /// command goes out now on the latest angle there is, counted late.
+    fn command_late(&mut self) {
+        if let Some(p) = self.pending_read.take() {
+            self.stats.late_reads += 1;
+            self.control_period(p.period_secs);
+        }
+    }
+
+    /// Stops, and returns true, when the adapter holds every frame it may
+    /// and has echoed none: the bus is not taking them. No further
+    /// command; motor off.
+    fn backlogged(&mut self) -> bool {
+        if !self.adapter.tx_full() {
+            return false;
+        }
+        self.begin_stop(StopReason::LinkFault(LinkFault::Backlog {
+            frames: self.adapter.tx_in_flight(),
+        }));
+        true
+    }
+
+    /// Stops, and returns true, when the period starting at `period_secs`
+    /// is past the run's end (or there is no run).
+    fn run_over(&mut self, period_secs: f64) -> bool {
+        let h = self.scenario.h_secs();
+        let Some(run) = self.run.as_ref() else {
+            self.begin_stop(StopReason::Watchdog {
+                ms: self.config.watchdog_ms,
+            });
+            return true;
+        };
+        let end_s = match run.source {
+            Source::Experiment(_) => self.scenario.dur_s,
+            Source::Jog(_) => JOG_MAX_S,
+        };
+        if period_secs - run.t0_secs > end_s + 0.5 * h {
+            self.begin_stop(StopReason::Completed);
+            return true;
+        }
+        false
+    }
+
+    /// Computes and sends the torque command of the period that started at
+    /// `period_secs`, and records its sample at that time.
+    fn control_period(&mut self, period_secs: f64) {
+        if self.backlogged() || self.run_over(period_secs) {
             return;
         }
-        let h = self.scenario.h_secs();
         let feedback = self.feedback();
         let (Some(run), Some(feedback)) = (self.run.as_mut(), feedback) else {
             self.begin_stop(StopReason::Watchdog {
@@ -739,15 +861,7 @@ impl RigSession {
             });
             return;
         };
-        let t_s = now_secs - run.t0_secs;
-        let end_s = match run.source {
-            Source::Experiment(_) => self.scenario.dur_s,
-            Source::Jog(_) => JOG_MAX_S,
-        };
-        if t_s > end_s + 0.5 * h {
-            self.begin_stop(StopReason::Completed);
-            return;
-        }
+        let t_s = period_secs - run.t0_secs;
         let reference = match &mut run.source {
             Source::Experiment(experiment) => experiment.reference(t_s),
             Source::Jog(jog) => jog.reference(t_s),
@@ -770,7 +884,7 @@ impl RigSession {
         let iq = self.config.motor.iq_control_for_torque(tau_cmd_nm);
         self.send(LkCommand::Torque(iq));
         self.poll_state1();
-        self.expect_reply(now_secs);
+        self.expect_reply(self.clock_secs);
         self.recording.push(RigSample {
             t_s,
             ref_rad: reference.pos_rad,
@@ -947,6 +1061,12 @@ impl RigSession {
                     received_secs: now_secs,
                 });
                 self.check_limits();
+                // A fresh read answered: its period's command goes out now.
+                if matches!(reply, LkReply::State2(_)) && self.state == SessionState::Running {
+                    if let Some(p) = self.pending_read.take() {
+                        self.control_period(p.period_secs);
+                    }
+                }
             }
             LkReply::State1(s) | LkReply::ErrorsCleared(s) => {
                 self.last_state1 = Some(s);
@@ -1027,6 +1147,7 @@ impl RigSession {
         }
         self.stop_reason = Some(reason);
         self.run = None;
+        self.pending_read = None;
         self.send(LkCommand::MotorOff);
         self.off_sent = 1;
         self.state = SessionState::Stopping;
@@ -1046,6 +1167,7 @@ impl RigSession {
     fn finish(&mut self) {
         self.out.extend_from_slice(&self.adapter.close_bytes());
         self.run = None;
+        self.pending_read = None;
         self.open_replies_pending = 0;
         self.reset_feedback();
         self.state = SessionState::Idle;

@@ -8,7 +8,7 @@ use core::fmt;
 
 use bowden_core::math::deg_to_rad;
 
-use super::config::{ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig};
+use super::config::{AngleRead, ConfigError, FeedbackSource, InputTimeoutCheck, RigConfig};
 use crate::adapters::Adapter;
 use crate::frame::StandardId;
 use crate::lk::MotorId;
@@ -323,6 +323,11 @@ pub(super) fn apply_value(c: &mut RigConfig, spec: &RigParamSpec, value: RigValu
             }
             Some("secondary") | None => {}
             Some(_) => c.feedback = FeedbackSource::MotorEncoder,
+        },
+        RigParam::AngleRead => match value.text() {
+            Some("reply") => c.angle_read = AngleRead::Reply,
+            Some("fresh") => c.angle_read = AngleRead::Fresh,
+            _ => {}
         },
         RigParam::SecondaryEncoderId => {
             let raw = number.and_then(|v| StandardId::new(v as u16));

@@ -7,6 +7,8 @@ use core::fmt::Write;
 
 use bowden_core::math::rad_to_deg;
 
+use super::config::AngleRead;
+
 /// Defines [`Recording`], [`RigSample`] and the column names from one list.
 macro_rules! columns {
     ($($(#[doc = $doc:literal])* $name:ident),* $(,)?) => {
@@ -24,11 +26,16 @@ macro_rules! columns {
         /// let mut r = Recording::default();
         /// r.push(RigSample { t_s: 0.005, iq_control: 103.0, ..Default::default() });
         /// assert_eq!(r.column("iq_control"), Some(&[103.0][..]));
-        /// assert!(r.to_csv().starts_with(bowden_rig::session::CSV_HEADER));
+        /// assert_eq!(r.to_csv().lines().nth(1), Some(bowden_rig::session::CSV_HEADER));
         /// ```
         #[derive(Clone, Debug, Default, PartialEq)]
         pub struct Recording {
             $($(#[doc = $doc])* pub $name: Vec<f64>,)*
+            /// When each row's angle was read: at the row's own time
+            /// ([`AngleRead::Fresh`]), or with the reply to the row before's
+            /// command, one period earlier ([`AngleRead::Reply`]). The CSV
+            /// says which in its first line, [`ANGLE_READ_COMMENT`].
+            pub angle_read: AngleRead,
         }
 
         impl Recording {
@@ -97,6 +104,11 @@ columns! {
 /// `vel_hat_deg_s` the observer's estimate.
 pub const CSV_HEADER: &str = "t_s,ref_deg,theta_deg,theta_motor_deg,omega_deg_s,vel_hat_deg_s,tau_cmd_nm,iq_control,iq_a,temperature_c";
 
+/// The first line of a recording's CSV, before [`CSV_HEADER`], followed by
+/// `fresh` or `reply` ([`AngleRead::name`]). A CSV without it was recorded
+/// before the rig could read a fresh angle: its angles are replies.
+pub const ANGLE_READ_COMMENT: &str = "# angle_read=";
+
 impl Recording {
     /// The number of samples.
     pub fn len(&self) -> usize {
@@ -112,10 +124,18 @@ impl Recording {
     /// in the shortest form that reads back to the same `f64`.
     pub fn to_csv(&self) -> String {
         let mut out = String::with_capacity(96 * (self.len() + 1));
-        out.push_str(CSV_HEADER);
-        out.push('\n');
+        out.push_str(&self.csv_head());
         out.push_str(&self.csv_rows(0));
         out
+    }
+
+    /// What a CSV starts with: [`ANGLE_READ_COMMENT`] and the angle read,
+    /// then [`CSV_HEADER`], each on its line.
+    pub fn csv_head(&self) -> String {
+        alloc::format!(
+            "{ANGLE_READ_COMMENT}{}\n{CSV_HEADER}\n",
+            self.angle_read.name()
+        )
     }
 
     /// The CSV rows of the samples from `from` on, without the header: what
@@ -150,7 +170,7 @@ impl Recording {
 /// line and what was wrong.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum CsvError {
-    /// The first line is not [`CSV_HEADER`].
+    /// The first line that is not a comment is not [`CSV_HEADER`].
     Header,
     /// Line `line` (1-based) does not have one finite number per column.
     Row {
@@ -166,7 +186,7 @@ impl core::fmt::Display for CsvError {
         match self {
             Self::Header => write!(
                 f,
-                "not a Bowden Lab rig recording: the first line must be `{CSV_HEADER}`"
+                "not a Bowden Lab rig recording: the first line that is not a `#` comment must be `{CSV_HEADER}`"
             ),
             Self::Row { line } => write!(
                 f,
@@ -194,13 +214,27 @@ impl Recording {
     /// assert!(Recording::from_csv("t_s\n1\n").is_err());
     /// ```
     pub fn from_csv(text: &str) -> Result<Self, CsvError> {
-        let mut lines = text.lines();
-        if lines.next().map(str::trim) != Some(CSV_HEADER) {
+        let mut lines = text.lines().enumerate().peekable();
+        // Before it could read a fresh angle, the rig wrote no comment.
+        let mut angle_read = AngleRead::Reply;
+        while let Some((_, comment)) = lines.next_if(|(_, l)| l.starts_with('#')) {
+            if let Some(read) = comment
+                .trim()
+                .strip_prefix(ANGLE_READ_COMMENT)
+                .and_then(AngleRead::from_name)
+            {
+                angle_read = read;
+            }
+        }
+        if lines.next().map(|(_, l)| l.trim()) != Some(CSV_HEADER) {
             return Err(CsvError::Header);
         }
         let deg = |v: f64| bowden_core::math::deg_to_rad(v);
-        let mut out = Recording::default();
-        for (i, line) in lines.enumerate() {
+        let mut out = Recording {
+            angle_read,
+            ..Recording::default()
+        };
+        for (i, line) in lines {
             if line.trim().is_empty() {
                 continue;
             }
@@ -214,10 +248,10 @@ impl Recording {
                     .next()
                     .and_then(|f| f.trim().parse::<f64>().ok())
                     .filter(|v| v.is_finite())
-                    .ok_or(CsvError::Row { line: i + 2 })?;
+                    .ok_or(CsvError::Row { line: i + 1 })?;
             }
             if fields.next().is_some() {
-                return Err(CsvError::Row { line: i + 2 });
+                return Err(CsvError::Row { line: i + 1 });
             }
             let [t, r, th, thm, om, vh, tau, iqc, iqa, temp] = values;
             out.push(RigSample {

@@ -80,6 +80,8 @@ pub struct Counts {
     pub adapter_errors: usize,
     /// Frames that were not ours.
     pub ignored_frames: usize,
+    /// Periods commanded late: their fresh read was not answered in time.
+    pub late_reads: usize,
 }
 
 /// A session's report. See the [module docs](self).
