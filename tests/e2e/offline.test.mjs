@@ -37,6 +37,26 @@ function build(page) {
   });
 }
 
+/**
+ * The network goes away for the page and for its service worker. Offline
+ * emulation alone does not reach a service worker's own fetches in every
+ * Chromium (Playwright issue 2311), so they are also aborted as a lost
+ * connection would fail them.
+ */
+async function goOffline(context) {
+  await context.setOffline(true);
+  await context.route('**', swOffline);
+}
+
+async function goOnline(context) {
+  await context.unroute('**', swOffline);
+  await context.setOffline(false);
+}
+
+function swOffline(route) {
+  return route.request().serviceWorker() ? route.abort('internetdisconnected') : route.fallback();
+}
+
 test('after one visit the page works offline: the wasm loads, a run gives the CLI digest, the workers compute, the docs open', async () => {
   const browser = await launch();
   const { context } = browser;
@@ -50,7 +70,7 @@ test('after one visit the page works offline: the wasm loads, a run gives the CL
     }
     await page.close();
 
-    await context.setOffline(true);
+    await goOffline(context);
     const { page: offline, errors } = await (async () => {
       const p = await context.newPage();
       const errs = collectErrors(p);
@@ -92,7 +112,7 @@ test('after one visit the page works offline: the wasm loads, a run gives the CL
     assert.equal(await offline.textContent('main h1'), "Bowden Lab's docs");
     assert.deepEqual(errors, []);
   } finally {
-    await context.setOffline(false);
+    await goOnline(context);
     await browser.close();
   }
 });
@@ -135,13 +155,13 @@ test(
       }
       assert.deepEqual(await caches(page), { [`bowden-lab-${second.version}`]: second.files.length });
       // And that cache serves the new build offline.
-      await context.setOffline(true);
+      await goOffline(context);
       await page.reload();
       await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
       assert.equal(await page.title(), 'Bowden Lab (rebuilt)');
       assert.deepEqual(errors, []);
     } finally {
-      await context.setOffline(false);
+      await goOnline(context);
       await browser.close();
     }
   },

@@ -618,7 +618,10 @@ states), so the rig now reads it so too: by default (`angle_read=fresh`)
 each period reads state 2 (0x9C) and commands on its reply. On the virtual
 rig the law's number as the observer's input then settles the step within
 0.5°, and the simulation without a delay follows the rig's recording of
-that run, with a delay it does not (rig tests).
+that run, with a delay it does not (rig tests). The trend-row fit's own
+step, driven by `bowden drive` over the virtual rig's pty, ends at 60.06°
+read fresh and at 52.96° on replies (a rig test pins both), so the rig no
+longer stands in the way of making it the defaults.
 
 ";
 

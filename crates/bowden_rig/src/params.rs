@@ -363,11 +363,11 @@ pub const ANGLE_READ: RigParamSpec = RigParamSpec {
         options: &[
             ChoiceOption {
                 name: "fresh",
-                label: "at the period's start, then the command (two frames)",
+                label: "a fresh read each period",
             },
             ChoiceOption {
                 name: "reply",
-                label: "from the last command's reply (one frame, a period old)",
+                label: "the last command's reply",
             },
         ],
         default: "fresh",

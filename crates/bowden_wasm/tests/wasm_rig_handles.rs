@@ -87,7 +87,10 @@ fn rig_and_virtual_rig_step_to_sixty_degrees_in_wasm() {
                 "{adapter}: {c}"
             );
         }
-        assert_eq!(bowden_wasm::recording_csv(&rows, "fresh").unwrap(), rig.csv());
+        assert_eq!(
+            bowden_wasm::recording_csv(&rows, "fresh").unwrap(),
+            rig.csv()
+        );
         assert!(message(bowden_wasm::recording_csv(&rows, "late"))
             .starts_with("angle read `late` is not one; allowed: fresh, reply"));
     }
