@@ -52,7 +52,7 @@ function fmt(x, digits) {
 function referenceCheck(Sim) {
   for (const obs of ['sto_explicit', 'sto_implicit']) {
     const sim = new Sim();
-    sim.loadLink(`v=2&model=rigid&phi_deg=180&obs=${obs}&noise_counts=0&jitter_ms=0`);
+    sim.loadLink(`v=3&model=rigid&phi_deg=180&obs=${obs}&noise_counts=0&jitter_ms=0`);
     sim.run();
     const core = sim.column('theta_s_rad');
     const [, , theta] = runRigid(rigidScenario((k) => sim.get(k)));
@@ -89,7 +89,7 @@ async function main() {
     [
       { f: () => new Sim().free(), every: 1 },
       { f: () => probe.run(), every: 1 },
-      { f: () => table1('v=2'), every: 8 },
+      { f: () => table1('v=3'), every: 8 },
     ],
     { warmup: 16, rounds: 320 },
   );
@@ -105,7 +105,7 @@ async function main() {
       for (const phi of [0, 90, 180, 360]) CELLS.push({ model, ctrl, phi });
     }
   }
-  const cellLink = ({ model, ctrl, phi }) => `v=2${model === 'rigid' ? '&model=rigid' : ''}${phi ? `&phi_deg=${phi}` : ''}${ctrl === 'twisting' ? '' : `&ctrl=${ctrl}`}`;
+  const cellLink = ({ model, ctrl, phi }) => `v=3${model === 'rigid' ? '&model=rigid' : ''}${phi ? `&phi_deg=${phi}` : ''}${ctrl === 'twisting' ? '' : `&ctrl=${ctrl}`}`;
   const sims = CELLS.map((cell) => {
     const sim = new Sim();
     const errors = sim.loadLink(cellLink(cell));
@@ -127,7 +127,7 @@ async function main() {
   );
 
   // The whole Fig. 6 sweep (48 sine runs) and the whole Table I.
-  const [fig6Ms] = timeInTurn([{ f: () => figure('fig6', 'v=2'), every: 1 }], { warmup: 1, rounds: 5 });
+  const [fig6Ms] = timeInTurn([{ f: () => figure('fig6', 'v=3'), every: 1 }], { warmup: 1, rounds: 5 });
 
   const realTime = (m) => durS / (m * 1e-3);
   console.log('Every Table I cell (3 s, 60° step), median of 60 rounds in turn:');
@@ -166,7 +166,7 @@ async function main() {
       ['≥ 3000× real time', (m) => realTime(m) >= 3000],
       ['≤ 4 ms', (m) => m <= 4],
     ]],
-    ["`table1('v=2')` (12 step runs + 2 sine runs)", table, false, [['≤ 100 ms', (m) => m <= 100]]],
+    ["`table1('v=3')` (12 step runs + 2 sine runs)", table, false, [['≤ 100 ms', (m) => m <= 100]]],
   ];
   console.log(`Node ${process.version}, ${new Date().toISOString().slice(0, 10)}; ` +
     `default run: ${periods} control periods, ${substeps} plant sub-steps, digest ${digest}`);

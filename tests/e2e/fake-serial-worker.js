@@ -17,7 +17,8 @@ class FakePort extends EventTarget {
     channel.postMessage({ type: 'opened', options });
     await init();
     const adapter = options.baudRate === 2000000 ? 'usbcana' : 'slcan';
-    this.rig = new VirtualRig('v=1', adapter, 1);
+    // The plant of the page's default link, which the tests' runs use.
+    this.rig = new VirtualRig('v=3', adapter, 1);
     this.t0 = performance.now();
     this.plugged = true;
     const now = () => (performance.now() - this.t0) / 1000;

@@ -39,8 +39,9 @@ fn calibration(root: &Path) -> Result<()> {
         let status = Command::new(&bowden)
             .args([
                 "calibrate",
+                "--trend-rows",
                 "--link",
-                "v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55",
+                "v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none",
                 "--format",
                 "json",
             ])

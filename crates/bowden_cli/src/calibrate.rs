@@ -30,7 +30,7 @@ pub struct FitArgs {
     /// Also fit the comparisons the paper states in words between trained
     /// cells (twisting within 0.24°, PID's growth, twisting below PID, the
     /// falling overshoot, the rise times), each a row that is zero while it
-    /// holds. Off for the defaults' fit (docs/REPRODUCTION.md).
+    /// holds. On for the defaults' fit (docs/REPRODUCTION.md).
     #[arg(long)]
     trend_rows: bool,
 }

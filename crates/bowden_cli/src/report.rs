@@ -213,13 +213,13 @@ pub fn reproduction() -> String {
 
     out.push_str("\n## Fig. 11: 1 Hz sine tracking\n\n");
     let (_, cases) = fig11(&base);
-    let mut unknown = base.clone();
-    unknown.set("load_comp", "none").ok();
-    let (_, cases_unknown) = fig11(&unknown);
+    let mut known = base.clone();
+    known.set("load_comp", "known").ok();
+    let (_, cases_known) = fig11(&known);
     out.push_str(
-        "| φ | load | mean \\|error\\| sim (paper) | max delay | with `load_comp=none` |\n|---:|---:|---:|---:|---:|\n",
+        "| φ | load | mean \\|error\\| sim (paper) | max delay | with `load_comp=known` |\n|---:|---:|---:|---:|---:|\n",
     );
-    for (c, u) in cases.iter().zip(&cases_unknown) {
+    for (c, u) in cases.iter().zip(&cases_known) {
         writeln!(
             out,
             "| {}° | {} kg | **{}°** ({}°) | {} s | {}° |",
@@ -383,7 +383,7 @@ fn readings_section(out: &mut String, base: &Scenario) {
     let cost = calibrate::training_cost;
     let chosen = Readings::default();
     out.push_str("| reading | training cost |\n|---|---:|\n");
-    writeln!(out, "| the defaults: overshoot in % of the step, Joule in A²·ms, `pid_units=lk`, `obs_input=model`, `obs=sto_explicit`, `phi_ref_src=true`, `gain_units=deg` | **{}** |", fmt(Some(cost(base, chosen)))).ok();
+    writeln!(out, "| the defaults: overshoot in % of the step, Joule in A²·ms, `pid_units=lk`, `obs_input=law`, `obs=sto_explicit`, `phi_ref_src=true`, `gain_units=deg` | **{}** |", fmt(Some(cost(base, chosen)))).ok();
     let mut r = chosen;
     r.overshoot = OvershootReading::Degrees;
     writeln!(
@@ -402,7 +402,11 @@ fn readings_section(out: &mut String, base: &Scenario) {
     .ok();
     for (key, value, what) in [
         ("pid_units", "si", "PID gains in N·m per rad"),
-        ("obs_input", "law", "the observer fed the law's number u"),
+        (
+            "obs_input",
+            "model",
+            "the observer fed the nominal model's acceleration",
+        ),
         ("obs", "sto_implicit", "the observer by implicit Euler"),
         (
             "phi_ref_src",
@@ -526,15 +530,19 @@ argument below.
 - **The motor's rotor** (N² J_rotor) is on the plant's main joint; the
   controller's model (8) keeps the paper's I_m.
 - **Sample-time jitter.** Each sample is taken δ after its nominal time (σ
-  calibrated, about 1.5 ms for a Raspberry Pi under Linux), and the laws and
-  the backward difference still divide by h.
+  calibrated, 0.63 ms, within what a Raspberry Pi under Linux shows), and
+  the laws and the backward difference still divide by h.
 - **Gain units (`gain_units=deg`).** The laws (13), (15) have fractional
   powers; read as degrees, with the law's output used in (11) as it is, the
   paper's gains land near Table I, as a program that keeps angles in degrees
   end to end would. `rad` is the dimensionally consistent alternative.
-- **The observer** is explicit Euler (`obs=sto_explicit`), fed the acceleration
-  the nominal model predicts (`obs_input=model`); its 2-cycle gives the
-  paper's σ of 130–400 deg/s.
+- **The observer** is explicit Euler (`obs=sto_explicit`), fed the law's own
+  number v, research/control.md's reading of (15) (`obs_input=law`); its
+  2-cycle gives σ ≈ 126 deg/s, at the low end of the paper's 130–400 deg/s.
+- **The load is not known to the linearisation (`load_comp=none`).** (11)
+  compensates the cables and the friction it models; an arm's gravity torque
+  is a disturbance the law rejects, as the paper's \"robustness against
+  external loading\" (Fig. 11) reads.
 - **The PID's gains are LK iqControl counts per degree (`pid_units=lk`)**, as
   a program that sends its output straight as the 0xA1 torque command would:
   under that reading the paper's PID errors are possible at all (below).
@@ -547,16 +555,27 @@ argument below.
 - Steps run 3 s.
 ";
 
-const CALIBRATION_NOTES: &str = "The defaults are what `bowden calibrate --link 'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55'` prints: the
-version-1 model, with the readings chosen below, fitted by bounded
+const CALIBRATION_NOTES: &str =
+    "The defaults (link version 3) are what `bowden calibrate --trend-rows --link
+'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'`
+prints: the version-1 model, with the readings chosen below, fitted by bounded
 Levenberg–Marquardt (`levenberg-marquardt` on `nalgebra`) after a Halton search
-of the bounds; a test checks that it prints exactly `v=2`. The objective is
+of the bounds; a test checks that it prints exactly `v=3`. The objective is
 ½Σr² over the training rows, each residual the gap to the paper over a
 tolerance of its kind: 0.1° + 25 % on |sse|, 3° on overshoot, 10 % on rise
 time, 30 % on the ITAE at 0° and 20 % on its growth from 0° at 90–360° (how a
 controller degrades with the bend is the paper's point), 30 % on Joule, 50 % on
-σ, and 1 % point outside Fig. 6's stated bands. The fitted values are rounded
-to four significant digits, and everything below is at the rounded values.
+σ, and 1 % point outside Fig. 6's stated bands. With `--trend-rows` the
+paper's stated comparisons between trained cells are rows too (twisting within
+0.24°, PID's growth, twisting below PID by 54 % at 180° and 360°, twisting's
+ITAE highest at 0°, the falling overshoot, the rise times), each zero while it
+holds and otherwise its distance past the paper's threshold over 10 % (0.1°
+for |sse|, 3° for overshoot). The fitted values are rounded to four
+significant digits, and everything below is at the rounded values. The v=2
+defaults were the same fit without the trend rows, with the observer fed the
+nominal model and the load known to (11): cost 130.4 on its own rows and 11
+of 17 trends at seed 1, 8–11 over seeds 1–8 (`docs/LINKS.md` keeps them for
+`v=2` links).
 ";
 
 const IMPLICIT_NOTES: &str = "
@@ -573,58 +592,53 @@ changed at a time and nothing refitted. The overshoot row fits much better as
 a percentage of the 60° step than as degrees (the adaptive law's 47.75 would
 be an 80 % overshoot), and the Joule row as Σi²·Δt with Δt counted in ms.
 
-Refitted from the version-1 model under each alternative instead (`bowden
-calibrate --link 'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&KEY=VALUE'`,
-about 20 s each, run when these defaults were fitted), the cost at the rounded
-fit and the trends that then hold are:
+Refitted from the version-1 model under each alternative instead, without
+the trend rows (`bowden calibrate --link
+'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&KEY=VALUE'`, about 20 s each,
+run when the v=2 defaults were fitted), the cost at the rounded fit and the
+trends that then held were:
 
 | reading | refitted cost | trends that hold |
 |---|---:|---:|
-| the defaults | 130.4 | 11 of 17 |
+| the v=2 defaults | 130.4 | 11 of 17 |
 | `phi_ref_src=given` | 158.9 | 13 of 17 |
 | `pid_units=si` | 176.9 | 11 of 17 |
 | `obs_input=law` | 196.1 | 12 of 17 |
 | `obs=sto_implicit` | 486.5 | 6 of 17 |
 
-The defaults are the lowest cost; with the linearisation at φ_ref = 0° the
-fit ends in a less frictional plant, where two more trends hold and the
+The v=2 defaults were the lowest cost; with the linearisation at φ_ref = 0°
+the fit ends in a less frictional plant, where two more trends hold and the
 twisting law is slower. The implicit observer's σ is a hundredth of the
 paper's, which rules it out as what the paper ran.
 
-**Fitting the trends too, and what the rig says about it.** With the
-paper's stated comparisons between trained cells as rows of the objective
-(`bowden calibrate --trend-rows`, zero while each holds), the observer fed
-the law's number and the load left to the law as a disturbance (`bowden
-calibrate --trend-rows --link
-'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'`,
-11 s), the fit reaches cost 185.6 and 13 of 17 trends, every one but the
-four argued below: twisting's ITAE 71 % and 77 % below PID's at 180° and
-360°, and Fig. 11 1.60° with no load, 1.90° with 0.25 kg. It holds 12 or 13
-at each of seeds 1–8. It was not adopted while the rig's feedback was one
-period old (the motor's reply to the command before, the rig's
-`angle_read=reply`): there the law's number as the observer's input leaves
-the default step oscillating and ending 8.8° short (6.2° short on this
-plant), where the model's input ends within 0.1°. The simulation reads the
-encoder at the sample itself unless told otherwise: with `meas_delay=1` it
-sees what such a rig sees (a rig test checks that it then follows the rig's
-recording of that run, and without it does not). Fitted with that delay
-(`bowden calibrate --link
-'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&meas_delay=1'`), the paper's
-numbers fit much worse: cost 339.0 and 11 of 17 trends (Fig. 11 holds,
-PID's growth and twisting's lead over it do not), 348.3 and 8 with the
-trend rows. The paper's numbers are those of a loop that reads the angle
-within its period (an inference from this fit, not something the paper
-states), so the rig now reads it so too: by default (`angle_read=fresh`)
-each period reads state 2 (0x9C) and commands on its reply. On the virtual
-rig the law's number as the observer's input then settles the step within
-0.5°, and the simulation without a delay follows the rig's recording of
-that run, with a delay it does not (rig tests). The trend-row fit's own
-step, driven by `bowden drive` over the virtual rig's pty, ends at 60.06°
-read fresh and at 52.96° on replies (a rig test pins both), so the rig no
-longer stands in the way of making it the defaults.
+**Fitting the trends too: the v=3 defaults.** With the paper's stated
+comparisons as rows of the objective, the observer fed the law's number and
+the load left to the law as a disturbance (the command above, 11 s), the fit
+reaches cost 185.6 (its cells alone fit worse than v=2's, which is the price
+of the trends) and 13 of 17 trends, every one but the four argued below:
+twisting's ITAE 71 % and 77 % below PID's at 180° and 360°, and Fig. 11 1.60°
+with no load, 1.90° with 0.25 kg. It holds 12 or 13 at each of seeds 1–8
+(the table of seeds below). With trend rows, the other readings fit as
+(cost, trends at seed 1): `phi_ref_src=given` 141.8 and 14, but 9–12 over
+seeds 2–8; `obs_input=model` 147.1 and 11; `pid_units=si` 291.0 and 10;
+`obs=sto_implicit` 931.6 and 9. The law's number as the observer's input
+needs the angle read within its period: with the angle one period old (the
+rig's `angle_read=reply`, the motor's reply to the command before) the
+default step oscillates and ends 7° short on the virtual rig, where the
+model's input ends within 0.1°. The simulation reads the encoder at the
+sample itself unless told otherwise: with `meas_delay=1` it sees what such a
+rig sees (a rig test checks that it then follows the rig's recording of that
+run, and without it does not). Fitted with that delay (`bowden calibrate
+--link 'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&meas_delay=1'`), the
+paper's numbers fit much worse: cost 339.0 and 11 of 17 trends, 348.3 and 8
+with the trend rows. The paper's numbers are those of a loop that reads the
+angle within its period (an inference from this fit, not something the paper
+states), and the rig reads it so by default (`angle_read=fresh`): each period
+reads state 2 (0x9C) and commands on its reply. The defaults' step, driven
+by `bowden drive` over the virtual rig's pty, then ends at 60.06°, and at
+52.96° on replies (a rig test pins both).
 
 ";
-
 const NOISE_NOTES: &str = "The AMT102 is a capacitive quadrature encoder: it reads whole counts and
 flickers by a count at most, so the fit keeps `noise_counts` within 0–1.5.
 How the trends move with it and with the jitter, everything else at the
@@ -633,22 +647,26 @@ defaults:
 ";
 
 const ADAPTIVE_NOTES: &str =
-    "At control.md's λ = 65 the stand-in hunts at 0° on the calibrated plant, with
-saturated samples after the first second; λ = 55 is the largest of 65, 55, 50, …
-at which it settles at every bend. Its other seven parameters are as before.
-It is a held-out model: none of its numbers was fitted.
+    "λ = 55 was chosen on the v=2 plant, where control.md's λ = 65 hunted at 0°
+with saturated samples after the first second and 55 was the largest of 65,
+55, 50, … at which the stand-in settled at every bend. On the v=3 plant
+neither saturates after the first second at any bend (the table); at λ = 55
+the stand-in keeps a small hunt at 0°, and it ends degrees off at 90–360°
+(Table I), where the calibrated friction holds it. Its other seven parameters
+are as before. It is a held-out model: none of its numbers was fitted, and
+λ stays 55 so that it is the same law the v=2 fit saw.
 
 ";
 
 const FIG11_NOTES: &str = "
 Held out. The amplitude is 30° (Fig. 11 does not state it); φ_ref is 90° at
-both bends, λ1 = 6 and k1 = 600, as the paper gives. The model's feedback
-linearisation knows the load exactly (τd in (11)), so the load changes the
-error much less than on the rig, where the paper attributes the growth to the
-cable stretching under load. The last column is the other reading
-(`load_comp=none`): the law does not know the load, whose gravity torque is
-then a disturbance it rejects, as the paper's \"robustness against external
-loading\" may mean; the error then grows with the mass.
+both bends, λ1 = 6 and k1 = 600, as the paper gives. The feedback
+linearisation does not know the load (`load_comp=none`): its gravity torque
+is a disturbance the law rejects, and the error grows with the mass, as on
+the paper's rig (which attributes the growth to the cable stretching under
+load). The last column is the other reading (`load_comp=known`, the v=2
+default): (11) compensates the load exactly, and the error hardly moves with
+the mass.
 ";
 
 const FIG6_NOTES: &str = "

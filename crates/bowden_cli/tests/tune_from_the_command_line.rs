@@ -11,7 +11,7 @@ fn bowden(args: &[&str]) -> Output {
 }
 
 #[test]
-fn a_tune_prints_a_v2_link_of_gains_that_pass_the_gain_check_and_a_report_per_bend() {
+fn a_tune_prints_a_link_of_gains_that_pass_the_gain_check_and_a_report_per_bend() {
     let args = [
         "tune", "--phi", "0:360:4", "--seed", "3", "--format", "json",
     ];
@@ -61,7 +61,7 @@ fn a_tune_prints_a_v2_link_of_gains_that_pass_the_gain_check_and_a_report_per_be
     // that they pass the gain check at 360°, where λ0 is largest.
     let link = v["link"].as_str().unwrap();
     assert!(
-        link.starts_with("v=2&") && link.contains("gain_units=rad"),
+        link.starts_with("v=3&") && link.contains("gain_units=rad"),
         "{link}"
     );
     assert!(
@@ -114,8 +114,17 @@ fn bad_tune_input_exits_2_with_one_line_naming_what_is_allowed() {
 #[test]
 fn a_search_that_finds_nothing_better_exits_1_and_says_where() {
     // Generation 0 alone: the paper's gains moved onto the bounds and seven
-    // random starts, none 5 % better at both bends (seed 1).
-    let out = bowden(&["tune", "--phi", "0:360:2", "--generations", "0"]);
+    // random starts, none 5 % better at both bends (seed 1), on the
+    // version-2 defaults.
+    let out = bowden(&[
+        "tune",
+        "--link",
+        "v=2",
+        "--phi",
+        "0:360:2",
+        "--generations",
+        "0",
+    ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");

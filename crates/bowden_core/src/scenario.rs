@@ -3,7 +3,7 @@
 use alloc::string::String;
 use core::fmt;
 
-use crate::params::{ParamKind, ParamSpec, PARAMS, V1_DEFAULTS};
+use crate::params::{ParamKind, ParamSpec, PARAMS, V1_DEFAULTS, V2_DEFAULTS};
 use crate::text::Shown;
 
 /// The units the control and observer laws see their angles in.
@@ -350,20 +350,28 @@ impl Default for Scenario {
 
 impl Scenario {
     /// The defaults of link version `version`: [`Scenario::default`] for the
-    /// current one, and for `"1"` the version-1 defaults of [`V1_DEFAULTS`],
-    /// so that a `v=1` link keeps its meaning.
+    /// current one, for `"1"` the version-1 defaults of [`V1_DEFAULTS`] and
+    /// for `"2"` the version-2 ones of [`V2_DEFAULTS`], so that an older
+    /// link keeps its meaning.
     ///
     /// ```
     /// use bowden_core::Scenario;
-    /// assert_eq!(Scenario::defaults_of("2"), Scenario::default());
+    /// assert_eq!(Scenario::defaults_of("3"), Scenario::default());
+    /// assert_ne!(Scenario::defaults_of("2"), Scenario::default());
     /// ```
     pub fn defaults_of(version: &str) -> Self {
         let mut s = Self::default();
-        if version == "1" {
-            for (key, text) in V1_DEFAULTS {
-                let applied = s.set(key, text);
-                debug_assert!(applied.is_ok(), "V1_DEFAULTS `{key}={text}`: {applied:?}");
-            }
+        let table = match version {
+            "1" => V1_DEFAULTS,
+            "2" => V2_DEFAULTS,
+            _ => &[],
+        };
+        for (key, text) in table {
+            let applied = s.set(key, text);
+            debug_assert!(
+                applied.is_ok(),
+                "defaults of v={version}: `{key}={text}`: {applied:?}"
+            );
         }
         s
     }
@@ -487,13 +495,27 @@ mod tests {
     }
 
     #[test]
-    fn every_version_1_default_is_a_valid_value_of_a_known_key() {
-        for (key, text) in V1_DEFAULTS {
-            assert!(Scenario::default().set(key, text).is_ok(), "{key}={text}");
+    fn every_old_versions_default_is_a_valid_value_of_a_known_key() {
+        for table in [V1_DEFAULTS, V2_DEFAULTS] {
+            for (key, text) in table {
+                assert!(Scenario::default().set(key, text).is_ok(), "{key}={text}");
+            }
+            let keys: alloc::vec::Vec<&str> = table.iter().map(|(k, _)| *k).collect();
+            for (i, k) in keys.iter().enumerate() {
+                assert!(!keys[..i].contains(k), "{k} is listed twice");
+            }
         }
-        let keys: alloc::vec::Vec<&str> = V1_DEFAULTS.iter().map(|(k, _)| *k).collect();
-        for (i, k) in keys.iter().enumerate() {
-            assert!(!keys[..i].contains(k), "{k} is listed twice");
+    }
+
+    #[test]
+    fn every_key_whose_default_moved_after_version_2_is_in_the_version_1_table_too() {
+        // A v=1 link is read on top of today's defaults and V1_DEFAULTS
+        // alone: a key whose default moved since must be in it.
+        for (key, _) in V2_DEFAULTS {
+            assert!(
+                V1_DEFAULTS.iter().any(|(k, _)| k == key),
+                "{key} is not in V1_DEFAULTS"
+            );
         }
     }
 

@@ -212,8 +212,9 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
             // against the motor's nominal 253 rpm through the pulleys.
             let need = |sigma: f64| (sigma - 2.0 * q_deg / base.h_secs()) / 4.0;
             let nominal_deg_s = 253.0 * 360.0 / 60.0 * base.rm_m / base.rs_m;
+            let obs_sigma = metric(cells, "twisting", |m| Some(m.sigma_obs_deg_s));
             format!(
-                "The paper's backward-difference σ is 2,611–11,967 deg/s. With a {}-count encoder read every {} ms, white noise of n counts gives σ = √6·n·{:.1} = {:.1}·n deg/s, so the paper's values need {:.0}–{:.0} counts ({:.1}–{:.1}°) of noise on every sample, which no working encoder gives. Nor can timing: a sample taken late, or dropped and repeated, makes a difference span at most 2h, so the backward difference moves by at most 4v + 2q/h between samples at joint speed v, and σ, the spread of those moves, is no larger. The paper's values need v = {:.0}–{:.0} deg/s on every sample of the {} s, reversing each time (the motor's nominal 253 rpm is {:.0} deg/s at the joint), where its twisting joint rises in 0.10–0.13 s and then holds within 0.23° of the target (Table I); the calibrated jitter ({} ms) adds tens of deg/s. The observer's own σ, 130–400 deg/s in the paper, is the explicit scheme's 2-cycle, which the model reproduces.",
+                "The paper's backward-difference σ is 2,611–11,967 deg/s. With a {}-count encoder read every {} ms, white noise of n counts gives σ = √6·n·{:.1} = {:.1}·n deg/s, so the paper's values need {:.0}–{:.0} counts ({:.1}–{:.1}°) of noise on every sample, which no working encoder gives. Nor can timing: a sample taken late, or dropped and repeated, makes a difference span at most 2h, so the backward difference moves by at most 4v + 2q/h between samples at joint speed v, and σ, the spread of those moves, is no larger. The paper's values need v = {:.0}–{:.0} deg/s on every sample of the {} s, reversing each time (the motor's nominal 253 rpm is {:.0} deg/s at the joint), where its twisting joint rises in 0.10–0.13 s and then holds within 0.23° of the target (Table I); the calibrated jitter ({} ms) adds tens of deg/s. The observer's own σ, 130–400 deg/s in the paper, is the explicit scheme's 2-cycle, which the model reproduces ({:.0}–{:.0} deg/s for twisting here).",
                 base.cpr,
                 base.h_ms,
                 q_deg / base.h_secs(),
@@ -226,7 +227,9 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
                 need(11967.0),
                 base.dur_s,
                 nominal_deg_s,
-                base.jitter_ms
+                base.jitter_ms,
+                obs_sigma.iter().copied().fold(f64::INFINITY, f64::min),
+                obs_sigma.iter().copied().fold(f64::NEG_INFINITY, f64::max)
             )
         }
         "joule" => {

@@ -94,27 +94,27 @@ fn duplicate_key_is_named() {
 fn missing_version_says_which_version_this_build_reads() {
     assert_eq!(
         message("phi_deg=90"),
-        "the link starts with `phi_deg=90`, not a version; allowed: `v=2` first (this build reads v=1 and v=2)"
+        "the link starts with `phi_deg=90`, not a version; allowed: `v=3` first (this build reads v=1, v=2 and v=3)"
     );
     assert_eq!(
         message("phi_deg=90&v=1"),
-        "the link starts with `phi_deg=90`, not a version; allowed: `v=2` first (this build reads v=1 and v=2)"
+        "the link starts with `phi_deg=90`, not a version; allowed: `v=3` first (this build reads v=1, v=2 and v=3)"
     );
     assert_eq!(
         message("v"),
-        "the link starts with `v`, not a version; allowed: `v=2` first (this build reads v=1 and v=2)"
+        "the link starts with `v`, not a version; allowed: `v=3` first (this build reads v=1, v=2 and v=3)"
     );
 }
 
 #[test]
 fn other_versions_are_refused() {
     assert_eq!(
-        message("v=3&phi_deg=90"),
-        "`v`: link version `3` is not supported; this build reads v=1 and v=2"
+        message("v=4&phi_deg=90"),
+        "`v`: link version `4` is not supported; this build reads v=1, v=2 and v=3"
     );
     assert_eq!(
         message("#v=01"),
-        "`v`: link version `01` is not supported; this build reads v=1 and v=2"
+        "`v`: link version `01` is not supported; this build reads v=1, v=2 and v=3"
     );
 }
 
@@ -184,12 +184,12 @@ fn empty_links_give_the_defaults() {
     for empty in [
         "",
         "#",
-        "v=2",
-        "#v=2",
-        "v=2&",
-        "&v=2&&",
+        "v=3",
+        "#v=3",
+        "v=3&",
+        "&v=3&&",
         "http://x/#",
-        "  v=2\n",
+        "  v=3\n",
     ] {
         assert_eq!(link::decode(empty), Ok(Scenario::default()), "{empty:?}");
         assert_eq!(
@@ -266,7 +266,8 @@ fn hostile_text_stays_one_short_line() {
 fn lenient_decoding_keeps_the_good_pairs() {
     let (s, errors) =
         link::decode_lenient("#v=2&phi_deg=90&phi_dg=1&mu=NaN&ctrl=pid&obs=kalman&l1=6&junk");
-    let mut expected = Scenario::default();
+    // On top of the version's own defaults, as the strict reader reads it.
+    let mut expected = Scenario::defaults_of("2");
     for (key, text) in [("phi_deg", "90"), ("ctrl", "pid"), ("l1", "6")] {
         expected.set(key, text).expect("a valid setting");
     }
@@ -296,8 +297,8 @@ fn lenient_decoding_keeps_the_good_pairs() {
 fn lenient_decoding_of_a_bad_version_gives_the_defaults() {
     for (bad, error) in [
         (
-            "v=3&phi_deg=90",
-            LinkError::UnsupportedVersion { found: "3".into() },
+            "v=4&phi_deg=90",
+            LinkError::UnsupportedVersion { found: "4".into() },
         ),
         (
             "phi_deg=90&v=1",

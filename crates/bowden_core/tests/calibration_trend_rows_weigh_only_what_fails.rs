@@ -9,7 +9,9 @@ use bowden_core::Scenario;
 
 #[test]
 fn trend_rows_are_zero_where_the_trend_holds_and_measure_the_miss_where_it_does_not() {
-    let s = Scenario::default();
+    // The v=2 defaults, the fit without these rows: one trend holds there
+    // and one does not.
+    let s = Scenario::defaults_of("2");
     let plain = Readings::default();
     assert!(!plain.trend_rows);
     let with_rows = Readings {
@@ -26,7 +28,7 @@ fn trend_rows_are_zero_where_the_trend_holds_and_measure_the_miss_where_it_does_
         training_residuals(&s, with_rows).len(),
         training_residuals(&s, plain).len() + rows.len()
     );
-    // The defaults' cells without the rows are the same residuals.
+    // Its cells without the rows are the same residuals.
     assert_eq!(
         training_residuals(&s, plain),
         observations(&s, plain)
@@ -38,7 +40,7 @@ fn trend_rows_are_zero_where_the_trend_holds_and_measure_the_miss_where_it_does_
 
     let t = table1(&s);
     let holds = |key: &str| t.trends.iter().find(|x| x.key == key).unwrap().holds;
-    // Twisting within 0.24° holds at the defaults: its four rows are zero.
+    // Twisting within 0.24° holds there: its four rows are zero.
     assert!(holds("tw_sse"));
     for r in rows.iter().filter(|o| o.what.contains("twisting |sse|")) {
         assert_eq!(r.residual, 0.0, "{}", r.what);

@@ -12,7 +12,7 @@
 
 use std::ffi::OsStr;
 
-use bowden_core::params::V1_DEFAULTS;
+use bowden_core::params::{V1_DEFAULTS, V2_DEFAULTS};
 use bowden_core::{link, ParamKind, ParamSpec, PARAMS};
 
 const BEGIN: &str = "<!-- keys: generated from PARAMS, do not edit by hand -->";
@@ -122,10 +122,10 @@ fn links_doc_examples_are_canonical() {
     let doc = doc();
     let examples = between(
         &doc,
-        "<!-- examples: each line starting with v=2 is checked -->",
+        "<!-- examples: each line starting with v=3 is checked -->",
         "<!-- end of examples -->",
     );
-    let links: Vec<&str> = examples.lines().filter(|l| l.starts_with("v=2")).collect();
+    let links: Vec<&str> = examples.lines().filter(|l| l.starts_with("v=3")).collect();
     assert!(links.len() >= 3, "{links:?}");
     for example in links {
         let s = link::decode(example).unwrap_or_else(|e| panic!("{example}: {e}"));
@@ -148,10 +148,13 @@ fn links_doc_error_table_matches_the_messages() {
     }
 }
 
-/// The Markdown table of the version-1 defaults that differ from today's.
-fn v1_table() -> String {
-    let mut out = String::from("| key | v=1 default | v=2 default |\n|---|---|---|\n");
-    for (key, text) in V1_DEFAULTS {
+/// The Markdown table of an old version's defaults that differ from today's.
+fn old_table(version: &str, table: &[(&str, &str)]) -> String {
+    let mut out = format!(
+        "| key | v={version} default | v={} default |\n|---|---|---|\n",
+        link::VERSION
+    );
+    for (key, text) in table {
         let now = match ParamSpec::find(key).map(|p| p.kind) {
             Some(ParamKind::Number { default, .. }) => format!("{default}"),
             Some(ParamKind::Choice { default, .. }) => format!("`{default}`"),
@@ -168,17 +171,22 @@ fn v1_table() -> String {
 }
 
 #[test]
-fn links_doc_lists_the_version_1_defaults() {
+fn links_doc_lists_the_old_versions_defaults() {
     let doc = doc();
-    let table = between(
-        &doc,
-        "<!-- v1 defaults: generated from V1_DEFAULTS, do not edit by hand -->",
-        "<!-- end of v1 defaults -->",
-    );
-    assert_eq!(
-        table.trim(),
-        v1_table().trim(),
-        "docs/LINKS.md's version-1 table is not the one V1_DEFAULTS generates; paste this over it:\n{}",
-        v1_table()
-    );
+    for (version, table, name) in [
+        ("1", V1_DEFAULTS, "V1_DEFAULTS"),
+        ("2", V2_DEFAULTS, "V2_DEFAULTS"),
+    ] {
+        let want = old_table(version, table);
+        let got = between(
+            &doc,
+            &format!("<!-- v{version} defaults: generated from {name}, do not edit by hand -->"),
+            &format!("<!-- end of v{version} defaults -->"),
+        );
+        assert_eq!(
+            got.trim(),
+            want.trim(),
+            "docs/LINKS.md's version-{version} table is not the one {name} generates; paste this over it:\n{want}"
+        );
+    }
 }

@@ -32,7 +32,7 @@ fn without_a_load_both_readings_are_the_same_run() {
 #[test]
 fn an_unknown_load_is_a_disturbance_that_grows_the_sine_error() {
     let mae = |s: &Scenario| Metrics::of(&run(s), s).mae_deg.expect("a sine");
-    let base = Scenario::default();
+    let base = with(&Scenario::default(), "load_comp", "known");
     let known: Vec<f64> = [0.0, 0.25, 0.5]
         .iter()
         .map(|&kg| mae(&fig11_scenario(&base, 90.0, kg)))

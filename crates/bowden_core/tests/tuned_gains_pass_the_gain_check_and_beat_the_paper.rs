@@ -1,7 +1,8 @@
 //! The tuner's promise: gains that pass the gain check with the λ0 of the
 //! whole range, and that are no worse than the paper's at any bend, on
 //! noise seeds the search never saw; the same bits however its runs are
-//! scheduled.
+//! scheduled. The runs are on the version-2 defaults (`v=2` links keep
+//! them), the plant the tuner's figures in docs/TUNE.md were measured on.
 
 use bowden_core::gain_check::{check, disturbance_bound_rad_s2};
 use bowden_core::tune::{tune, TuneError, TuneOptions, Tuner};
@@ -30,7 +31,7 @@ fn holds_at(tuned: &Scenario, phi_deg: f64) -> bool {
 #[test]
 fn a_four_angle_tune_passes_the_gain_check_and_beats_the_paper_at_every_bend_and_between_on_unseen_seeds(
 ) {
-    let r = tune(&Scenario::default(), TuneOptions::default(), |_| {}).unwrap();
+    let r = tune(&Scenario::defaults_of("2"), TuneOptions::default(), |_| {}).unwrap();
     assert!(r.gain_check_ok, "{:?}", r.gain_check);
     let at = |bend: bool| -> Vec<f64> {
         r.per_point
@@ -97,12 +98,12 @@ fn a_four_angle_tune_passes_the_gain_check_and_beats_the_paper_at_every_bend_and
         assert!(!r.train_seeds.contains(&s) && !r.held_out_seeds.contains(&s));
     }
     // They are different noise: the paper's gains differ from seed to seed.
-    let one = |seed: u32| mean_itae(&Scenario::default(), &[seed]);
+    let one = |seed: u32| mean_itae(&Scenario::defaults_of("2"), &[seed]);
     assert_ne!(one(11), one(12));
     for phi in [30.0, 90.0, 150.0, 210.0, 270.0, 330.0] {
         let paper = Scenario {
             phi_deg: phi,
-            ..Scenario::default()
+            ..Scenario::defaults_of("2")
         };
         let mut ours = tuned.clone();
         ours.phi_deg = phi;
@@ -123,11 +124,11 @@ fn a_tune_over_a_range_whose_bound_peaks_between_its_points_passes_the_gain_chec
         phis_deg: vec![240.0, 480.0],
         ..TuneOptions::default()
     };
-    let r = tune(&Scenario::default(), options, |_| {}).unwrap();
+    let r = tune(&Scenario::defaults_of("2"), options, |_| {}).unwrap();
     let bound = |phi_deg: f64| {
         disturbance_bound_rad_s2(&Scenario {
             phi_deg,
-            ..Scenario::default()
+            ..Scenario::defaults_of("2")
         })
     };
     assert!(
@@ -161,9 +162,9 @@ fn the_step_api_gives_the_one_call_tune_bit_for_bit_with_its_runs_done_out_of_or
         seed: 6,
         ..TuneOptions::default()
     };
-    let whole = tune(&Scenario::default(), options.clone(), |_| {}).unwrap();
+    let whole = tune(&Scenario::defaults_of("2"), options.clone(), |_| {}).unwrap();
 
-    let mut tuner = Tuner::new(&Scenario::default(), options.clone()).unwrap();
+    let mut tuner = Tuner::new(&Scenario::defaults_of("2"), options.clone()).unwrap();
     let mut steps = 0;
     while !tuner.is_done() {
         // As a page's workers might: last first, each from its link.
@@ -192,7 +193,7 @@ fn the_step_api_gives_the_one_call_tune_bit_for_bit_with_its_runs_done_out_of_or
 
     // Another seed searches elsewhere.
     let other = tune(
-        &Scenario::default(),
+        &Scenario::defaults_of("2"),
         TuneOptions { seed: 2, ..options },
         |_| {},
     )
@@ -209,7 +210,7 @@ fn a_search_too_short_to_beat_the_paper_everywhere_says_where_it_fell_short() {
         offspring: 1,
         ..TuneOptions::default()
     };
-    let err = tune(&Scenario::default(), options, |_| {}).unwrap_err();
+    let err = tune(&Scenario::defaults_of("2"), options, |_| {}).unwrap_err();
     assert!(matches!(err, TuneError::NoImprovement { .. }), "{err}");
     assert!(!err.is_bad_input());
     assert!(
@@ -243,7 +244,7 @@ fn lambda0_is_the_largest_disturbance_bound_over_the_whole_phi_mu_box_in_each_co
         disturbance_bound_rad_s2(&Scenario {
             phi_deg,
             mu,
-            ..Scenario::default()
+            ..Scenario::defaults_of("2")
         })
     };
     // `--phi 0:720:3` (the base's μ = 0.1), where 450° lies between the
@@ -284,7 +285,9 @@ fn lambda0_is_the_largest_disturbance_bound_over_the_whole_phi_mu_box_in_each_co
                 units,
                 ..TuneOptions::default()
             };
-            let (ctrl, obs, at) = Tuner::new(&Scenario::default(), options).unwrap().lambda0();
+            let (ctrl, obs, at) = Tuner::new(&Scenario::defaults_of("2"), options)
+                .unwrap()
+                .lambda0();
             // The largest over the box, not over the grid: at the point
             // named, above the in-between point and every sampled one.
             assert_eq!(ctrl, bound(at.phi_deg, at.mu));
@@ -301,7 +304,7 @@ fn lambda0_is_the_largest_disturbance_bound_over_the_whole_phi_mu_box_in_each_co
 
     // Where the bound only grows over the range, λ0 is at its largest
     // grid point: the default 0–360° at μ = 0.1.
-    let (ctrl, _, at) = Tuner::new(&Scenario::default(), TuneOptions::default())
+    let (ctrl, _, at) = Tuner::new(&Scenario::defaults_of("2"), TuneOptions::default())
         .unwrap()
         .lambda0();
     assert_eq!((at.phi_deg, at.mu), (360.0, 0.1));

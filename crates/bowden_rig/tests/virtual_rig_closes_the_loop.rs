@@ -36,8 +36,10 @@ fn steps_to_60_degrees_through_either_adapter() {
         let r = b.session.recording();
         assert_eq!(r.len(), 601);
         assert!(error_deg.abs() < 2.0, "{adapter:?}: {error_deg}°");
-        // It got there within a second and stayed within a few degrees.
-        let settled = r.t_s.iter().position(|&t| t >= 1.0).unwrap();
+        // It got there within a second and a half and stayed within a few
+        // degrees: at φ = 0° the twisting law oscillates most (Sec. V-C;
+        // the simulation's overshoot at these defaults is 20°).
+        let settled = r.t_s.iter().position(|&t| t >= 1.5).unwrap();
         for (t, (theta, reference)) in r.t_s[settled..]
             .iter()
             .zip(r.theta_rad[settled..].iter().zip(&r.ref_rad[settled..]))
@@ -199,13 +201,14 @@ fn reading(scenario: &Scenario, read: AngleRead) -> Bench {
 #[test]
 fn the_observer_fed_the_laws_number_settles_on_a_fresh_angle_not_on_one_period_old() {
     // docs/REPRODUCTION.md: on the reply to the command before, one period
-    // old, the observer fed the nominal model's acceleration (the default)
-    // settles the step, and fed the law's own number (`obs_input=law`) it
-    // leaves the step oscillating and short. Read fresh at each period's
+    // old, the observer fed the nominal model's acceleration (the v=2
+    // default) settles the step, and fed the law's own number
+    // (`obs_input=law`, today's default) it leaves the step oscillating and
+    // short. Read fresh at each period's
     // start, as the simulation reads it, both settle.
-    let model = Scenario::default();
-    let mut law = model.clone();
-    law.set("obs_input", "law").unwrap();
+    let law = Scenario::default();
+    let mut model = law.clone();
+    model.set("obs_input", "model").unwrap();
     let settle = |s: &Scenario, read| {
         let mut b = reading(s, read);
         let error = run_to_completion(&mut b);
@@ -221,7 +224,8 @@ fn the_observer_fed_the_laws_number_settles_on_a_fresh_angle_not_on_one_period_o
 
 /// docs/REPRODUCTION.md's trend-row fit (`bowden calibrate --trend-rows
 /// --link 'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'`):
-/// 13 of 17 trends in simulation, the observer fed the law's number.
+/// 13 of 17 trends in simulation, the observer fed the law's number: the
+/// v=3 defaults, written as the v=2 link that names them.
 const TREND_ROW_FIT: &str = "v=2&f0_n=14.67&rotor_kgm2=0.00113&k_cable_nm_per_rad=1679\
     &c_cable_nms_per_rad=0.01839&pre_friction=0.5161&backlash_deg=0.08554&coulomb0_nm=0.09315\
     &visc0_nms_per_rad=0.0004452&visc1_nms_per_rad=0.004711&stiction_ratio=1.275\

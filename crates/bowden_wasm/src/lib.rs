@@ -331,7 +331,7 @@ pub fn identify(files: JsValue, keys: Vec<String>) -> Result<JsValue, JsError> {
     for f in &files {
         let data = ident::parse_csv(&f.name, &f.text).map_err(|e| JsError::new(&e.to_string()))?;
         let link = if f.link.trim().is_empty() {
-            ident::link_in_csv(&f.text).unwrap_or("v=2")
+            ident::link_in_csv(&f.text).unwrap_or("v=3")
         } else {
             f.link.trim()
         };
@@ -501,7 +501,7 @@ impl Sim {
             .collect()
     }
 
-    /// The canonical link fragment of the current scenario (`v=2&…`).
+    /// The canonical link fragment of the current scenario (`v=3&…`).
     pub fn link(&self) -> String {
         link::encode(&self.scenario)
     }

@@ -2,7 +2,10 @@
 // of each model, each controller and each experiment, as links. A change
 // here is a change of the simulation's numbers: say why in the commit.
 //
-// The v=2 links run the calibrated defaults. The v=1 links are read on top
+// The v=3 links run the calibrated defaults (the fit with the paper's
+// stated comparisons as rows, the observer fed the law's number, the load
+// left to the law). The v=2 links are read on top of the version-2
+// defaults, and introducing v=3 moved none of their digests. The v=1 links are read on top
 // of the version-1 defaults, so they keep their meaning (docs/LINKS.md): the
 // calibration left all their digests as they were. The plant's own e^{−y}
 // (within 2 ulp of libm's) and its 1/ω_St then moved the last bits of the
@@ -11,6 +14,10 @@
 
 /// (link, digest of `run(decode(link))`).
 pub const CASES: &[(&str, &str)] = &[
+    ("v=3", "be8ffa3c89fe6443"),
+    ("v=3&phi_deg=360&ctrl=pid", "856af0f3418c797e"),
+    ("v=3&exp=sine&phi_deg=90&load_kg=0.25", "1ac2cc042508effd"),
+    ("v=3&ctrl=adaptive&phi_deg=180", "99037b8b6492f137"),
     ("v=2", "900cd8b87a3f1537"),
     ("v=2&model=rigid", "b39761e9deb16279"),
     ("v=2&model=double_integrator", "032983aa08f00b2f"),

@@ -121,13 +121,25 @@ enum Preflight {
 }
 
 /// A fresh read sent at a period's start: the period's command waits for
-/// its reply, until the deadline.
+/// its reply (and, with a secondary encoder, for one of its frames after
+/// it), until the deadline.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct PendingRead {
     /// The period's start: its sample's time.
     period_secs: f64,
     /// When the command goes out on the latest angle if no reply has come.
     deadline_secs: f64,
+    /// The motor's state 2 has come since the read went out.
+    motor_in: bool,
+    /// The secondary encoder's frame has come since (always true without
+    /// one).
+    secondary_in: bool,
+}
+
+impl PendingRead {
+    fn complete(&self) -> bool {
+        self.motor_in && self.secondary_in
+    }
 }
 
 /// The latest motor reply, as received.
@@ -797,11 +809,29 @@ impl RigSession {
                 self.send(LkCommand::ReadState2);
                 self.expect_reply(now_secs);
                 let wait = FRESH_WAIT_PERIODS * self.scenario.h_secs();
+                let secondary = matches!(
+                    self.config.feedback,
+                    FeedbackSource::SecondaryEncoder { .. }
+                );
                 self.pending_read = Some(PendingRead {
                     period_secs: now_secs,
                     deadline_secs: now_secs + wait,
+                    motor_in: false,
+                    secondary_in: !secondary,
                 });
             }
+        }
+    }
+
+    /// The period whose fresh read is in (the motor's reply, and the
+    /// secondary encoder's frame if the loop closes on it): its command
+    /// goes out now, on those angles.
+    fn command_if_read(&mut self) {
+        if self.state != SessionState::Running || !self.pending_read.is_some_and(|p| p.complete()) {
+            return;
+        }
+        if let Some(p) = self.pending_read.take() {
+            self.control_period(p.period_secs);
         }
     }
 
@@ -1061,11 +1091,13 @@ impl RigSession {
                     received_secs: now_secs,
                 });
                 self.check_limits();
-                // A fresh read answered: its period's command goes out now.
-                if matches!(reply, LkReply::State2(_)) && self.state == SessionState::Running {
-                    if let Some(p) = self.pending_read.take() {
-                        self.control_period(p.period_secs);
+                // A fresh read answered: its period's command goes out now
+                // (with a secondary encoder, once its frame is in too).
+                if matches!(reply, LkReply::State2(_)) {
+                    if let Some(p) = self.pending_read.as_mut() {
+                        p.motor_in = true;
                     }
+                    self.command_if_read();
                 }
             }
             LkReply::State1(s) | LkReply::ErrorsCleared(s) => {
@@ -1092,6 +1124,10 @@ impl RigSession {
         self.secondary_awaiting_since = None;
         self.secondary_counts = Some(i64::from(reading.counts));
         self.check_limits();
+        if let Some(p) = self.pending_read.as_mut() {
+            p.secondary_in = true;
+        }
+        self.command_if_read();
         self.maybe_armed();
     }
 
