@@ -17,8 +17,10 @@ function el(tag, attrs = {}, text) {
 }
 
 /** The shell-quoted CLI command that computes the same calibration. */
-export function cliCommand(link, fit, samples, descents) {
-  const parts = ['bowden calibrate', `--link '${link}'`];
+export function cliCommand(link, fit, samples, descents, trendRows = false) {
+  const parts = ['bowden calibrate'];
+  if (trendRows) parts.push('--trend-rows');
+  parts.push(`--link '${link}'`);
   if (fit) parts.push(`--fit ${fit}`);
   parts.push(`--samples ${samples}`, `--descents ${descents}`, '--format json');
   return parts.join(' ');
@@ -39,7 +41,7 @@ export function setupCalibration({ pool, getLink, get, open }) {
   let result = null;
 
   // One checkbox per parameter of the default fit, all fitted by default.
-  const defaults = calibrationPlan('v=3', '', 0, 1).fit;
+  const defaults = calibrationPlan('v=3', '', 0, 1, false).fit;
   for (const b of defaults) {
     const id = `calibrate-key-${b.key}`;
     const box = el('input', { type: 'checkbox', id, value: b.key });
@@ -89,6 +91,7 @@ export function setupCalibration({ pool, getLink, get, open }) {
     let fit;
     let samples;
     let descents;
+    let trendRows;
     let plan;
     try {
       fit = chosen();
@@ -97,8 +100,9 @@ export function setupCalibration({ pool, getLink, get, open }) {
       }
       samples = number('calibrate-samples', 0, 100000);
       descents = number('calibrate-descents', 1, 16);
+      trendRows = $('calibrate-trend-rows').checked;
       // The budget and the keys are checked before any work.
-      plan = calibrationPlan(link, fit, samples, descents);
+      plan = calibrationPlan(link, fit, samples, descents, trendRows);
     } catch (err) {
       finishUi(String(err?.message ?? err), true);
       return;
@@ -107,7 +111,7 @@ export function setupCalibration({ pool, getLink, get, open }) {
     start.disabled = true;
     cancel.hidden = false;
     status.classList.remove('error');
-    const common = { link, fit, samples, descents };
+    const common = { link, fit, samples, descents, trendRows };
     const alive = () => mine === run;
     try {
       // The search: chunks of start points, several per worker so that
@@ -142,7 +146,7 @@ export function setupCalibration({ pool, getLink, get, open }) {
       const [text] = await pool.run('calibrate', [{ kind: 'calib-finish', ...common, fits }]);
       if (!alive()) return;
       result = JSON.parse(text);
-      show(result, text, { link, fit, samples, descents, get });
+      show(result, text, { link, fit, samples, descents, trendRows, get });
       finishUi(`Calibrated in ${((performance.now() - startTime) / 1000).toFixed(1)} s, off the main thread.`);
     } catch (err) {
       if (!alive()) return;
@@ -152,12 +156,12 @@ export function setupCalibration({ pool, getLink, get, open }) {
 }
 
 /** Fills the result: the fitted values beside the current ones, the cost, the residuals and the trends. */
-function show(c, text, { link, fit, samples, descents, get }) {
+function show(c, text, { link, fit, samples, descents, trendRows, get }) {
   const host = $('calibrate-result');
   host.hidden = false;
   $('calibrate-json').textContent = text;
   $('calibrate-digest').textContent = c.digest;
-  $('calibrate-command').textContent = cliCommand(link, fit, samples, descents);
+  $('calibrate-command').textContent = cliCommand(link, fit, samples, descents, trendRows);
   $('calibrate-cost').textContent = `Training cost ½Σr² = ${formatMetric('', c.cost)} at the fitted values, rounded to 4 digits (${formatMetric('', c.solver_cost)} before rounding, ${formatMetric('', c.start_cost)} at the best start point); ${c.evaluations} runs of the objective in the descent.`;
 
   const params = $('calibrate-params');

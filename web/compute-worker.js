@@ -22,11 +22,11 @@ function perform(job) {
     case 'ratio':
       return amplitudeRatio(job.link, job.phi, job.freq);
     case 'calib-search':
-      return calibrationSearch(job.link, job.fit, job.samples, job.descents, job.from, job.to);
+      return calibrationSearch(job.link, job.fit, job.samples, job.descents, job.trendRows, job.from, job.to);
     case 'calib-descend':
-      return calibrationDescend(job.link, job.fit, job.samples, job.descents, job.k);
+      return calibrationDescend(job.link, job.fit, job.samples, job.descents, job.trendRows, job.k);
     case 'calib-finish':
-      return calibrationFinish(job.link, job.fit, job.samples, job.descents, job.fits);
+      return calibrationFinish(job.link, job.fit, job.samples, job.descents, job.trendRows, job.fits);
     case 'compare-run': {
       const s = new Sim();
       try {

@@ -568,11 +568,13 @@ test('the page calibrates in its workers to the bytes the CLI prints, and opens 
   await page.click('#calibrate-start');
   await page.waitForFunction(() => /Calibrated in/.test(document.getElementById('calibrate-status').textContent), null, { timeout: 120000 });
   const text = await page.textContent('#calibrate-json');
-  const cliText = cli(['calibrate', '--link', 'v=3&phi_deg=90', '--fit', 'f0_n,pre_friction', '--samples', '6', '--descents', '2', '--format', 'json']);
+  // The trend rows are on by default, as for the defaults' own fit.
+  assert.equal(await page.isChecked('#calibrate-trend-rows'), true);
+  const cliText = cli(['calibrate', '--trend-rows', '--link', 'v=3&phi_deg=90', '--fit', 'f0_n,pre_friction', '--samples', '6', '--descents', '2', '--format', 'json']);
   assert.equal(text, cliText);
   const fitted = JSON.parse(cliText);
   assert.equal(await page.textContent('#calibrate-digest'), fitted.digest);
-  assert.equal(await page.textContent('#calibrate-command'), "bowden calibrate --link 'v=3&phi_deg=90' --fit f0_n,pre_friction --samples 6 --descents 2 --format json");
+  assert.equal(await page.textContent('#calibrate-command'), "bowden calibrate --trend-rows --link 'v=3&phi_deg=90' --fit f0_n,pre_friction --samples 6 --descents 2 --format json");
   assert.deepEqual(
     await page.locator('#calibrate-params tbody tr').evaluateAll((rows) => rows.map((r) => [r.dataset.key, Number(r.querySelector('td').dataset.value)])),
     Object.entries(fitted.params),

@@ -160,20 +160,23 @@ pub fn fig6_points() -> Result<JsValue, JsError> {
 
 /// The calibration's options from the page: `fit`, comma-separated keys
 /// (empty: the default fit; bounds as `bowden calibrate --fit` gives them),
-/// and the search's `samples` and `descents`, as `bowden calibrate --fit …
-/// --samples … --descents …` takes them.
+/// the search's `samples` and `descents`, and `trend_rows`, as `bowden
+/// calibrate --fit … --samples … --descents … [--trend-rows]` takes them.
 fn calibration_options(
     fit: &str,
     samples: usize,
     descents: usize,
+    trend_rows: bool,
 ) -> Result<calibrate::CalibrationOptions, JsError> {
     let fit = calibrate::fit_of_keys(fit).map_err(|e| JsError::new(&e.to_string()))?;
-    Ok(calibrate::CalibrationOptions {
+    let mut options = calibrate::CalibrationOptions {
         fit,
         samples,
         descents,
         ..calibrate::CalibrationOptions::default()
-    })
+    };
+    options.readings.trend_rows = trend_rows;
+    Ok(options)
 }
 
 /// The scenario of `link` and the calibration's options, refused if the
@@ -183,9 +186,10 @@ fn calibration_of(
     fit: &str,
     samples: usize,
     descents: usize,
+    trend_rows: bool,
 ) -> Result<(Scenario, calibrate::CalibrationOptions), JsError> {
     let base = link::decode(link).map_err(|e| JsError::new(&e.to_string()))?;
-    let options = calibration_options(fit, samples, descents)?;
+    let options = calibration_options(fit, samples, descents, trend_rows)?;
     budget::check(budget::Command::Calibrate(&options), &base)
         .map_err(|e| JsError::new(&e.to_string()))?;
     Ok((base, options))
@@ -202,6 +206,7 @@ pub fn calibration_plan(
     fit: &str,
     samples: usize,
     descents: usize,
+    trend_rows: bool,
 ) -> Result<JsValue, JsError> {
     #[derive(Serialize)]
     struct Bound<'a> {
@@ -215,7 +220,7 @@ pub fn calibration_plan(
         descents: usize,
         fit: Vec<Bound<'a>>,
     }
-    let (_, options) = calibration_of(link, fit, samples, descents)?;
+    let (_, options) = calibration_of(link, fit, samples, descents, trend_rows)?;
     to_js(&Plan {
         points: options.samples + 1,
         descents: options.descents.max(1),
@@ -239,10 +244,11 @@ pub fn calibration_search(
     fit: &str,
     samples: usize,
     descents: usize,
+    trend_rows: bool,
     from: usize,
     to: usize,
 ) -> Result<Float64Array, JsError> {
-    let (base, options) = calibration_of(link, fit, samples, descents)?;
+    let (base, options) = calibration_of(link, fit, samples, descents, trend_rows)?;
     let to = to.min(options.samples + 1);
     let costs = calibrate::search_costs(&base, &options, from.min(to)..to);
     Ok(Float64Array::from(costs.as_slice()))
@@ -257,7 +263,8 @@ pub fn calibration_starts(
     descents: usize,
     costs: &[f64],
 ) -> Result<Vec<u32>, JsError> {
-    let options = calibration_options(fit, samples, descents)?;
+    // The trend rows change the costs, not which start points are best.
+    let options = calibration_options(fit, samples, descents, false)?;
     if costs.len() != options.samples + 1 {
         return Err(JsError::new(&format!(
             "{} costs for {} start points",
@@ -279,9 +286,10 @@ pub fn calibration_descend(
     fit: &str,
     samples: usize,
     descents: usize,
+    trend_rows: bool,
     k: usize,
 ) -> Result<JsValue, JsError> {
-    let (base, options) = calibration_of(link, fit, samples, descents)?;
+    let (base, options) = calibration_of(link, fit, samples, descents, trend_rows)?;
     let f = calibrate::descend(&base, &options, k).map_err(|e| JsError::new(&e.to_string()))?;
     // Numbers cross as JS numbers, exactly: not through text.
     f.serialize(&serde_wasm_bindgen::Serializer::new())
@@ -297,9 +305,10 @@ pub fn calibration_finish(
     fit: &str,
     samples: usize,
     descents: usize,
+    trend_rows: bool,
     fits: JsValue,
 ) -> Result<String, JsError> {
-    let (base, options) = calibration_of(link, fit, samples, descents)?;
+    let (base, options) = calibration_of(link, fit, samples, descents, trend_rows)?;
     let fits: Vec<bowden_core::identify::Fit> =
         serde_wasm_bindgen::from_value(fits).map_err(|e| JsError::new(&e.to_string()))?;
     let c = calibrate::finish(&base, &options, fits).map_err(|e| JsError::new(&e.to_string()))?;
