@@ -154,12 +154,7 @@ impl CsvOut {
     /// The file, with its head: how the run reads its angle, and the header.
     fn create(path: &std::path::Path, angle_read: bowden_rig::AngleRead) -> std::io::Result<Self> {
         let mut file = File::create(path)?;
-        let head = bowden_rig::Recording {
-            angle_read,
-            ..bowden_rig::Recording::default()
-        }
-        .csv_head();
-        file.write_all(head.as_bytes())?;
+        file.write_all(bowden_rig::session::csv_head(angle_read).as_bytes())?;
         Ok(Self {
             file,
             rows: 0,

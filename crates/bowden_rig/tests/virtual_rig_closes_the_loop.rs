@@ -204,8 +204,10 @@ fn the_observer_fed_the_laws_number_settles_on_a_fresh_angle_not_on_one_period_o
     // old, the observer fed the nominal model's acceleration (the v=2
     // default) settles the step, and fed the law's own number
     // (`obs_input=law`, today's default) it leaves the step oscillating and
-    // short. Read fresh at each period's
-    // start, as the simulation reads it, both settle.
+    // short. Read fresh at each period's start, as the simulation reads
+    // it, both settle. Today's defaults are docs/REPRODUCTION.md's
+    // trend-row fit, which the one-period-old reply had kept from being the
+    // defaults.
     let law = Scenario::default();
     let mut model = law.clone();
     model.set("obs_input", "model").unwrap();
@@ -216,30 +218,11 @@ fn the_observer_fed_the_laws_number_settles_on_a_fresh_angle_not_on_one_period_o
         error
     };
     assert!(settle(&model, AngleRead::Reply).abs() < 0.5);
-    assert!(settle(&law, AngleRead::Reply).abs() > 2.0);
+    let reply = settle(&law, AngleRead::Reply);
+    assert!(reply.abs() > 2.0, "reply: {reply}°");
     assert!(settle(&model, AngleRead::Fresh).abs() < 0.5);
     let fresh = settle(&law, AngleRead::Fresh);
     assert!(fresh.abs() < 0.5, "{fresh}°");
-}
-
-/// docs/REPRODUCTION.md's trend-row fit (`bowden calibrate --trend-rows
-/// --link 'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'`):
-/// 13 of 17 trends in simulation, the observer fed the law's number: the
-/// v=3 defaults, written as the v=2 link that names them.
-const TREND_ROW_FIT: &str = "v=2&f0_n=14.67&rotor_kgm2=0.00113&k_cable_nm_per_rad=1679\
-    &c_cable_nms_per_rad=0.01839&pre_friction=0.5161&backlash_deg=0.08554&coulomb0_nm=0.09315\
-    &visc0_nms_per_rad=0.0004452&visc1_nms_per_rad=0.004711&stiction_ratio=1.275\
-    &stribeck_rad_s=0.03046&load_comp=none&obs_input=law&noise_counts=0.0309&jitter_ms=0.6292";
-
-#[test]
-fn the_trend_row_fit_drives_the_rig_when_the_rig_reads_a_fresh_angle() {
-    // What kept the trend-row fit from the defaults: on one-period-old
-    // replies its step ends degrees short. Read fresh, it settles.
-    let scenario = bowden_core::link::decode(TREND_ROW_FIT).unwrap();
-    let fresh = run_to_completion(&mut reading(&scenario, AngleRead::Fresh));
-    let reply = run_to_completion(&mut reading(&scenario, AngleRead::Reply));
-    assert!(fresh.abs() < 0.5, "fresh: {fresh}°");
-    assert!(reply.abs() > 2.0, "reply: {reply}°");
 }
 
 #[test]

@@ -68,7 +68,9 @@ pub use feedback::{Feedback, LinkStats};
 pub use frame_log::{Direction, FrameLog, LoggedFrame, FRAME_LOG_LEN};
 pub use jog::{JogReport, JOG_MARGIN_RAD, JOG_MAX_S};
 pub use options::{OptionsError, RigOptions, RigParamError, RigValue};
-pub use recording::{CsvError, Recording, RigSample, ANGLE_READ_COMMENT, CSV_HEADER, MAX_CSV_ROWS};
+pub use recording::{
+    csv_head, CsvError, Recording, RigSample, ANGLE_READ_COMMENT, CSV_HEADER, MAX_CSV_ROWS,
+};
 pub use snapshot::{Actions, Counts, Snapshot, StopKind};
 pub use state::{LinkFault, SessionError, SessionState, StopReason};
 
@@ -827,10 +829,10 @@ impl RigSession {
     /// secondary encoder's frame if the loop closes on it): its command
     /// goes out now, on those angles.
     fn command_if_read(&mut self) {
-        if self.state != SessionState::Running || !self.pending_read.is_some_and(|p| p.complete()) {
+        if self.state != SessionState::Running {
             return;
         }
-        if let Some(p) = self.pending_read.take() {
+        if let Some(p) = self.pending_read.take_if(|p| p.complete()) {
             self.control_period(p.period_secs);
         }
     }

@@ -109,6 +109,13 @@ pub const CSV_HEADER: &str = "t_s,ref_deg,theta_deg,theta_motor_deg,omega_deg_s,
 /// before the rig could read a fresh angle: its angles are replies.
 pub const ANGLE_READ_COMMENT: &str = "# angle_read=";
 
+/// What a recording's CSV starts with: [`ANGLE_READ_COMMENT`] and
+/// `angle_read`, then [`CSV_HEADER`], each on its line. A host that writes
+/// the rows as a run goes writes this first.
+pub fn csv_head(angle_read: AngleRead) -> String {
+    alloc::format!("{ANGLE_READ_COMMENT}{}\n{CSV_HEADER}\n", angle_read.name())
+}
+
 impl Recording {
     /// The number of samples.
     pub fn len(&self) -> usize {
@@ -124,18 +131,9 @@ impl Recording {
     /// in the shortest form that reads back to the same `f64`.
     pub fn to_csv(&self) -> String {
         let mut out = String::with_capacity(96 * (self.len() + 1));
-        out.push_str(&self.csv_head());
+        out.push_str(&csv_head(self.angle_read));
         out.push_str(&self.csv_rows(0));
         out
-    }
-
-    /// What a CSV starts with: [`ANGLE_READ_COMMENT`] and the angle read,
-    /// then [`CSV_HEADER`], each on its line.
-    pub fn csv_head(&self) -> String {
-        alloc::format!(
-            "{ANGLE_READ_COMMENT}{}\n{CSV_HEADER}\n",
-            self.angle_read.name()
-        )
     }
 
     /// The CSV rows of the samples from `from` on, without the header: what
