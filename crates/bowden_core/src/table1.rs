@@ -182,6 +182,17 @@ fn metric(cells: &[Cell], ctrl: &str, f: impl Fn(&Metrics) -> Option<f64>) -> [f
     out
 }
 
+/// `lo–hi` of `v` to the degree, or one number when they round alike.
+fn span(v: &[f64]) -> String {
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if format!("{lo:.0}") == format!("{hi:.0}") {
+        format!("{lo:.0}")
+    } else {
+        format!("{lo:.0}–{hi:.0}")
+    }
+}
+
 fn list(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x:.3}")).collect();
     parts.join(", ")
@@ -196,6 +207,61 @@ fn twisting_push_nm(base: &Scenario, phi_deg: f64, err_deg: f64) -> f64 {
     let nominal = crate::controller::NominalModel::from_scenario(&s);
     let err = crate::math::deg_to_rad(err_deg) * s.gain_units.per_rad();
     nominal.inertia_kgm2 * s.l2 * libm::pow(err, s.alpha / (2.0 - s.alpha))
+}
+
+/// The twisting loop at rest on its target, with no plant: what the
+/// super-twisting observer and the law (18) do together, through the
+/// linearisation (11), while the joint does not move.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RestCycle {
+    /// The rms of the observer's velocity estimate x̂2, deg/s.
+    pub vel_rms_deg_s: f64,
+    /// The rms of the commanded torque, N·m.
+    pub tau_rms_nm: f64,
+}
+
+/// The periods [`rest_cycle`] lets the loop settle, then measures.
+const REST_SETTLE: usize = 200;
+const REST_MEASURE: usize = 400;
+
+/// The twisting loop of `base` at bend `phi_deg`, fed a joint at rest on the
+/// encoder count at or below the step's target (as the encoder reads it).
+///
+/// Whenever the joint rests, the observer's input (the law's own u under
+/// `obs_input=law`, or the acceleration (10) predicts for the torque, in
+/// which the inertia of (11) cancels) and its measurement are the same
+/// whatever the plant, so this loop is the whole of what the controller
+/// does: the explicit scheme's 2-cycle, made a torque by I(φ_ref). Only φ
+/// through φ_ref changes the torque.
+pub fn rest_cycle(base: &Scenario, phi_deg: f64) -> RestCycle {
+    let mut s = scenario(base, ControllerKind::Twisting, phi_deg);
+    s.noise_counts = 0.0;
+    let target = crate::math::deg_to_rad(s.ref_deg);
+    let y = if s.cpr > 0.0 {
+        let q = 2.0 * core::f64::consts::PI / s.cpr;
+        libm::floor(target / q) * q
+    } else {
+        target
+    };
+    let mut lp = crate::control_loop::ControlLoop::from_scenario(&s, y);
+    let reference = crate::controller::Reference {
+        pos_rad: target,
+        ..Default::default()
+    };
+    let (mut v2, mut t2) = (0.0, 0.0);
+    for k in 0..REST_SETTLE + REST_MEASURE {
+        let out = lp.step(y, reference);
+        if k >= REST_SETTLE {
+            let v = crate::math::rad_to_deg(out.vel_hat_rad_s);
+            v2 += v * v;
+            t2 += out.tau_nm * out.tau_nm;
+        }
+    }
+    let n = REST_MEASURE as f64;
+    RestCycle {
+        vel_rms_deg_s: libm::sqrt(v2 / n),
+        tau_rms_nm: libm::sqrt(t2 / n),
+    }
 }
 
 /// Why the model can miss a trend: the physical argument, with the numbers
@@ -214,7 +280,7 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
             let nominal_deg_s = 253.0 * 360.0 / 60.0 * base.rm_m / base.rs_m;
             let obs_sigma = metric(cells, "twisting", |m| Some(m.sigma_obs_deg_s));
             format!(
-                "The paper's backward-difference σ is 2,611–11,967 deg/s. With a {}-count encoder read every {} ms, white noise of n counts gives σ = √6·n·{:.1} = {:.1}·n deg/s, so the paper's values need {:.0}–{:.0} counts ({:.1}–{:.1}°) of noise on every sample, which no working encoder gives. Nor can timing: a sample taken late, or dropped and repeated, makes a difference span at most 2h, so the backward difference moves by at most 4v + 2q/h between samples at joint speed v, and σ, the spread of those moves, is no larger. The paper's values need v = {:.0}–{:.0} deg/s on every sample of the {} s, reversing each time (the motor's nominal 253 rpm is {:.0} deg/s at the joint), where its twisting joint rises in 0.10–0.13 s and then holds within 0.23° of the target (Table I); the calibrated jitter ({} ms) adds tens of deg/s. The observer's own σ, 130–400 deg/s in the paper, is the explicit scheme's 2-cycle, which the model reproduces ({:.0}–{:.0} deg/s for twisting here).",
+                "The paper's backward-difference σ is 2,611–11,967 deg/s. With a {}-count encoder read every {} ms, white noise of n counts gives σ = √6·n·{:.1} = {:.1}·n deg/s, so the paper's values need {:.0}–{:.0} counts ({:.1}–{:.1}°) of noise on every sample, which no working encoder gives. Nor can timing: a sample taken late, or dropped and repeated, makes a difference span at most 2h, so the backward difference moves by at most 4v + 2q/h between samples at joint speed v, and σ, the spread of those moves, is no larger. The paper's values need v = {:.0}–{:.0} deg/s on every sample of the {} s, reversing each time (the motor's nominal 253 rpm is {:.0} deg/s at the joint), where its twisting joint rises in 0.10–0.13 s and then holds within 0.23° of the target (Table I); the calibrated jitter ({} ms) adds tens of deg/s. The observer's own σ, 130–400 deg/s in the paper, is the explicit scheme's 2-cycle, which the model reproduces ({} deg/s for twisting here).",
                 base.cpr,
                 base.h_ms,
                 q_deg / base.h_secs(),
@@ -228,8 +294,7 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
                 base.dur_s,
                 nominal_deg_s,
                 base.jitter_ms,
-                obs_sigma.iter().copied().fold(f64::INFINITY, f64::min),
-                obs_sigma.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                span(&obs_sigma)
             )
         }
         "joule" => {
@@ -251,22 +316,39 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
             )
         }
         "tw_joule_360" => {
+            let c0 = rest_cycle(base, 0.0);
+            let c360 = rest_cycle(base, 360.0);
+            let per_s = |c: &RestCycle| (c.tau_rms_nm * amps_per_nm).powi(2) * 1e3;
+            let last2 = 2.0 * per_s(&c360);
+            let tw_j = metric(cells, "twisting", |m| Some(m.joule_ma2s * 1e-3));
+            let tw_itae = metric(cells, "twisting", |m| Some(m.itae_deg_s));
+            let sigma = metric(cells, "twisting", |m| Some(m.sigma_obs_deg_s));
             let mut at360 = crate::plant::PlantParams::from_scenario(base);
             at360.phi_rad = crate::math::deg_to_rad(360.0);
-            let push = twisting_push_nm(base, 360.0, 0.23);
-            let hold = (push * amps_per_nm) * (push * amps_per_nm) * (base.dur_s - 0.2) * 1e3;
+            if last2 <= 3175.0 {
+                return format!(
+                    "Under these settings the twisting loop at rest is quiet (x̂2 = {:.0} °/s rms, {:.0} A²·ms over the last 2 s at 360°), so its cycle does not rule the trend out. The twisting draws {} A²·ms at 0/90/180/360°: a shortfall of these settings. Under the defaults, whose explicit observer cycles as the paper's σ row shows, the cycle alone rules out the paper's 360° cell (`bowden table1`).",
+                    c360.vel_rms_deg_s,
+                    last2,
+                    list(&tw_j)
+                );
+            }
             format!(
-                "The calibrated plant rubs {:.2} N·m at rest at 360° against {:.2} N·m at 0°, and the twisting law pushes against it, which draws current a straight sheath does not need. The paper's twisting draws less at 360° than at 0° while ending 0.23° off there, where its own law pushes {:.2} N·m: holding that for the {:.1} s after the rise alone takes {:.0} A²·ms, against the paper's total of 1,917. That rules out the paper's 360° cell, not the trend: a twisting law that ends nearer the target at 360° can draw least there, as the fit with the trend rows and the linearisation at φ_ref = 0° does at 7 of seeds 1–8 (`bowden calibrate --trend-rows --link 'v=1&phi_ref_src=given&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'`, which holds 9–14 of the 17 trends from seed to seed). Under these defaults it is a shortfall of the fit.",
+                "While the joint rests, the twisting law and its observer form a loop the plant does not enter: the observer is given the acceleration the law asked for (under either `obs_input`), and the reading does not move. Its cycle is the explicit scheme's, x̂2 = {:.0} °/s rms (the σ row's 2-cycle: {} deg/s here, 130–166 in the paper at 90–360°), and (11) makes it a torque through the inertia it assumes, I(φ_ref), which grows as e^{{μ_ref φ_ref}} with φ_ref = φ as Table I reads: {:.2} N·m rms at 0°, {:.2} N·m rms at 360°. At 360° that alone draws {:.0} A²·ms a second, {:.0} A²·ms over the run's last 2 s (the Joule row read as Σi²·Δt in ms, as for the Joule trend): more than the paper's whole twisting run at 360° (1,917), and more than at 0° (3,175). So the paper's 40 % drop cannot come from its own loop: for a 360° run drawing {:.0} to be 40 % below the 0° run, that run must draw {:.0} A²·ms, {:.1}× the paper's 0° cell, and even \"least at 360°\" needs the 0° run to draw {:.2}× the paper's. The model's 0° run rings longer than the paper's (ITAE {:.2} against 3.52 deg·s) and draws {:.0}; its 360° run draws {:.0}, the rise against {:.2} N·m of friction and then the cycle. With φ_ref held at 0° the cycle does not grow with the bend and the trend can hold (`bowden calibrate --trend-rows --link 'v=1&phi_ref_src=given&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'` holds it at 7 of seeds 1–8), but that is not how Table I's runs are linearised.",
+                c360.vel_rms_deg_s,
+                span(&sigma),
+                c0.tau_rms_nm,
+                c360.tau_rms_nm,
+                per_s(&c360),
+                last2,
+                last2,
+                last2 / 0.6,
+                last2 / 0.6 / 3175.0,
+                last2 / 3175.0,
+                tw_itae[0],
+                tw_j[0],
+                tw_j[3],
                 at360.static_coulomb_nm(),
-                crate::plant::PlantParams::from_scenario(&{
-                    let mut s0 = base.clone();
-                    s0.phi_deg = 0.0;
-                    s0
-                })
-                .static_coulomb_nm(),
-                push,
-                base.dur_s - 0.2,
-                hold
             )
         }
         "tw_itae_54" => {
