@@ -124,7 +124,11 @@ pub fn friction_step_scaled(q: f64, inv_d: f64, stick_nm: f64, slide_nm: f64) ->
     if libm::fabs(q) <= stick_nm {
         0.0
     } else {
-        let slide = slide_nm.min(libm::fabs(q));
+        // The lesser of the two, as `f64::min` gives it for every input
+        // that can reach here (a NaN slide level gives |q|, and a NaN q a
+        // NaN rate either way), without its NaN handling on the sub-step.
+        let aq = libm::fabs(q);
+        let slide = if slide_nm < aq { slide_nm } else { aq };
         (q - libm::copysign(slide, q)) * inv_d
     }
 }

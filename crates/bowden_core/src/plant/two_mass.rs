@@ -167,13 +167,13 @@ impl TwoMass {
     /// The cable's spring torque at stretch `delta` and its state: nothing
     /// is transmitted inside the backlash gap, damping included, and one
     /// slack cable halves the stiffness (decided on the last τc).
-    fn cable(&self, delta: f64) -> (f64, CableState) {
+    fn cable(&self, delta: f64, tau_c: f64) -> (f64, CableState) {
         let p = &self.params;
         let half_gap = 0.5 * p.backlash_rad;
         if libm::fabs(delta) <= half_gap && half_gap > 0.0 {
             return (0.0, CableState::Gap);
         }
-        let (k, state) = if libm::fabs(self.tau_c) > self.slack_nm {
+        let (k, state) = if libm::fabs(tau_c) > self.slack_nm {
             (0.5 * p.k_cable_nm_per_rad, CableState::Slack)
         } else {
             (p.k_cable_nm_per_rad, CableState::Taut)
@@ -183,8 +183,15 @@ impl TwoMass {
 
     /// The stiction level at the last cable torque, and the Coulomb level it
     /// is a multiple of.
-    fn friction_levels(&self) -> (f64, f64) {
-        let rubbing = libm::fabs(self.tau_c).max(self.pre_floor_nm);
+    fn friction_levels(&self, tau_c: f64) -> (f64, f64) {
+        // `f64::max` of the two, the floor never NaN, without its NaN
+        // handling on the sub-step.
+        let t = libm::fabs(tau_c);
+        let rubbing = if t > self.pre_floor_nm {
+            t
+        } else {
+            self.pre_floor_nm
+        };
         let coulomb = self.coulomb_base_nm + self.coulomb_share * rubbing;
         (self.params.stiction_ratio * coulomb, coulomb)
     }
@@ -192,10 +199,11 @@ impl TwoMass {
 
 impl TwoMass {
     /// The secondary's new rate ω_s' from D ω_s' = Q − T_f (`inv_d` = 1/D)
-    /// under the set-valued friction at the last cable torque.
+    /// under the set-valued friction at the last cable torque `tau_c` and
+    /// the last rate `omega_s`.
     #[inline(always)]
-    fn rate_under_friction(&self, q: f64, inv_d: f64) -> f64 {
-        let (stick, coulomb) = self.friction_levels();
+    fn rate_under_friction(&self, q: f64, inv_d: f64, tau_c: f64, omega_s: f64) -> f64 {
+        let (stick, coulomb) = self.friction_levels(tau_c);
         if libm::fabs(q) <= stick {
             // It sticks: the Stribeck level, the one costly call of the
             // sub-step, cannot change the outcome (`friction_step`).
@@ -206,18 +214,26 @@ impl TwoMass {
                 stick,
                 self.per_stribeck,
                 self.stribeck_cut,
-                self.omega_s,
+                omega_s,
             );
             friction_step_scaled(q, inv_d, stick, slide)
         }
     }
 
-    /// One sub-step, the table prepared for `dt`.
+    /// One sub-step from `m`, the table prepared for `dt`. `LOAD`: whether
+    /// there is a load to sum (else its torque is 0), `BENT`: whether the
+    /// sheath rubs (else the friction step is the plain division); both are
+    /// constant through a run, so each loop is compiled for its case.
     #[inline(always)]
-    fn substep(&mut self, tau_nm: f64, dt: f64) {
+    fn substep<const LOAD: bool, const BENT: bool>(
+        &self,
+        m: Motion,
+        tau_nm: f64,
+        dt: f64,
+    ) -> Motion {
         let rho = self.rho;
         // τc = spring + C·ν' with ν' = ρ ω_m' − ω_s' (implicit in the rates).
-        let (spring, state) = self.cable(rho * self.theta_m - self.theta_s);
+        let (spring, state) = self.cable(rho * m.theta_m - m.theta_s, m.tau_c);
         let Coefficients {
             c,
             a,
@@ -227,12 +243,16 @@ impl TwoMass {
             inv_d,
             ..
         } = self.table.sets[state as usize];
-        let p = &self.params;
         // Motor: (a + ρ²C) ω_m' = a ω_m + τa − ρ spring + ρ C ω_s'.
-        let m0 = a * self.omega_m + tau_nm - rho * spring;
+        let m0 = a * m.omega_m + tau_nm - rho * spring;
         // Secondary, with ω_m' eliminated: D ω_s' = Q − T_f.
-        let q = b * self.omega_s + spring - p.load_torque(self.theta_s) + rc_over_am * m0;
-        let omega_s = if self.coulomb_base_nm == 0.0 && self.coulomb_share == 0.0 {
+        let load = if LOAD {
+            self.params.load_torque(m.theta_s)
+        } else {
+            0.0
+        };
+        let q = b * m.omega_s + spring - load + rc_over_am * m0;
+        let omega_s = if !BENT {
             // A straight sheath (φ = 0): no Coulomb friction at all; the
             // set-valued step reduces to this, to the bit (0 at q = 0).
             if q == 0.0 {
@@ -241,29 +261,65 @@ impl TwoMass {
                 q * inv_d
             }
         } else {
-            self.rate_under_friction(q, inv_d)
+            self.rate_under_friction(q, inv_d, m.tau_c, m.omega_s)
         };
         let omega_m = (m0 + rho * c * omega_s) * inv_am;
-
-        self.tau_c = spring + c * (rho * omega_m - omega_s);
-        self.omega_m = omega_m;
-        self.omega_s = omega_s;
-        self.theta_m += dt * omega_m;
-        self.theta_s += dt * omega_s;
+        Motion {
+            tau_c: spring + c * (rho * omega_m - omega_s),
+            omega_m,
+            omega_s,
+            theta_m: m.theta_m + dt * omega_m,
+            theta_s: m.theta_s + dt * omega_s,
+        }
     }
+
+    /// `count` sub-steps, the state held in locals (registers) throughout.
+    #[inline(never)]
+    fn substeps<const LOAD: bool, const BENT: bool>(&mut self, tau_nm: f64, dt: f64, count: usize) {
+        let mut m = Motion {
+            theta_m: self.theta_m,
+            omega_m: self.omega_m,
+            theta_s: self.theta_s,
+            omega_s: self.omega_s,
+            tau_c: self.tau_c,
+        };
+        for _ in 0..count {
+            m = self.substep::<LOAD, BENT>(m, tau_nm, dt);
+        }
+        self.theta_m = m.theta_m;
+        self.omega_m = m.omega_m;
+        self.theta_s = m.theta_s;
+        self.omega_s = m.omega_s;
+        self.tau_c = m.tau_c;
+    }
+}
+
+/// The state a sub-step moves on.
+#[derive(Clone, Copy, Debug)]
+struct Motion {
+    theta_m: f64,
+    omega_m: f64,
+    theta_s: f64,
+    omega_s: f64,
+    tau_c: f64,
 }
 
 impl Plant for TwoMass {
     fn step(&mut self, tau_nm: f64, dt: f64) {
-        self.prepare(dt);
-        self.substep(tau_nm, dt);
+        self.step_many(tau_nm, dt, 1);
     }
 
-    /// One period: the table is checked once, not at every sub-step.
+    /// One period: the table is checked once, not at every sub-step, and
+    /// the loop is the one compiled for the run's load and sheath.
     fn step_many(&mut self, tau_nm: f64, dt: f64, count: usize) {
         self.prepare(dt);
-        for _ in 0..count {
-            self.substep(tau_nm, dt);
+        let load = self.params.load_kg != 0.0;
+        let bent = !(self.coulomb_base_nm == 0.0 && self.coulomb_share == 0.0);
+        match (load, bent) {
+            (false, false) => self.substeps::<false, false>(tau_nm, dt, count),
+            (false, true) => self.substeps::<false, true>(tau_nm, dt, count),
+            (true, false) => self.substeps::<true, false>(tau_nm, dt, count),
+            (true, true) => self.substeps::<true, true>(tau_nm, dt, count),
         }
     }
 
@@ -287,7 +343,7 @@ impl Plant for TwoMass {
         let rho = self.rho;
         let omega_m = (theta_m_rad - self.theta_m) / dt;
         // The motor side is prescribed; the secondary is implicit as in `step`.
-        let (spring, state) = self.cable(rho * theta_m_rad - self.theta_s);
+        let (spring, state) = self.cable(rho * theta_m_rad - self.theta_s, self.tau_c);
         self.prepare(dt);
         let Coefficients {
             c,
@@ -297,7 +353,7 @@ impl Plant for TwoMass {
         } = self.table.sets[state as usize];
         let p = &self.params;
         let q = b * self.omega_s + spring + c * rho * omega_m - p.load_torque(self.theta_s);
-        let omega_s = self.rate_under_friction(q, inv_d_position);
+        let omega_s = self.rate_under_friction(q, inv_d_position, self.tau_c, self.omega_s);
         self.tau_c = spring + c * (rho * omega_m - omega_s);
         let tau = p.im_kgm2 * (omega_m - self.omega_m) / dt + rho * self.tau_c;
         self.theta_m = theta_m_rad;
