@@ -173,11 +173,11 @@ impl TwoMass {
         if libm::fabs(delta) <= half_gap && half_gap > 0.0 {
             return (0.0, CableState::Gap);
         }
-        let (k, state) = if libm::fabs(tau_c) > self.slack_nm {
-            (0.5 * p.k_cable_nm_per_rad, CableState::Slack)
-        } else {
-            (p.k_cable_nm_per_rad, CableState::Taut)
-        };
+        // Chosen by arithmetic, not a branch: the twisting law's dither
+        // takes τc across the slack point at random.
+        let slack = libm::fabs(tau_c) > self.slack_nm;
+        let k = p.k_cable_nm_per_rad * [1.0, 0.5][slack as usize];
+        let state = [CableState::Taut, CableState::Slack][slack as usize];
         (k * (delta - libm::copysign(half_gap, delta)), state)
     }
 
