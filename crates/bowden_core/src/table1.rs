@@ -318,7 +318,10 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
         "tw_joule_360" => {
             let c0 = rest_cycle(base, 0.0);
             let c360 = rest_cycle(base, 360.0);
-            let per_s = |c: &RestCycle| (c.tau_rms_nm * amps_per_nm).powi(2) * 1e3;
+            let per_s = |c: &RestCycle| {
+                let amps = c.tau_rms_nm * amps_per_nm;
+                amps * amps * 1e3
+            };
             let last2 = 2.0 * per_s(&c360);
             let tw_j = metric(cells, "twisting", |m| Some(m.joule_ma2s * 1e-3));
             let tw_itae = metric(cells, "twisting", |m| Some(m.itae_deg_s));
