@@ -105,7 +105,13 @@ async function main() {
       for (const phi of [0, 90, 180, 360]) CELLS.push({ model, ctrl, phi });
     }
   }
-  const cellLink = ({ model, ctrl, phi }) => `v=3${model === 'rigid' ? '&model=rigid' : ''}${phi ? `&phi_deg=${phi}` : ''}${ctrl === 'twisting' ? '' : `&ctrl=${ctrl}`}`;
+  // The twisting cells also at the v=2 defaults, in the same rounds, which
+  // tells the defaults' share of a change in these figures from the
+  // machine's (docs/BENCHMARKS.md).
+  for (const model of ['two_mass', 'rigid']) {
+    for (const phi of [0, 90, 180, 360]) CELLS.push({ model, ctrl: 'twisting', phi, v: 2 });
+  }
+  const cellLink = ({ model, ctrl, phi, v = 3 }) => `v=${v}${model === 'rigid' ? '&model=rigid' : ''}${phi ? `&phi_deg=${phi}` : ''}${ctrl === 'twisting' ? '' : `&ctrl=${ctrl}`}`;
   const sims = CELLS.map((cell) => {
     const sim = new Sim();
     const errors = sim.loadLink(cellLink(cell));
@@ -117,6 +123,7 @@ async function main() {
   // The rigid φ > 0 twisting cells beside the plain-JavaScript loop of the
   // same steps, in alternating rounds in this one process.
   const rigidCells = CELLS.map((c, i) => ({ ...c, i })).filter((c) => c.model === 'rigid' && c.ctrl === 'twisting' && c.phi > 0);
+  const v3 = (c) => (c.v ?? 3) === 3;
   const jsScenarios = rigidCells.map((c) => rigidScenario((k) => sims[c.i].get(k)));
   const pairs = timeInTurn(
     rigidCells.flatMap((c, j) => [
@@ -135,12 +142,13 @@ async function main() {
   console.log('| model | controller | φ | median ms | real-time factor | target |');
   console.log('|---|---|---:|---:|---:|---|');
   CELLS.forEach((c, i) => {
+    if (!v3(c)) return;
     const m = quantile(cellMs[i], 0.5);
     const target = c.model === 'two_mass' ? `≥ 3000×: ${realTime(m) >= 3000 ? 'yes' : 'no'}` : '';
     console.log(`| ${c.model} | ${c.ctrl} | ${c.phi}° | ${fmt(m, 3)} | ${realTime(m).toFixed(0)}× | ${target} |`);
   });
   for (const model of ['two_mass', 'rigid']) {
-    const idx = CELLS.map((c, i) => [c, i]).filter(([c]) => c.model === model).map(([, i]) => i);
+    const idx = CELLS.map((c, i) => [c, i]).filter(([c]) => c.model === model && v3(c)).map(([, i]) => i);
     const total = idx.reduce((sum, i) => sum + quantile(cellMs[i], 0.5), 0);
     const worst = Math.max(...idx.map((i) => quantile(cellMs[i], 0.5)));
     console.log(`| ${model} | the 12 cells, mix | | ${fmt(total / idx.length, 3)} mean | ${realTime(total / idx.length).toFixed(0)}× (slowest ${realTime(worst).toFixed(0)}×) | |`);
@@ -148,12 +156,23 @@ async function main() {
   console.log();
   console.log('The rigid twisting cells at φ > 0 against the plain-JavaScript loop, alternating, 120 rounds:');
   console.log();
-  console.log('| φ | wasm median ms | JS median ms | JS / wasm | target: wasm ≥ 2× faster |');
-  console.log('|---:|---:|---:|---:|---|');
+  console.log('| defaults | φ | wasm median ms | JS median ms | JS / wasm | target: wasm ≥ 2× faster |');
+  console.log('|---|---:|---:|---:|---:|---|');
   rigidCells.forEach((c, j) => {
     const w = quantile(pairs[2 * j], 0.5);
     const p = quantile(pairs[2 * j + 1], 0.5);
-    console.log(`| ${c.phi}° | ${fmt(w, 3)} | ${fmt(p, 3)} | ${fmt(p / w, 2)} | ${p / w >= 2 ? 'yes' : 'no'} |`);
+    console.log(`| v=${c.v ?? 3} | ${c.phi}° | ${fmt(w, 3)} | ${fmt(p, 3)} | ${fmt(p / w, 2)} | ${p / w >= 2 ? 'yes' : 'no'} |`);
+  });
+  console.log();
+  console.log('The twisting cells at the v=2 and v=3 defaults, in the same rounds:');
+  console.log();
+  console.log('| model | φ | v=2 median ms | v=3 median ms | v=3 / v=2 |');
+  console.log('|---|---:|---:|---:|---:|');
+  CELLS.forEach((c, i) => {
+    if (v3(c)) return;
+    const j = CELLS.findIndex((d) => v3(d) && d.model === c.model && d.ctrl === c.ctrl && d.phi === c.phi);
+    const [m2, m3] = [quantile(cellMs[i], 0.5), quantile(cellMs[j], 0.5)];
+    console.log(`| ${c.model} | ${c.phi}° | ${fmt(m2, 3)} | ${fmt(m3, 3)} | ${fmt(m3 / m2, 2)} |`);
   });
   console.log();
   console.log(`Fig. 6, the whole sweep (48 sine runs): median ${fmt(quantile(fig6Ms, 0.5), 1)} ms of 5 (target ≤ 300 ms: ${quantile(fig6Ms, 0.5) <= 300 ? 'yes' : 'no'})`);
