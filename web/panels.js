@@ -17,6 +17,14 @@ export const METRIC_ROWS = [
   ['max_delay_s', 'Max delay (sine)'],
 ];
 
+/**
+ * The nodes of `text`, a reason as the CLI prints it (Markdown), with its
+ * `code spans` set as code and the rest as plain text.
+ */
+function withCode(text) {
+  return text.split('`').map((part, i) => (i % 2 ? el('code', {}, part) : document.createTextNode(part)));
+}
+
 function el(tag, attrs = {}, text) {
   const node = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, v);
@@ -133,7 +141,7 @@ export function showTable1(table, trendsList, result, paper) {
     li.append(el('span', { class: 'detail' }, t.detail));
     if (!t.holds) {
       const why = el('p', { class: 'reason', id: whyId, tabindex: '-1' });
-      why.append(el('strong', {}, 'Why: '), document.createTextNode(t.reason || 'no argument is known: the model does not show it at these settings.'));
+      why.append(el('strong', {}, 'Why: '), ...withCode(t.reason || 'no argument is known: the model does not show it at these settings.'));
       // The report's section on this trend, with its numbers at the defaults
       // (docs/REPRODUCTION.md gives every trend that anchor).
       why.append(' ', el('a', { class: 'report-link', href: `docs/REPRODUCTION.html#trend-${t.key}` }, 'In the reproduction report'));

@@ -128,6 +128,7 @@ test('Reproduce Table I shows every cell and trend verdict the CLI computes, bes
         text: li.textContent,
         link: link?.textContent ?? null,
         reason: target?.textContent ?? null,
+        code: target ? [...target.querySelectorAll('code')].map((c) => c.textContent) : [],
         report: target?.querySelector('a.report-link')?.getAttribute('href') ?? null,
         reasonInside: target ? li.contains(target) : false,
       };
@@ -164,7 +165,9 @@ test('Reproduce Table I shows every cell and trend verdict the CLI computes, bes
       assert.equal(li.link, null, trend.claim);
     } else {
       assert.equal(li.link, '✗', trend.claim);
-      assert.equal(li.reason, `Why: ${trend.reason} In the reproduction report`, trend.claim);
+      // The page sets the CLI's `code spans` as code: the same text, without the backticks.
+      assert.equal(li.reason, `Why: ${trend.reason.replaceAll('`', '')} In the reproduction report`, trend.claim);
+      assert.deepEqual(li.code, trend.reason.split('`').filter((_, j) => j % 2), trend.claim);
       assert.equal(li.report, `docs/REPRODUCTION.html#trend-${trend.key}`, trend.claim);
       assert.ok(li.reasonInside, trend.claim);
     }
