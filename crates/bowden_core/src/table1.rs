@@ -229,10 +229,10 @@ const REST_MEASURE: usize = 400;
 ///
 /// Whenever the joint rests, the observer's input (the law's own u under
 /// `obs_input=law`, or the acceleration (10) predicts for the torque, in
-/// which the inertia of (11) cancels) and its measurement are the same
-/// whatever the plant, so this loop is the whole of what the controller
-/// does: the explicit scheme's 2-cycle, made a torque by I(φ_ref). Only φ
-/// through φ_ref changes the torque.
+/// which the inertia of (11) cancels while the torque is under its clamp)
+/// and its measurement are the same whatever the plant, so this loop is the
+/// whole of what the controller does: the explicit scheme's 2-cycle, made a
+/// torque by I(φ_ref). Only φ through φ_ref changes the torque.
 pub fn rest_cycle(base: &Scenario, phi_deg: f64) -> RestCycle {
     let mut s = scenario(base, ControllerKind::Twisting, phi_deg);
     s.noise_counts = 0.0;
