@@ -46,6 +46,7 @@ pub fn build(root: &Path, dir: &Path) -> Result<PathBuf> {
             .args(["--target", "web", "--no-typescript", "--out-dir"])
             .arg(fresh.join("pkg"))
             .arg(&wasm))?;
+        optimise_wasm(root, &fresh.join("pkg").join("bowden_wasm_bg.wasm"))?;
         copy(&root.join("index.html"), &fresh.join("index.html"))?;
         copy(&root.join("embed.html"), &fresh.join("embed.html"))?;
         copy_tree(&root.join("web"), &fresh.join("web"))?;
@@ -67,6 +68,23 @@ pub fn build(root: &Path, dir: &Path) -> Result<PathBuf> {
         seal(root, fresh).map(drop)
     })?;
     Ok(dir.to_path_buf())
+}
+
+/// Binaryen's `wasm-opt -O3` on the page's wasm, in place, from the npm
+/// package pinned in `package-lock.json` (it runs under Node). It keeps the
+/// module's semantics, so a run's bits are those of the unoptimised build
+/// (the browser tests compare the page's digests with the CLI's), and it
+/// makes the Table I cells 5–14 % faster in V8 (docs/BENCHMARKS.md). The
+/// wasm features are those the module's own `target_features` section names.
+fn optimise_wasm(root: &Path, wasm: &Path) -> Result<()> {
+    let tool = root.join("node_modules/binaryen/bin/wasm-opt");
+    run(Command::new("node")
+        .arg(&tool)
+        .arg("-O3")
+        .arg(wasm)
+        .arg("-o")
+        .arg(wasm)
+        .current_dir(root))
 }
 
 /// Writes the service worker of the site in `dir`, sealed with the version
