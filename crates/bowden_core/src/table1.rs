@@ -323,12 +323,14 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
                 amps * amps * 1e3
             };
             let last2 = 2.0 * per_s(&c360);
+            // The paper's twisting Joule at 0° and 360°, A²·ms.
+            let [paper0, .., paper360] = PAPER[0].joule_ma2s;
             let tw_j = metric(cells, "twisting", |m| Some(m.joule_ma2s * 1e-3));
             let tw_itae = metric(cells, "twisting", |m| Some(m.itae_deg_s));
             let sigma = metric(cells, "twisting", |m| Some(m.sigma_obs_deg_s));
             let mut at360 = crate::plant::PlantParams::from_scenario(base);
             at360.phi_rad = crate::math::deg_to_rad(360.0);
-            if last2 <= 3175.0 {
+            if last2 <= paper0 {
                 return format!(
                     "Under these settings the twisting loop at rest is quiet (x̂2 = {:.0} °/s rms, {:.0} A²·ms over the last 2 s at 360°), so its cycle does not rule the trend out. The twisting draws {} A²·ms at 0/90/180/360°: a shortfall of these settings. Under the defaults, whose explicit observer cycles as the paper's σ row shows, the cycle alone rules out the paper's 360° cell (`bowden table1`).",
                     c360.vel_rms_deg_s,
@@ -337,17 +339,19 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
                 );
             }
             format!(
-                "While the joint rests, the twisting law and its observer form a loop the plant does not enter: the observer is given the acceleration the law asked for (under either `obs_input`), and the reading does not move. Its cycle is the explicit scheme's, x̂2 = {:.0} °/s rms (the σ row's 2-cycle: {} deg/s here, 130–166 in the paper at 90–360°), and (11) makes it a torque through the inertia it assumes, I(φ_ref), which grows as e^(μ_ref φ_ref) with φ_ref = φ as Table I reads: {:.2} N·m rms at 0°, {:.2} N·m rms at 360°. At 360° that alone draws {:.0} A²·ms a second, {:.0} A²·ms over the run's last 2 s (the Joule row read as Σi²·Δt in ms, as for the Joule trend): more than the paper's whole twisting run at 360° (1,917), and more than at 0° (3,175). So the paper's 40 % drop cannot come from its own loop: for a 360° run drawing {:.0} to be 40 % below the 0° run, that run must draw {:.0} A²·ms, {:.1}× the paper's 0° cell, and even \"least at 360°\" needs the 0° run to draw {:.2}× the paper's. The model's 0° run rings longer than the paper's (ITAE {:.2} against 3.52 deg·s) and draws {:.0}; its 360° run draws {:.0}, the rise against {:.2} N·m of friction and then the cycle. With φ_ref held at 0° the cycle does not grow with the bend and the trend can hold (`bowden calibrate --trend-rows --link 'v=1&phi_ref_src=given&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'` holds it at 7 of seeds 1–8), but that is not how Table I's runs are linearised.",
+                "While the joint rests, the twisting law and its observer form a loop the plant does not enter: the observer is given the acceleration the law asked for (under either `obs_input`), and the reading does not move. Its cycle is the explicit scheme's, x̂2 = {:.0} °/s rms (the σ row's 2-cycle: {} deg/s here, 130–166 in the paper at 90–360°), and (11) makes it a torque through the inertia it assumes, I(φ_ref), which grows as e^(μ_ref φ_ref) with φ_ref = φ as Table I reads: {:.2} N·m rms at 0°, {:.2} N·m rms at 360°. At 360° that alone draws {:.0} A²·ms a second, {:.0} A²·ms over the run's last 2 s (the Joule row read as Σi²·Δt in ms, as for the Joule trend): more than the paper's whole twisting run at 360° ({:.0}), and more than at 0° ({:.0}). So the paper's 40 % drop cannot come from its own loop: for a 360° run drawing {:.0} to be 40 % below the 0° run, that run must draw {:.0} A²·ms, {:.1}× the paper's 0° cell, and even \"least at 360°\" needs the 0° run to draw {:.2}× the paper's. The model's 0° run rings longer than the paper's (ITAE {:.2} against 3.52 deg·s) and draws {:.0}; its 360° run draws {:.0}, the rise against {:.2} N·m of friction and then the cycle. With φ_ref held at 0° the cycle does not grow with the bend and the trend can hold (`bowden calibrate --trend-rows --link 'v=1&phi_ref_src=given&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'` holds it at 7 of seeds 1–8), but that is not how Table I's runs are linearised.",
                 c360.vel_rms_deg_s,
                 span(&sigma),
                 c0.tau_rms_nm,
                 c360.tau_rms_nm,
                 per_s(&c360),
                 last2,
+                paper360,
+                paper0,
                 last2,
                 last2 / 0.6,
-                last2 / 0.6 / 3175.0,
-                last2 / 3175.0,
+                last2 / 0.6 / paper0,
+                last2 / paper0,
                 tw_itae[0],
                 tw_j[0],
                 tw_j[3],

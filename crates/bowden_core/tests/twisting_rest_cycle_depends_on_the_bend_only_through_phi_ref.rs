@@ -5,7 +5,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use bowden_core::sim::run;
-use bowden_core::table1::{rest_cycle, scenario};
+use bowden_core::table1::{rest_cycle, scenario, PAPER};
 use bowden_core::{ControllerKind, Scenario};
 
 /// The rms of the commanded torque over the run's last 1.5 s, and how far
@@ -85,5 +85,5 @@ fn the_rest_cycle_at_360_outdraws_the_papers_whole_twisting_run_at_0() {
     let base = Scenario::default();
     let amps = rest_cycle(&base, 360.0).tau_rms_nm / (base.kt_nm_per_a * base.gear);
     let two_seconds = amps * amps * 2.0 * 1e3;
-    assert!(two_seconds > 3175.0, "{two_seconds} A²·ms");
+    assert!(two_seconds > PAPER[0].joule_ma2s[0], "{two_seconds} A²·ms");
 }
