@@ -99,8 +99,55 @@ pub fn exp_neg(y: f64) -> f64 {
     let kf = shifted - SHIFT;
     let k = (shifted.to_bits() & 0x7ff) as i64;
     let s = -((y - kf * LN2_HI) - kf * LN2_LO);
-    // e^{s} = 1 + (s + s² Q(s)), Q = Σ s^n / (n + 2)!, n = 0…10, by
-    // Estrin's scheme; the one rounding that counts is the final 1 + ….
+    let poly = series(s);
+    // 2^{−k}: a normal number's exponent field for k ≤ 1022; beyond, two
+    // factors, so that the one rounding is the subnormal product's.
+    if k <= 1022 {
+        poly * f64::from_bits(((1023 - k) as u64) << 52)
+    } else {
+        poly * f64::from_bits(((1023 - 1000) as u64) << 52)
+            * f64::from_bits(((1023 - (k - 1000)) as u64) << 52)
+    }
+}
+
+/// [`exp_neg`], with the same bits for every y, by a shorter chain where
+/// |y| < 0.3465: there y/ln 2 rounds to k = 0, so the reduction would leave
+/// s = −y exactly and scale by 1; both are skipped. A test checks the bits
+/// against the reduction's on and around that interval.
+///
+/// Near rest the Stribeck fall asks for e^{−y} there most of the time: in
+/// the rigid twisting cell at 180°, 11.8 k of the 15.8 k sub-steps that
+/// need it. The one-mass sub-step waits on this call, and is 5–12 % faster
+/// with it; in the two-mass sub-step the branch costs more than it saves
+/// (docs/BENCHMARKS.md), so that one calls [`exp_neg`].
+///
+/// ```
+/// use bowden_core::math::{exp_neg, exp_neg_small_first};
+/// for y in [0.0, 0.1, 0.3464, 0.3466, 2.0, 700.0] {
+///     assert_eq!(exp_neg_small_first(y).to_bits(), exp_neg(y).to_bits());
+/// }
+/// ```
+#[inline]
+pub fn exp_neg_small_first(y: f64) -> f64 {
+    if libm::fabs(y) < K0_BELOW {
+        series(-y)
+    } else {
+        exp_neg(y)
+    }
+}
+
+/// The |y| below which [`exp_neg`]'s k = round(y / ln 2) is 0 for certain:
+/// |y| · log₂e stays under 0.4999 there, which the 1.5·2⁵² shift rounds
+/// to 0.
+const K0_BELOW: f64 = 0.3465;
+// The bound the short chain rests on, with room for the product's rounding.
+const _: () = assert!(K0_BELOW * core::f64::consts::LOG2_E < 0.4999);
+
+/// e^{s} for |s| ≤ ln 2 / 2: 1 + (s + s² Q(s)), Q = Σ s^n / (n + 2)!,
+/// n = 0…10, by Estrin's scheme; the one rounding that counts is the final
+/// 1 + ….
+#[inline(always)]
+fn series(s: f64) -> f64 {
     let s2 = s * s;
     let s4 = s2 * s2;
     let s8 = s4 * s4;
@@ -111,13 +158,44 @@ pub fn exp_neg(y: f64) -> f64 {
     let q89 = 1.0 / 3_628_800.0 + s * (1.0 / 39_916_800.0);
     let q10 = 1.0 / 479_001_600.0;
     let q = (q01 + s2 * q23) + s4 * (q45 + s2 * q67) + s8 * (q89 + s2 * q10);
-    let poly = 1.0 + (s + s2 * q);
-    // 2^{−k}: a normal number's exponent field for k ≤ 1022; beyond, two
-    // factors, so that the one rounding is the subnormal product's.
-    if k <= 1022 {
-        poly * f64::from_bits(((1023 - k) as u64) << 52)
-    } else {
-        poly * f64::from_bits(((1023 - 1000) as u64) << 52)
-            * f64::from_bits(((1023 - (k - 1000)) as u64) << 52)
+    1.0 + (s + s2 * q)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{exp_neg, exp_neg_small_first, K0_BELOW};
+
+    #[test]
+    fn the_short_chain_gives_the_reductions_bits_on_and_around_its_interval() {
+        let n = 400_000;
+        for i in 0..=n {
+            let y = K0_BELOW * f64::from(i) / f64::from(n);
+            // Each grid point, its neighbours in the last place, and both
+            // signs.
+            let up = f64::from_bits(y.to_bits() + 1);
+            for y in [y, up, -y, -up] {
+                assert_eq!(
+                    exp_neg_small_first(y).to_bits(),
+                    exp_neg(y).to_bits(),
+                    "y = {y:e}"
+                );
+            }
+        }
+        // The edge itself, the last y below it, and the subnormals.
+        let below = f64::from_bits(K0_BELOW.to_bits() - 1);
+        for y in [
+            K0_BELOW,
+            below,
+            f64::from_bits(1),
+            f64::MIN_POSITIVE,
+            0.0,
+            -0.0,
+        ] {
+            assert_eq!(
+                exp_neg_small_first(y).to_bits(),
+                exp_neg(y).to_bits(),
+                "y = {y:e}"
+            );
+        }
     }
 }

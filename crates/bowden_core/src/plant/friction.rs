@@ -64,6 +64,39 @@ pub fn stribeck(
     cut: f64,
     omega_rad_s: f64,
 ) -> f64 {
+    stribeck_with(
+        crate::math::exp_neg,
+        coulomb_nm,
+        breakaway_nm,
+        per_stribeck_s_per_rad,
+        cut,
+        omega_rad_s,
+    )
+}
+
+/// [`stribeck`] by the e^{−y} `exp_neg` given: [`crate::math::exp_neg`] or,
+/// with the same bits, [`crate::math::exp_neg_small_first`], for a sub-step
+/// whose chain waits on e^{−x²} while its joint is mostly near rest (the
+/// one-mass model's).
+///
+/// ```
+/// use bowden_core::math::exp_neg_small_first;
+/// use bowden_core::plant::friction::{stribeck, stribeck_cut, stribeck_with};
+/// let (per, cut) = (1.0 / 0.03, stribeck_cut(1.3));
+/// for w in [0.0, 0.001, 0.02, 0.1] {
+///     let by = stribeck_with(exp_neg_small_first, 1.0, 1.3, per, cut, w);
+///     assert_eq!(by.to_bits(), stribeck(1.0, 1.3, per, cut, w).to_bits());
+/// }
+/// ```
+#[inline(always)]
+pub fn stribeck_with(
+    exp_neg: fn(f64) -> f64,
+    coulomb_nm: f64,
+    breakaway_nm: f64,
+    per_stribeck_s_per_rad: f64,
+    cut: f64,
+    omega_rad_s: f64,
+) -> f64 {
     // Two shortcuts that give the very same bits, and save the plant's most
     // expensive call: no Stribeck hump at all, and speeds where the hump no
     // longer reaches the last bit of Tc.
@@ -74,7 +107,7 @@ pub fn stribeck(
     if x * x > cut {
         return coulomb_nm;
     }
-    coulomb_nm + (breakaway_nm - coulomb_nm) * crate::math::exp_neg(x * x)
+    coulomb_nm + (breakaway_nm - coulomb_nm) * exp_neg(x * x)
 }
 
 /// The x² beyond which the Stribeck hump cannot change Tc's bits, for

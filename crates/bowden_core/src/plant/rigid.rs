@@ -1,7 +1,8 @@
 //! The one-mass model (7)–(9), θs ≈ θm.
 
-use super::friction::{friction_step_scaled, stribeck, stribeck_cut};
+use super::friction::{friction_step_scaled, stribeck_cut, stribeck_with};
 use super::{Plant, PlantParams};
+use crate::math::exp_neg_small_first;
 
 /// The one-mass model (9):
 /// `I θ̈s = τa − (r_m/r_s) e^{μφ} τd − f(φ, θ̇s) − F0 (e^{μφ} − 1) r_m δs`,
@@ -73,10 +74,18 @@ impl Rigid {
     }
 
     /// One sub-step; true when the joint was at rest and stuck again (so
-    /// every later sub-step under the same torque changes no bit).
+    /// every later sub-step under the same torque changes no bit). `LOAD`:
+    /// whether there is a load; without one its torque is not summed, which
+    /// gives the same bits (the load's gain is positive and finite, so the
+    /// term it would subtract is +0) and one operation less on the chain.
     #[inline(always)]
-    fn substep(&mut self, tau_nm: f64, dt_secs: f64) -> bool {
-        let q = self.a * self.omega + tau_nm - self.load_gain * self.params.load_torque(self.theta);
+    fn substep<const LOAD: bool>(&mut self, tau_nm: f64, dt_secs: f64) -> bool {
+        let driven = self.a * self.omega + tau_nm;
+        let q = if LOAD {
+            driven - self.load_gain * self.params.load_torque(self.theta)
+        } else {
+            driven
+        };
         let stick = self.stick_nm;
         let stuck_at_rest = if libm::fabs(q) <= stick {
             // It sticks: the Stribeck level cannot change the outcome.
@@ -84,7 +93,8 @@ impl Rigid {
             self.omega = 0.0;
             resting
         } else {
-            let slide = stribeck(
+            let slide = stribeck_with(
+                exp_neg_small_first,
                 self.coulomb_nm,
                 stick,
                 self.per_stribeck,
@@ -97,25 +107,34 @@ impl Rigid {
         self.theta += dt_secs * self.omega;
         stuck_at_rest
     }
-}
 
-impl Plant for Rigid {
-    fn step(&mut self, tau_nm: f64, dt_secs: f64) {
-        self.prepare(dt_secs);
-        self.substep(tau_nm, dt_secs);
-    }
-
-    fn step_many(&mut self, tau_nm: f64, dt_secs: f64, count: usize) {
-        self.prepare(dt_secs);
+    /// `count` sub-steps under the held torque, dt prepared.
+    #[inline(never)]
+    fn substeps<const LOAD: bool>(&mut self, tau_nm: f64, dt_secs: f64, count: usize) {
         for _ in 0..count {
             // At rest and still stuck under the same held torque: every
             // later sub-step of the period meets the same q (ω = 0, θ
             // unchanged, the same τ) and sticks again, changing no bit
             // (this one already made θ = −0 into +0). At 360° most periods
             // end here. Only the sticking branch pays for the check.
-            if self.substep(tau_nm, dt_secs) {
+            if self.substep::<LOAD>(tau_nm, dt_secs) {
                 break;
             }
+        }
+    }
+}
+
+impl Plant for Rigid {
+    fn step(&mut self, tau_nm: f64, dt_secs: f64) {
+        self.step_many(tau_nm, dt_secs, 1);
+    }
+
+    fn step_many(&mut self, tau_nm: f64, dt_secs: f64, count: usize) {
+        self.prepare(dt_secs);
+        if self.params.load_kg != 0.0 {
+            self.substeps::<true>(tau_nm, dt_secs, count);
+        } else {
+            self.substeps::<false>(tau_nm, dt_secs, count);
         }
     }
 
