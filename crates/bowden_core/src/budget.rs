@@ -273,7 +273,7 @@ pub fn check(command: Command<'_>, base: &Scenario) -> Result<(), OverBudget> {
     let remedy = if let Command::Calibrate(options) = command {
         format!(
             "about {:.0} Halton points (--samples) at these settings, or a coarser plant step",
-            libm::floor(options.samples as f64 / factor)
+            crate::math::floor(options.samples as f64 / factor)
         )
     } else {
         let shorter_run = if sets_own_duration {
@@ -326,7 +326,7 @@ fn up(x: f64) -> f64 {
     libm::ceil(x * 1e3 - 1e-9) / 1e3
 }
 fn down(x: f64) -> f64 {
-    libm::floor(x * 1e2 + 1e-9) / 1e2
+    crate::math::floor(x * 1e2 + 1e-9) / 1e2
 }
 
 /// What would bring `command` under its budget on `base`, as one phrase:

@@ -253,7 +253,7 @@ const STEP_DEG: f64 = 60.0;
 pub fn fastest_rise_s(step_deg: f64, tau_max_nm: f64, inertia_kgm2: f64) -> f64 {
     let a = tau_max_nm / inertia_kgm2;
     let x = deg_to_rad(step_deg);
-    libm::sqrt(2.0 * 0.9 * x / a) - libm::sqrt(2.0 * 0.1 * x / a)
+    crate::math::sqrt(2.0 * 0.9 * x / a) - crate::math::sqrt(2.0 * 0.1 * x / a)
 }
 
 /// The torque a PID with the scenario's gains pushes with at rest `err_deg`
@@ -713,7 +713,7 @@ pub fn trend_rows(cells: &[[Option<Metrics>; 4]; 2]) -> Vec<TrendRow> {
 /// Δv = (n_k − 2 n_{k−1} + n_{k−2}) q / h has σ = √6 q / h.
 fn backward_difference_sigma_per_count(s: &Scenario) -> f64 {
     let q_deg = 360.0 / if s.cpr > 0.0 { s.cpr } else { 8192.0 };
-    libm::sqrt(6.0) * q_deg / s.h_secs()
+    crate::math::sqrt(6.0) * q_deg / s.h_secs()
 }
 
 fn backward_difference_noise_counts(s: &Scenario, sigma_deg_s: f64) -> f64 {

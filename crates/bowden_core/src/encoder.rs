@@ -53,7 +53,7 @@ impl Normal {
         let scale = 1.0 / (1u64 << 53) as f64;
         let u1 = ((self.rng.next_u64() >> 11) + 1) as f64 * scale;
         let u2 = (self.rng.next_u64() >> 11) as f64 * scale;
-        let r = libm::sqrt(-2.0 * libm::log(u1));
+        let r = crate::math::sqrt(-2.0 * libm::log(u1));
         let (s, c) = libm::sincos(2.0 * core::f64::consts::PI * u2);
         self.spare = Some(r * s);
         r * c
@@ -87,6 +87,6 @@ impl Encoder {
             // so that `noise_counts` means the same thing everywhere.
             return theta_rad + noise * (2.0 * core::f64::consts::PI / 8192.0);
         }
-        libm::floor(theta_rad / self.rad_per_count + noise) * self.rad_per_count
+        crate::math::floor(theta_rad / self.rad_per_count + noise) * self.rad_per_count
     }
 }

@@ -67,7 +67,7 @@ impl Move {
         if d >= ramp_d {
             d / self.speed + IDENT_RAMP_S
         } else {
-            2.0 * libm::sqrt(d * IDENT_RAMP_S / self.speed)
+            2.0 * crate::math::sqrt(d * IDENT_RAMP_S / self.speed)
         }
     }
 

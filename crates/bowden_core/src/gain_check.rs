@@ -105,7 +105,7 @@ pub fn disturbance_bound_turning_points(s: &Scenario) -> Vec<f64> {
         return out;
     }
     // The two roots, without cancellation: q/K and C a/q.
-    let q = -(b * big_c + libm::copysign(libm::sqrt(disc), b * big_c));
+    let q = -(b * big_c + libm::copysign(crate::math::sqrt(disc), b * big_c));
     for g in [q / k, big_c * a / q] {
         if g.is_finite() && g > 0.0 {
             out.push(libm::log(g));
@@ -248,10 +248,10 @@ pub fn explicit_observer_radius(k2: f64, k4: f64, h: f64) -> f64 {
     let a0 = 1.0 - h * k2 + h * h * k4;
     let d = a1 * a1 - 4.0 * a0;
     if d >= 0.0 {
-        let r = libm::sqrt(d);
+        let r = crate::math::sqrt(d);
         libm::fmax(libm::fabs((-a1 + r) / 2.0), libm::fabs((-a1 - r) / 2.0))
     } else {
-        libm::sqrt(a0)
+        crate::math::sqrt(a0)
     }
 }
 

@@ -611,7 +611,7 @@ pub fn identify(
         for (s, rs) in with(values).iter().zip(&rows) {
             let eq = Equation::of(s);
             // Each recording weighs the same whatever its length.
-            let w = 1.0 / libm::sqrt(rs.len() as f64);
+            let w = 1.0 / crate::math::sqrt(rs.len() as f64);
             out.extend(rs.iter().map(|r| w * eq.residual(r)));
         }
         out
@@ -666,7 +666,10 @@ pub fn identify(
         .map(|i| keys[i].to_string())
         .collect();
     let total_rows: usize = rows.iter().map(Vec::len).sum();
-    let weights: Vec<f64> = rows.iter().map(|r| libm::sqrt(r.len() as f64)).collect();
+    let weights: Vec<f64> = rows
+        .iter()
+        .map(|r| crate::math::sqrt(r.len() as f64))
+        .collect();
     // The unweighted equation RMS, N·m.
     let mut sq = 0.0;
     let mut i = 0;
@@ -698,11 +701,11 @@ pub fn identify(
             .collect(),
         ci95: keys.iter().map(|k| k.to_string()).zip(ci95).collect(),
         residual_rms_deg: if count > 0 {
-            libm::sqrt(se / count as f64)
+            crate::math::sqrt(se / count as f64)
         } else {
             f64::NAN
         },
-        equation_rms_nm: libm::sqrt(sq / total_rows as f64),
+        equation_rms_nm: crate::math::sqrt(sq / total_rows as f64),
         rows: total_rows,
         unidentified,
         link: link::encode(&scenarios[0]),
@@ -748,10 +751,10 @@ fn intervals(
             let var = sigma2 * inv[(i, i)];
             let b = &bounds[i];
             // A column the data barely touch: its variance dwarfs its range.
-            if !var.is_finite() || var < 0.0 || libm::sqrt(var) > (b.hi - b.lo) {
+            if !var.is_finite() || var < 0.0 || crate::math::sqrt(var) > (b.hi - b.lo) {
                 return [b.lo, b.hi];
             }
-            let half = 1.96 * libm::sqrt(var);
+            let half = 1.96 * crate::math::sqrt(var);
             [(values[i] - half).max(b.lo), (values[i] + half).min(b.hi)]
         })
         .collect()

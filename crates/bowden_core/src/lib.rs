@@ -32,6 +32,11 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 extern crate alloc;
+// wasm32's std is always there, and on stable Rust only its `f64` methods
+// reach wasm's own `f64.sqrt` and `f64.floor` ([`math::sqrt`]); libm's are
+// software ones there. Nothing else of std is used.
+#[cfg(target_arch = "wasm32")]
+extern crate std;
 
 pub mod budget;
 pub mod calibrate;

@@ -18,13 +18,58 @@ pub fn sig_pow(x: f64, p: f64) -> f64 {
     // The paper's exponents, α = ε = 1/2 and α/(2−α) = 1/3, by their own
     // (faster, and at least as accurate) roots.
     let r = if p == 0.5 {
-        libm::sqrt(m)
+        sqrt(m)
     } else if p == 1.0 / 3.0 {
         libm::cbrt(m)
     } else {
         libm::pow(m, p)
     };
     libm::copysign(r, x)
+}
+
+/// √x, correctly rounded as IEEE 754 requires of every square root, so the
+/// same bits on every target: wasm's own `f64.sqrt` in wasm, libm's (the
+/// machine's instruction on x86-64) natively. libm's on wasm32 is a
+/// software square root (a 128-bit multiply among its steps), exact too,
+/// but it took a ninth of a rigid Table I cell's time in the page
+/// (docs/BENCHMARKS.md). A wasm test compares the two bit for bit.
+///
+/// ```
+/// use bowden_core::math::sqrt;
+/// assert_eq!(sqrt(2.25), 1.5);
+/// assert_eq!(sqrt(2.0), libm::sqrt(2.0));
+/// assert!(sqrt(-1.0).is_nan());
+/// ```
+#[inline]
+pub fn sqrt(x: f64) -> f64 {
+    #[cfg(target_arch = "wasm32")]
+    {
+        x.sqrt()
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        libm::sqrt(x)
+    }
+}
+
+/// ⌊x⌋, exact on every target, by wasm's own `f64.floor` in wasm (libm's
+/// there is a software one) and by libm's natively.
+///
+/// ```
+/// use bowden_core::math::floor;
+/// assert_eq!(floor(-0.5), -1.0);
+/// assert_eq!(floor(2.0), 2.0);
+/// ```
+#[inline]
+pub fn floor(x: f64) -> f64 {
+    #[cfg(target_arch = "wasm32")]
+    {
+        x.floor()
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        libm::floor(x)
+    }
 }
 
 /// The sign function of (13) and (15): −1, 0 or +1.

@@ -93,7 +93,7 @@ pub fn sigma_of_increments(v: &[f64]) -> f64 {
         .map(|w| (w[1] - w[0] - mean) * (w[1] - w[0] - mean))
         .sum::<f64>()
         / n;
-    libm::sqrt(var)
+    crate::math::sqrt(var)
 }
 
 /// The Joule index (21), `∫ i² dt`, for a current held over each period

@@ -239,7 +239,7 @@ pub fn rest_cycle(base: &Scenario, phi_deg: f64) -> RestCycle {
     let target = crate::math::deg_to_rad(s.ref_deg);
     let y = if s.cpr > 0.0 {
         let q = 2.0 * core::f64::consts::PI / s.cpr;
-        libm::floor(target / q) * q
+        crate::math::floor(target / q) * q
     } else {
         target
     };
@@ -259,8 +259,8 @@ pub fn rest_cycle(base: &Scenario, phi_deg: f64) -> RestCycle {
     }
     let n = REST_MEASURE as f64;
     RestCycle {
-        vel_rms_deg_s: libm::sqrt(v2 / n),
-        tau_rms_nm: libm::sqrt(t2 / n),
+        vel_rms_deg_s: crate::math::sqrt(v2 / n),
+        tau_rms_nm: crate::math::sqrt(t2 / n),
     }
 }
 
@@ -271,7 +271,7 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
     match key {
         "sigma" => {
             let q_deg = 360.0 / if base.cpr > 0.0 { base.cpr } else { 8192.0 };
-            let per_count = libm::sqrt(6.0) * q_deg / base.h_secs();
+            let per_count = crate::math::sqrt(6.0) * q_deg / base.h_secs();
             // Late or dropped samples: a difference spans at most 2h, so
             // |BD| ≤ 2v + q/h and σ(ΔBD) ≤ max|ΔBD| ≤ 4v + 2q/h, v the
             // joint's speed. The speed each of the paper's values needs,
@@ -298,7 +298,7 @@ fn reason(key: &str, base: &Scenario, cells: &[Cell]) -> String {
             )
         }
         "joule" => {
-            let amps = libm::sqrt(PAPER[1].joule_ma2s[0] * 1e-3 / base.dur_s);
+            let amps = crate::math::sqrt(PAPER[1].joule_ma2s[0] * 1e-3 / base.dur_s);
             let dither = amps / amps_per_nm;
             // Where the twisting law's push falls to the dither's level: its
             // position term grows as e^{α/(2−α)}.

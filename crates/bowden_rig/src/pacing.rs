@@ -154,7 +154,7 @@ impl Pacing {
         let late = now_secs - self.next_secs;
         let mut skipped = 0;
         if late > REGRID_SECS {
-            let missed = libm::floor(late / h);
+            let missed = bowden_core::math::floor(late / h);
             skipped = missed as u64;
             if late - missed * h > REGRID_SECS {
                 // The rest moves the grid: the next period is a full h.

@@ -153,7 +153,7 @@ impl SuperTwistingObserver {
 pub(crate) fn solve_magnitude(big_a: f64, q: f64, eps: f64, c: f64) -> f64 {
     if eps == 0.5 {
         // A s² + q s − c = 0 with s = √r; s = 2c / (q + √(q² + 4Ac)).
-        let s = 2.0 * c / (q + libm::sqrt(q * q + 4.0 * big_a * c));
+        let s = 2.0 * c / (q + crate::math::sqrt(q * q + 4.0 * big_a * c));
         return s * s;
     }
     let g = |r: f64| big_a * r + q * libm::pow(r, eps) - c;

@@ -40,7 +40,7 @@ pub(super) fn four_digits(v: f64) -> f64 {
     if v == 0.0 || !v.is_finite() {
         return v;
     }
-    let e = libm::floor(libm::log10(libm::fabs(v))) as i32;
+    let e = crate::math::floor(libm::log10(libm::fabs(v))) as i32;
     let k = 3 - e;
     let pow = |n: i32| (0..n.unsigned_abs().min(22)).fold(1.0, |p, _| p * 10.0);
     if k >= 0 {

@@ -442,11 +442,11 @@ impl Tuner {
             && tuner.base.obs == ObserverKind::StoExplicit
         {
             let (h, l0) = (tuner.base.h_secs(), bounds.lambda0_obs);
-            let k2 = 1.2 * (h * l0 + libm::sqrt(h * h * l0 * l0 + 4.0 * h * l0 * l0)) / 2.0;
+            let k2 = 1.2 * (h * l0 + crate::math::sqrt(h * h * l0 * l0 + 4.0 * h * l0 * l0)) / 2.0;
             if k2 > libm::exp(start[4]) + 1.0 {
                 start[4] = libm::log(k2 - 1.0);
                 let k4_min = l0 * (l0 + k2) / k2;
-                let k4 = libm::sqrt(k4_min * (k2 / h));
+                let k4 = crate::math::sqrt(k4_min * (k2 / h));
                 start[6] = libm::log(libm::fmax(k4 - k4_min, 1e-3));
                 tuner.start = start;
             }

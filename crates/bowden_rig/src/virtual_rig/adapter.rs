@@ -211,6 +211,6 @@ fn timestamp_ms(now_secs: f64) -> u16 {
         return 0;
     }
     // The cast saturates; rem_euclid brings it into 0..60 000.
-    let ms = libm::floor(now_secs * 1000.0) as i64;
+    let ms = bowden_core::math::floor(now_secs * 1000.0) as i64;
     ms.rem_euclid(60_000) as u16
 }

@@ -112,7 +112,7 @@ impl VirtualRig {
             return;
         }
         // The cast saturates (a negative time gives 0).
-        let target = libm::floor(now_secs / self.dt_secs + 1e-9) as u64;
+        let target = bowden_core::math::floor(now_secs / self.dt_secs + 1e-9) as u64;
         let max_steps = libm::ceil(MAX_ADVANCE_SECS / self.dt_secs) as u64;
         if target > self.steps.saturating_add(max_steps) {
             self.steps = target - max_steps;
@@ -282,7 +282,8 @@ impl VirtualRig {
         if let Some(node) = self.config.secondary {
             let per_turn = f64::from(node.counts_per_rev.max(1));
             // The cast saturates at the i32 range.
-            let counts = libm::floor(self.plant.angle_rad() / (2.0 * PI) * per_turn) as i32;
+            let counts =
+                bowden_core::math::floor(self.plant.angle_rad() / (2.0 * PI) * per_turn) as i32;
             self.secondary_sequence = self.secondary_sequence.wrapping_add(1);
             let reading = SecondaryEncoderFrame {
                 counts,

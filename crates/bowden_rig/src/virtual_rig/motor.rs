@@ -210,7 +210,7 @@ impl EmulatedMotor {
     /// counts and offset.
     fn encoder(&self, rotor_rad: f64) -> u16 {
         let per_turn = self.model.counts_per_turn();
-        let counts = libm::floor(rotor_rad / (2.0 * PI) * per_turn);
+        let counts = bowden_core::math::floor(rotor_rad / (2.0 * PI) * per_turn);
         if !counts.is_finite() {
             return self.encoder_offset_counts;
         }
