@@ -19,12 +19,24 @@ export class Cancelled extends Error {
   }
 }
 
+/**
+ * Starts the module worker `url`. Given `wasmModule`, the page's compiled
+ * core (a WebAssembly.Module), its first message hands it over: the worker
+ * instantiates it rather than fetching and compiling the wasm again, which
+ * on a cold load competes with the page for the machine's cores.
+ */
+export function startWorker(url, wasmModule = null) {
+  const worker = new Worker(url, { type: 'module' });
+  if (wasmModule) worker.postMessage({ wasmModule });
+  return worker;
+}
+
 export class ComputePool {
   /**
    * `makeWorker()` starts one worker; by default a module worker of
-   * compute-worker.js.
+   * compute-worker.js, compiling its own core.
    */
-  constructor(size = poolSize(), makeWorker = () => new Worker(new URL('./compute-worker.js', import.meta.url), { type: 'module' })) {
+  constructor(size = poolSize(), makeWorker = () => startWorker(new URL('./compute-worker.js', import.meta.url))) {
     this.size = size;
     this.makeWorker = makeWorker;
     this.workers = [];

@@ -4,7 +4,9 @@
 
 import init, { amplitudeRatio, calibrationDescend, calibrationFinish, calibrationSearch, identify, lessonStep, Sim, table1Assemble, table1Cell, tuneRuns } from '../pkg/bowden_wasm.js';
 
-const ready = init();
+// The core: the page's compiled module when its first message hands one
+// over (compute-pool.js's startWorker), else fetched and compiled here.
+let ready = null;
 
 /** The job's result, or a throw with the core's message. */
 function perform(job) {
@@ -51,9 +53,14 @@ function perform(job) {
 }
 
 self.addEventListener('message', async (event) => {
+  if (event.data.wasmModule) {
+    ready = init({ module_or_path: event.data.wasmModule });
+    return;
+  }
+  ready ??= init();
   const { id, job } = event.data;
-  await ready;
   try {
+    await ready;
     const result = perform(job);
     const transfer = result instanceof Float64Array ? [result.buffer] : result && result.t ? [result.t.buffer, result.theta.buffer] : [];
     self.postMessage({ id, result }, transfer);

@@ -3,7 +3,7 @@
 // from the core to the DOM; it computes none of them.
 
 import init, { checkBudget, fig2Marker, fig6Points, figure, lessonLink, lessons, paperTable1, params, presets, Sim } from '../pkg/bowden_wasm.js';
-import { Cancelled, ComputePool } from './compute-pool.js';
+import { Cancelled, ComputePool, poolSize, startWorker } from './compute-pool.js';
 import { OnScreen } from './on-screen.js';
 import { setupCalibration } from './calibration.js';
 import { buildControls } from './controls.js';
@@ -557,9 +557,28 @@ function wire() {
   });
 }
 
+/**
+ * The core, compiled once for the page and its workers: each worker is
+ * handed the module rather than fetching and compiling 700 KB of wasm
+ * itself. Streaming compiles as the bytes arrive; a server that does not
+ * say application/wasm gets the bytes compiled whole.
+ */
+async function compileCore() {
+  const url = new URL('../pkg/bowden_wasm_bg.wasm', import.meta.url);
+  try {
+    return await WebAssembly.compileStreaming(fetch(url));
+  } catch (err) {
+    if (!(err instanceof TypeError)) throw err;
+    const response = await fetch(url);
+    if (!response.ok) throw new Error(`${url.pathname}: HTTP ${response.status}`);
+    return WebAssembly.compile(await response.arrayBuffer());
+  }
+}
+
 async function main() {
-  await init();
-  pool = new ComputePool();
+  const core = await compileCore();
+  await init({ module_or_path: core });
+  pool = new ComputePool(poolSize(), () => startWorker(new URL('./compute-worker.js', import.meta.url), core));
   sim = new Sim();
   const table = params();
   mechanism = new Mechanism($('mechanism'));
@@ -600,7 +619,7 @@ async function main() {
   requestAnimationFrame(tick);
   await yieldTask();
   const identify = setupIdentify({ pool, open: openFragment });
-  setupRigPanel({ getLink: () => sim.link(), download, identify: identify.addStored });
+  setupRigPanel({ core, getLink: () => sim.link(), download, identify: identify.addStored });
   await yieldTask();
   setupEmbedDialog({ getLink: () => sim.link() });
   setupCalibration({ pool, getLink: () => sim.link(), get: (key) => sim.get(key), open: openFragment });

@@ -9,6 +9,7 @@
 import { periodHistogram, setupCanConsole } from './rig-console.js';
 import { recordingColumns, Recording } from '../pkg/bowden_wasm.js';
 import { showMetrics } from './panels.js';
+import { startWorker } from './compute-pool.js';
 import { rigJog } from './rig-jog.js';
 import { livePlot } from './rig-live.js';
 import { rigRecordings } from './rig-recordings.js';
@@ -18,12 +19,13 @@ import { rigStatus } from './rig-status.js';
 const $ = (id) => document.getElementById(id);
 
 /**
- * `getLink()` is the page's link, `download(name, text, type)` saves a
- * file, `identify(name, csv, link)` adds a stored recording to the
+ * `core` is the page's compiled wasm (a WebAssembly.Module), handed to the
+ * worker; `getLink()` is the page's link, `download(name, text, type)` saves
+ * a file, `identify(name, csv, link)` adds a stored recording to the
  * identification panel.
  */
-export function setupRigPanel({ getLink, download, identify }) {
-  const worker = new Worker(new URL('./rig-worker.js', import.meta.url), { type: 'module' });
+export function setupRigPanel({ core = null, getLink, download, identify }) {
+  const worker = startWorker(new URL('./rig-worker.js', import.meta.url), core);
   // For the benchmark script, which reads the loop's period statistics.
   window.__bowdenRigWorker = worker;
   const send = (msg) => worker.postMessage(msg);

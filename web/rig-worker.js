@@ -10,9 +10,15 @@ import init, { Due, GsUsbSetup, Pacing, recordingColumns, Rig, rigAdapters, Virt
 import { Timer } from './pacer.js';
 
 let wasmMemory = null;
-const ready = init().then((exports) => {
-  wasmMemory = exports.memory;
-});
+// The page's compiled core, when its first message hands one over
+// (compute-pool.js's startWorker). It is instantiated at the first open, not
+// at the page's load: a page that never connects a rig pays nothing here.
+let wasmModule = null;
+let ready = null;
+const loadCore = () =>
+  (ready ??= init(wasmModule ? { module_or_path: wasmModule } : undefined).then((exports) => {
+    wasmMemory = exports.memory;
+  }));
 let rig = null;
 let virtualRig = null;
 let port = null;
@@ -544,7 +550,7 @@ function requestRun(jog) {
 
 const handlers = {
   async open(m) {
-    await ready;
+    await loadCore();
     if (rig) await close();
     columns = recordingColumns();
     rig = Rig.withOptions(m.link, m.options);
@@ -626,6 +632,10 @@ const handlers = {
 
 self.addEventListener('message', async (e) => {
   const m = e.data;
+  if (m.wasmModule) {
+    wasmModule = m.wasmModule;
+    return;
+  }
   try {
     await handlers[m.type]?.(m);
   } catch (err) {

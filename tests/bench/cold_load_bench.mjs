@@ -25,7 +25,13 @@ for (let i = 0; i < loads; i++) {
       await page.setViewportSize({ width: 1440, height: 900 });
       await watchLongTasks(page);
       await page.goto(url);
-      await page.waitForSelector('body[data-ready="true"]', { timeout: 60000 });
+      // Not waitForSelector: Playwright evaluates its selector engine in the
+      // page for that, a task of 30-60 ms on this machine that the observer
+      // counts as the page's own. A plain function is small to evaluate.
+      await page.evaluate(() => new Promise((resolve) => {
+        const check = () => (document.body.dataset.ready === 'true' ? resolve() : setTimeout(check, 50));
+        check();
+      }));
       await page.waitForTimeout(800);
       const tasks = await longTaskMs(page);
       longest[url].push(tasks.length ? Math.round(Math.max(...tasks)) : 0);

@@ -517,6 +517,32 @@ test('Fig. 6, Table I and Compare run in the workers: the main thread has no lon
   await page.close();
 });
 
+test('the page compiles its wasm once: the compute workers and the rig worker are handed the module, not the file', async () => {
+  const page = await shared.browser.context.newPage();
+  const errors = collectErrors(page);
+  // The page's requests and its dedicated workers' both come here.
+  const wasmRequests = [];
+  page.on('request', (request) => {
+    if (/\.wasm$/.test(new URL(request.url()).pathname)) wasmRequests.push(request.url());
+  });
+  await goto(page, BASE_URL);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+  // Fig. 6 runs in the pool's workers, each of which now has the core.
+  await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
+  // A Table I in the pool, then a run on the virtual rig in the rig worker.
+  await page.click('#reproduce');
+  await page.waitForFunction(() => /Table I: 12 runs in \d+ ms/.test(document.getElementById('work-status').textContent), null, { timeout: 20000 });
+  await page.selectOption('#rig-transport', 'virtual');
+  await page.click('#rig-connect');
+  await page.waitForFunction(() => document.getElementById('rig-panel').dataset.state === 'connected', null, { timeout: 8000 });
+  await page.click('#rig-disconnect');
+  await page.waitForFunction(() => document.getElementById('rig-panel').dataset.state === 'closed', null, { timeout: 8000 });
+  assert.ok(page.workers().length >= 2, `workers: ${page.workers().length}`);
+  assert.deepEqual(wasmRequests.map((u) => new URL(u).pathname.replace(/.*\//, '')), ['bowden_wasm_bg.wasm']);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('Fig. 6 shows its progress and can be cancelled, keeping the curves it had', async () => {
   const { page, errors } = await open();
   await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
