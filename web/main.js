@@ -619,7 +619,7 @@ async function main() {
   requestAnimationFrame(tick);
   await yieldTask();
   const identify = setupIdentify({ pool, open: openFragment });
-  setupRigPanel({ core, getLink: () => sim.link(), download, identify: identify.addStored });
+  const rigPanel = setupRigPanel({ core, getLink: () => sim.link(), download, identify: identify.addStored });
   await yieldTask();
   setupEmbedDialog({ getLink: () => sim.link() });
   setupCalibration({ pool, getLink: () => sim.link(), get: (key) => sim.get(key), open: openFragment });
@@ -628,8 +628,16 @@ async function main() {
   document.body.dataset.ready = 'true';
   // After the page is up: the worker then caches this build for offline use.
   registerOffline();
-  // The amplitude response: in the workers, once, after the first paint.
-  setTimeout(computeFig6, 300);
+  // The amplitude response: in the workers, once, after the first paint;
+  // then, when the page is idle, the rig's worker, so that a Connect finds
+  // it ready.
+  setTimeout(() => computeFig6().finally(() => whenIdle(() => rigPanel.warm())), 300);
+}
+
+/** Runs `job` when the main thread is idle, at the latest in a second. */
+function whenIdle(job) {
+  if (typeof requestIdleCallback === 'function') requestIdleCallback(job, { timeout: 1000 });
+  else setTimeout(job, 200);
 }
 
 main().catch((err) => {

@@ -25,10 +25,15 @@ const $ = (id) => document.getElementById(id);
  * identification panel.
  */
 export function setupRigPanel({ core = null, getLink, download, identify }) {
-  const worker = startWorker(new URL('./rig-worker.js', import.meta.url), core);
-  // For the benchmark script, which reads the loop's period statistics.
-  window.__bowdenRigWorker = worker;
-  const send = (msg) => worker.postMessage(msg);
+  // The worker starts after the page's start-up (warm(), below) or at the
+  // first Connect, whichever comes first: started with the page, its
+  // modules and the core's instance competed with the first frames for the
+  // machine's cores. Before it there is no device, so nothing else is sent.
+  let worker = null;
+  const send = (msg) => {
+    if (!worker && msg.type !== 'open') return;
+    (worker ??= startRigWorker()).postMessage(msg);
+  };
   const columns = recordingColumns();
   const settings = buildRigSettings($('rig-panel'));
   const statusEl = $('rig-status');
@@ -95,7 +100,19 @@ export function setupRigPanel({ core = null, getLink, download, identify }) {
     }
   }
 
-  worker.addEventListener('message', (e) => {
+  function startRigWorker() {
+    const w = startWorker(new URL('./rig-worker.js', import.meta.url), core);
+    // For the benchmark script, which reads the loop's period statistics.
+    window.__bowdenRigWorker = w;
+    w.addEventListener('message', onMessage);
+    w.addEventListener('error', (e) => {
+      say(`The hardware worker failed: ${e.message}. Motor off was requested.`, true);
+      send({ type: 'stop' });
+    });
+    return w;
+  }
+
+  function onMessage(e) {
     const m = e.data;
     if (m.type === 'state') {
       // New rows first: the state that comes with them may end the run.
@@ -106,11 +123,7 @@ export function setupRigPanel({ core = null, getLink, download, identify }) {
     else if (m.type === 'csv') download('bowden-rig-run.csv', m.text, 'text/csv');
     else if (m.type === 'refused') say(`Refused (${m.request}): ${m.message}`, true);
     else if (m.type === 'error') say(m.message, true);
-  });
-  worker.addEventListener('error', (e) => {
-    say(`The hardware worker failed: ${e.message}. Motor off was requested.`, true);
-    send({ type: 'stop' });
-  });
+  }
 
   async function connect() {
     status.reset();
@@ -231,5 +244,16 @@ export function setupRigPanel({ core = null, getLink, download, identify }) {
   });
 
   buttons();
-  return { worker, get lastStatus() { return lastStatus; } };
+  return {
+    /** Starts the worker now, if no Connect has yet. */
+    warm() {
+      worker ??= startRigWorker();
+    },
+    get worker() {
+      return worker;
+    },
+    get lastStatus() {
+      return lastStatus;
+    },
+  };
 }
