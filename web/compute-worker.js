@@ -7,6 +7,13 @@ import init, { amplitudeRatio, calibrationDescend, calibrationFinish, calibratio
 // The core: the page's compiled module when its first message hands one
 // over (compute-pool.js's startWorker), else fetched and compiled here.
 let ready = null;
+// A core that failed to load fails its job with the reason, and the next job
+// tries again.
+const load = (options) =>
+  init(options).catch((err) => {
+    ready = null;
+    throw new Error(`the compute worker could not load the core: ${err?.message ?? err}`);
+  });
 
 /** The job's result, or a throw with the core's message. */
 function perform(job) {
@@ -54,10 +61,10 @@ function perform(job) {
 
 self.addEventListener('message', async (event) => {
   if (event.data.wasmModule) {
-    ready = init({ module_or_path: event.data.wasmModule });
+    ready = load({ module_or_path: event.data.wasmModule });
     return;
   }
-  ready ??= init();
+  ready ??= load();
   const { id, job } = event.data;
   try {
     await ready;

@@ -15,10 +15,17 @@ let wasmMemory = null;
 // at the page's load: a page that never connects a rig pays nothing here.
 let wasmModule = null;
 let ready = null;
+// A core that failed to load is tried again at the next open.
 const loadCore = () =>
-  (ready ??= init(wasmModule ? { module_or_path: wasmModule } : undefined).then((exports) => {
-    wasmMemory = exports.memory;
-  }));
+  (ready ??= init(wasmModule ? { module_or_path: wasmModule } : undefined).then(
+    (exports) => {
+      wasmMemory = exports.memory;
+    },
+    (err) => {
+      ready = null;
+      throw new Error(`the hardware worker could not load the core: ${err?.message ?? err}`);
+    },
+  ));
 let rig = null;
 let virtualRig = null;
 let port = null;
