@@ -93,15 +93,35 @@ const yieldTask = () =>
         channel.port2.postMessage(null);
       });
 
+/**
+ * Resolves after the next frame is painted (a task queued from its
+ * requestAnimationFrame), or in 100 ms in a tab that paints no frames.
+ */
+const nextFrame = () =>
+  new Promise((resolve) => {
+    requestAnimationFrame(() => setTimeout(resolve, 0));
+    setTimeout(resolve, 100);
+  });
+
 /** Gives plot `name` its data, drawn now if it is on screen, else when it is. */
 function setPlotData(name, data) {
+  if (!plots[name]) {
+    // Not built yet (the page's first run comes before its plots): the
+    // plot is built with it.
+    firstData[name] = data;
+    return;
+  }
   onScreen.when(plots[name].root, 'data', () => plots[name].setData(data));
 }
 
 /** Redraws plot `name` (its marker moved), now or when it comes on screen. */
 function redrawPlot(name) {
+  if (!plots[name]) return;
   onScreen.when(plots[name].root, 'redraw', () => plots[name].redraw(false, false));
 }
+
+// The first run's data of the plots not yet built.
+const firstData = {};
 
 function updatePlots() {
   const c = cols;
@@ -128,6 +148,8 @@ function updateFig2() {
 function rebuildPlots() {
   for (const [name, make] of Object.entries(PLOT_MAKERS)) {
     const old = plots[name];
+    // Not built yet: it will be, at the new scale.
+    if (!old) continue;
     const data = old.data;
     onScreen.forget(old.root);
     old.destroy();
@@ -135,7 +157,7 @@ function rebuildPlots() {
     onScreen.watch(plots[name].root);
     if (data && data.length && data[0] !== undefined) setPlotData(name, data);
   }
-  plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
+  if (plots.theta) plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
   if (plots.compare) {
     const data = plots.compare.data;
     plots.compare.destroy();
@@ -229,6 +251,7 @@ function drawFrameNow() {
   mechanism.draw(mechanismFrame(sim, cols, i, tensionScaleN));
   $('scrub').value = String(i);
   $('time-readout').textContent = `t = ${cols.t[i].toFixed(3)} s`;
+  if (!plots.theta) return;
   onScreen.when(plots.theta.root, 'cursor', () => {
     // Run later, when the plot scrolls in: moving the cursor must not move
     // the animation back (followCursor).
@@ -582,17 +605,9 @@ async function main() {
   sim = new Sim();
   const table = params();
   mechanism = new Mechanism($('mechanism'));
-  // A plot a task: building them all at once would hold the main thread
-  // for longer than an input may wait.
   plots = {};
   onScreen = new OnScreen();
   window.addEventListener('beforeprint', () => onScreen.flush());
-  for (const [name, make] of Object.entries(PLOT_MAKERS)) {
-    plots[name] = make();
-    onScreen.watch(plots[name].root);
-    await yieldTask();
-  }
-  plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
   refreshControls = buildControls($('controls'), table, { onChange, getValue: (key) => sim.get(key) });
   // Each step of the set-up a task of its own, for the same reason: together
   // the steps below held the main thread for over 50 ms on a cold load.
@@ -610,6 +625,17 @@ async function main() {
   const loaded = loadFromUrl();
   await yieldTask();
   if (loaded) simulate();
+  // The plots after the first run, a plot a task, each built with its data:
+  // its first draw is then part of its building, where drawing the first
+  // run into plots already built held the main thread for over 50 ms.
+  for (const [name, make] of Object.entries(PLOT_MAKERS)) {
+    await nextFrame();
+    plots[name] = make();
+    onScreen.watch(plots[name].root);
+    if (firstData[name]) plots[name].setData(firstData[name]);
+    delete firstData[name];
+  }
+  plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
   // A page that says it is ready shows its run's link already, not a
   // quarter of a second later.
   if (loaded && !keepLinkUntilEdit) followAddress.now();
