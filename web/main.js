@@ -625,15 +625,20 @@ async function main() {
   const loaded = loadFromUrl();
   await yieldTask();
   if (loaded) simulate();
-  // The plots after the first run, a plot a task, each built with its data:
-  // its first draw is then part of its building, where drawing the first
-  // run into plots already built held the main thread for over 50 ms.
+  // The plots after the first run, each built with its data, a plot a
+  // frame: its first draw is then part of its building. Drawing the first
+  // run into plots already built was one task of several draws, and plots
+  // built within one frame made that frame's rendering long (the
+  // compositor takes every new canvas at once): each over 50 ms.
   for (const [name, make] of Object.entries(PLOT_MAKERS)) {
     await nextFrame();
     plots[name] = make();
     onScreen.watch(plots[name].root);
     if (firstData[name]) plots[name].setData(firstData[name]);
     delete firstData[name];
+    // For the benchmark script: the first plot (θ) is on the page, with
+    // the run.
+    if (name === 'theta') performance.mark('bowden-first-plot');
   }
   plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
   // A page that says it is ready shows its run's link already, not a
@@ -641,7 +646,6 @@ async function main() {
   if (loaded && !keepLinkUntilEdit) followAddress.now();
   await yieldTask();
   wire();
-  performance.mark('bowden-first-plot');
   requestAnimationFrame(tick);
   await yieldTask();
   const identify = setupIdentify({ pool, open: openFragment });
