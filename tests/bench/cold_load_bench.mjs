@@ -34,7 +34,9 @@ for (let i = 0; i < loads; i++) {
       }));
       await page.waitForTimeout(800);
       const tasks = await longTaskMs(page);
-      longest[url].push(tasks.length ? Math.round(Math.max(...tasks)) : 0);
+      // Every entry is over 50 ms (the browser reports no other); a tenth
+      // of a millisecond, so that 50.3 ms does not print as 50.
+      longest[url].push(tasks.length ? Math.round(Math.max(...tasks) * 10) / 10 : 0);
     } finally {
       await browser.close();
     }
@@ -43,6 +45,6 @@ for (let i = 0; i < loads; i++) {
 for (const url of urls) {
   const xs = longest[url];
   const sorted = [...xs].sort((a, b) => a - b);
-  const over = xs.filter((x) => x > 50).length;
+  const over = xs.filter((x) => x > 0).length;
   console.log(`${url}: longest task per load (ms) ${xs.join(', ')}; median ${sorted[Math.floor(xs.length / 2)]}, worst ${sorted.at(-1)}, ${over} of ${xs.length} loads over 50 ms`);
 }
