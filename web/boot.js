@@ -20,7 +20,10 @@ function start() {
 }
 
 // After the first frame: a task queued from requestAnimationFrame runs once
-// that frame is painted. A tab in the background paints no frames, so a
-// timer starts it there.
-requestAnimationFrame(() => setTimeout(start, 0));
-setTimeout(start, 250);
+// that frame is painted. A tab in the background paints no frames: there it
+// starts at once, and a timer starts it if no frame comes.
+if (document.visibilityState === 'hidden') start();
+else {
+  requestAnimationFrame(() => setTimeout(start, 0));
+  setTimeout(start, 250);
+}

@@ -62,6 +62,8 @@ function perform(job) {
 self.addEventListener('message', async (event) => {
   if (event.data.wasmModule) {
     ready = load({ module_or_path: event.data.wasmModule });
+    // Its failure is the first job's to report (no job may come).
+    ready.catch(() => {});
     return;
   }
   ready ??= load();

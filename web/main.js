@@ -95,13 +95,23 @@ const yieldTask = () =>
 
 /**
  * Resolves after the next frame is painted (a task queued from its
- * requestAnimationFrame), or in 100 ms in a tab that paints no frames.
+ * requestAnimationFrame), or in 100 ms if no frame comes. A hidden tab
+ * paints no frames and stretches its timers to a second, so there it is
+ * the next task.
  */
 const nextFrame = () =>
-  new Promise((resolve) => {
-    requestAnimationFrame(() => setTimeout(resolve, 0));
-    setTimeout(resolve, 100);
-  });
+  document.visibilityState === 'hidden'
+    ? yieldTask()
+    : new Promise((resolve) => {
+        requestAnimationFrame(() => setTimeout(resolve, 0));
+        setTimeout(resolve, 100);
+      });
+
+/** Hovering θ moves the animation (followCursor): hooked once per θ plot. */
+function hookCursor() {
+  const hooks = (plots.theta.hooks.setCursor ??= []);
+  if (!hooks.includes(followCursor)) hooks.push(followCursor);
+}
 
 /** Gives plot `name` its data, drawn now if it is on screen, else when it is. */
 function setPlotData(name, data) {
@@ -157,7 +167,7 @@ function rebuildPlots() {
     onScreen.watch(plots[name].root);
     if (data && data.length && data[0] !== undefined) setPlotData(name, data);
   }
-  if (plots.theta) plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
+  if (plots.theta) hookCursor();
   if (plots.compare) {
     const data = plots.compare.data;
     plots.compare.destroy();
@@ -572,12 +582,20 @@ function wire() {
       $(button.dataset.close).hidden = true;
     });
   }
-  window.addEventListener('hashchange', () => {
-    const fragment = fragmentOf(location);
-    if (fragment === sim.link()) return;
-    if (lessonPanel?.active && fragment === lessonPanel.fragmentFor(sim.link())) return;
-    if (loadFromUrl()) simulate();
-  });
+  window.addEventListener('hashchange', followHash);
+}
+
+/**
+ * Opens the address's run when it is not the page's own (the page writes
+ * its link there as the run changes). Whether a run was loaded.
+ */
+function followHash() {
+  const fragment = fragmentOf(location);
+  if (fragment === sim.link()) return false;
+  if (lessonPanel?.active && fragment === lessonPanel.fragmentFor(sim.link())) return false;
+  const loaded = loadFromUrl();
+  if (loaded) simulate();
+  return loaded;
 }
 
 /**
@@ -622,7 +640,8 @@ async function main() {
   setupPresets(presets(), openPreset);
   presentation = new Presentation({ rebuild: rebuildPlots, mechanism });
   await yieldTask();
-  const loaded = loadFromUrl();
+  const hashAtLoad = location.hash;
+  let loaded = loadFromUrl();
   await yieldTask();
   if (loaded) simulate();
   // The plots after the first run, each built with its data, a plot a
@@ -640,7 +659,12 @@ async function main() {
     // the run.
     if (name === 'theta') performance.mark('bowden-first-plot');
   }
-  plots.theta.hooks.setCursor = [...(plots.theta.hooks.setCursor ?? []), followCursor];
+  hookCursor();
+  // An address that changed while the plots were built (Back, a link typed
+  // in) is not yet followed (wire() is below): its run, not the old one.
+  if (location.hash !== hashAtLoad && followHash()) loaded = true;
+  // The first run's frame placed no cursor: θ was not built yet.
+  if (cols) drawFrame();
   // A page that says it is ready shows its run's link already, not a
   // quarter of a second later.
   if (loaded && !keepLinkUntilEdit) followAddress.now();

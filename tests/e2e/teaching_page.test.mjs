@@ -517,6 +517,36 @@ test('Fig. 6, Table I and Compare run in the workers: the main thread has no lon
   await page.close();
 });
 
+test('an address changed while the page is still starting wins: its run is shown and the address stays', async () => {
+  const page = await shared.browser.context.newPage();
+  const errors = collectErrors(page);
+  // The moment the first run shows its digest, before the page's plots are
+  // built and its handlers wired, the address changes (as Back or a typed
+  // link would change it).
+  await page.addInitScript(() => {
+    addEventListener('DOMContentLoaded', () => {
+      const digest = document.getElementById('digest');
+      new MutationObserver((_, observer) => {
+        observer.disconnect();
+        window.__changedWhileReady = document.body.dataset.ready;
+        location.hash = 'v=3&phi_deg=270';
+      }).observe(digest, { childList: true, characterData: true, subtree: true });
+    });
+  });
+  await goto(page, `${BASE_URL}#v=3&phi_deg=90`);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+  // It did change during the start-up.
+  assert.equal(await page.evaluate(() => window.__changedWhileReady), undefined);
+  await page.waitForFunction(() => document.getElementById('param-phi_deg').value === '270', null, { timeout: 5000 });
+  // Past the address's follow-up (4 times a second): it still names 270.
+  await page.waitForTimeout(600);
+  assert.match(await page.evaluate(() => location.hash), /phi_deg=270/);
+  const expected = JSON.parse(cli(['run', '--link', '#v=3&phi_deg=270']));
+  assert.equal(await page.locator('#digest').textContent(), expected.digest);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('the page compiles its wasm once: the compute workers and the rig worker are handed the module, not the file', async () => {
   const page = await shared.browser.context.newPage();
   const errors = collectErrors(page);
