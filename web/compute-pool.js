@@ -31,12 +31,17 @@ export function startWorker(url, wasmModule = null) {
   return worker;
 }
 
+/**
+ * The pool's worker factory: module workers of compute-worker.js, handed
+ * `wasmModule` when given, else each compiling its own core.
+ */
+export function computeWorkers(wasmModule = null) {
+  return () => startWorker(new URL('./compute-worker.js', import.meta.url), wasmModule);
+}
+
 export class ComputePool {
-  /**
-   * `makeWorker()` starts one worker; by default a module worker of
-   * compute-worker.js, compiling its own core.
-   */
-  constructor(size = poolSize(), makeWorker = () => startWorker(new URL('./compute-worker.js', import.meta.url))) {
+  /** `makeWorker()` starts one worker (by default, computeWorkers()'s). */
+  constructor(size = poolSize(), makeWorker = computeWorkers()) {
     this.size = size;
     this.makeWorker = makeWorker;
     this.workers = [];

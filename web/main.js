@@ -3,7 +3,7 @@
 // from the core to the DOM; it computes none of them.
 
 import init, { checkBudget, fig2Marker, fig6Points, figure, lessonLink, lessons, paperTable1, params, presets, Sim } from '../pkg/bowden_wasm.js';
-import { Cancelled, ComputePool, poolSize, startWorker } from './compute-pool.js';
+import { Cancelled, ComputePool, computeWorkers, poolSize } from './compute-pool.js';
 import { OnScreen } from './on-screen.js';
 import { setupCalibration } from './calibration.js';
 import { buildControls } from './controls.js';
@@ -619,7 +619,7 @@ async function compileCore() {
 async function main() {
   const core = await compileCore();
   await init({ module_or_path: core });
-  pool = new ComputePool(poolSize(), () => startWorker(new URL('./compute-worker.js', import.meta.url), core));
+  pool = new ComputePool(poolSize(), computeWorkers(core));
   sim = new Sim();
   const table = params();
   mechanism = new Mechanism($('mechanism'));
