@@ -649,8 +649,10 @@ with the trend rows. The paper's numbers are those of a loop that reads the
 angle within its period (an inference from this fit, not something the paper
 states), and the rig reads it so by default (`angle_read=fresh`): each period
 reads state 2 (0x9C) and commands on its reply. The defaults' step, driven
-by `bowden drive` over the virtual rig's pty, then ends at 60.06°, and at
-52.96° on replies (a rig test pins both).
+by `bowden drive` over the virtual rig's pty, then ends at 59.97°, and at
+50.46° on replies (one run each at the v=4 defaults; 60.09° and 53.25° at
+v=3's; a pty's timing moves the last digits from run to run, and a rig test
+holds the first within 0.5° of the target and the second over 2° short).
 
 ";
 const NOISE_NOTES: &str = "The AMT102 is a capacitive quadrature encoder: it reads whole counts and
