@@ -16,7 +16,7 @@ export const EMBED_SIZES = [
 ];
 
 /**
- * The embed page's URL for `link` (a `v=4&…` fragment) showing `plot`,
+ * The embed page's URL for `link` (a `v=3&…` fragment) showing `plot`,
  * resolved against `pageHref`, the address of the page that asks: a site
  * served from a folder embeds from that folder.
  */

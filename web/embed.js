@@ -1,5 +1,5 @@
 // The embed page: one link's run, animated, with one plot, Play, φ and the
-// controller, for a frame in another site (embed.html#v=4&…). It reads the
+// controller, for a frame in another site (embed.html#v=3&…). It reads the
 // link as the full page does and shows the same numbers; it has no rig
 // panel and no code that reaches Web Serial or WebUSB, and its server
 // denies both (Permissions-Policy serial=(), usb=()).

@@ -66,7 +66,7 @@ export function setupIdentify({ pool, open }) {
     const input = document.createElement('input');
     input.type = 'text';
     input.value = entry.link;
-    input.placeholder = 'v=4&exp=ident&dur_s=17&phi_deg=90';
+    input.placeholder = 'v=3&exp=ident&dur_s=17&phi_deg=90';
     input.setAttribute('aria-label', `What is known of ${name}: its link`);
     input.addEventListener('change', () => {
       entry.link = input.value.trim();

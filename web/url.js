@@ -35,7 +35,7 @@ export function addressFollower(getLink, ms = 250) {
   return follow;
 }
 
-/** The page URL for `link` (a canonical `v=4&…` fragment), on `base`. */
+/** The page URL for `link` (a canonical `v=3&…` fragment), on `base`. */
 export function urlFor(base, link) {
   const u = new URL(base);
   u.hash = link;

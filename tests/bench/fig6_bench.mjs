@@ -6,7 +6,7 @@
 //   cargo xtask dist && node tests/bench/fig6_bench.mjs [pkg folder …]
 //
 // Each folder holds bowden_wasm.js and its .wasm (default: target/site/pkg).
-// For each build: the whole figure (`figure('fig6', 'v=4')`, one thread),
+// For each build: the whole figure (`figure('fig6', 'v=3')`, one thread),
 // the same 48 runs as the page's workers take them (`amplitudeRatio`, one
 // after another: the pool's total work), and a digest of the figure's CSV,
 // to tell which builds give the same bits. The targets are in
@@ -28,9 +28,9 @@ for (const dir of dirs) {
   const [freqs, phis] = pkg.fig6Points();
   builds.push({
     dir,
-    digest: createHash('sha256').update(JSON.stringify(pkg.figure('fig6', 'v=4'))).digest('hex').slice(0, 16),
-    whole: () => pkg.figure('fig6', 'v=4'),
-    jobs: () => phis.forEach((phi) => freqs.forEach((f) => pkg.amplitudeRatio('v=4', phi, f))),
+    digest: createHash('sha256').update(JSON.stringify(pkg.figure('fig6', 'v=3'))).digest('hex').slice(0, 16),
+    whole: () => pkg.figure('fig6', 'v=3'),
+    jobs: () => phis.forEach((phi) => freqs.forEach((f) => pkg.amplitudeRatio('v=3', phi, f))),
     ms: { whole: [], jobs: [] },
   });
 }

@@ -20,7 +20,7 @@ import { chromium } from 'playwright-core';
 const url = process.argv[2] ?? process.env.BOWDEN_URL ?? 'http://127.0.0.1:8000/';
 const runs = Number(process.argv[3] ?? 5);
 const cli = process.env.BOWDEN_CLI ?? 'target/release/bowden';
-const told = (phi) => `v=4&model=rigid&exp=ident&dur_s=17&jitter_ms=0&phi_deg=${phi}`;
+const told = (phi) => `v=3&model=rigid&exp=ident&dur_s=17&jitter_ms=0&phi_deg=${phi}`;
 const stats = (xs) => {
   const s = [...xs].sort((a, b) => a - b);
   return `min ${s[0].toFixed(0)} ms, median ${s[Math.floor(s.length / 2)].toFixed(0)} ms, max ${s[s.length - 1].toFixed(0)} ms`;

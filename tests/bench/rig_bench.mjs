@@ -59,7 +59,7 @@ async function nativeRun(secs) {
       rig.once('exit', (code) => reject(new Error(`bowden rig --pty exited (${code}) before naming its tty`)));
     });
     const out = join(profile, 'native.csv');
-    const drive = spawn(cli, ['drive', '--port', tty.trim(), '--adapter', 'slcan', '--link', `v=4&dur_s=${secs}`, '--out', out], { stdio: ['ignore', 'pipe', 'pipe'] });
+    const drive = spawn(cli, ['drive', '--port', tty.trim(), '--adapter', 'slcan', '--link', `v=3&dur_s=${secs}`, '--out', out], { stdio: ['ignore', 'pipe', 'pipe'] });
     let text = '';
     drive.stdout.on('data', (d) => (text += d));
     drive.stderr.on('data', (d) => (text += d));
@@ -87,7 +87,7 @@ try {
   );
   const page = await context.newPage();
   const cdp = await context.newCDPSession(page);
-  await page.goto(`${url}#v=4&dur_s=${seconds}`);
+  await page.goto(`${url}#v=3&dur_s=${seconds}`);
   await page.waitForSelector('body[data-ready="true"]');
   const state = (s) => page.waitForFunction((x) => document.getElementById('rig-panel').dataset.state === x, s, { timeout: 10000 });
   await page.click('#rig-connect');
@@ -208,8 +208,8 @@ try {
 const pkg = new URL('../../target/site/pkg/', import.meta.url);
 const wasm = await import(new URL('bowden_wasm.js', pkg));
 await wasm.default({ module_or_path: readFileSync(new URL('bowden_wasm_bg.wasm', pkg)) });
-const rig = new wasm.Rig('v=4&dur_s=60', 'slcan', 1);
-const device = new wasm.VirtualRig('v=4&dur_s=60', 'slcan', 1);
+const rig = new wasm.Rig('v=3&dur_s=60', 'slcan', 1);
+const device = new wasm.VirtualRig('v=3&dur_s=60', 'slcan', 1);
 let t = 0;
 const costs = [];
 const pump = (timed) => {

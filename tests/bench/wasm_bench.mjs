@@ -52,7 +52,7 @@ function fmt(x, digits) {
 function referenceCheck(Sim) {
   for (const obs of ['sto_explicit', 'sto_implicit']) {
     const sim = new Sim();
-    sim.loadLink(`v=4&model=rigid&phi_deg=180&obs=${obs}&noise_counts=0&jitter_ms=0`);
+    sim.loadLink(`v=3&model=rigid&phi_deg=180&obs=${obs}&noise_counts=0&jitter_ms=0`);
     sim.run();
     const core = sim.column('theta_s_rad');
     const [, , theta] = runRigid(rigidScenario((k) => sim.get(k)));
@@ -78,7 +78,7 @@ async function main() {
   const { Sim, table1, figure } = pkg;
 
   // The default scenario as the build itself reports it (its sub-steps are
-  // whole at the defaults: h = 5 ms of 0.2 ms sub-steps).
+  // whole at the defaults: h = 5 ms of 0.1 ms sub-steps).
   const probe = new Sim();
   const durS = Number(probe.get('dur_s'));
   const substeps = Math.round((durS * 1e3) / Number(probe.get('plant_dt_ms')));
@@ -89,7 +89,7 @@ async function main() {
     [
       { f: () => new Sim().free(), every: 1 },
       { f: () => probe.run(), every: 1 },
-      { f: () => table1('v=4'), every: 8 },
+      { f: () => table1('v=3'), every: 8 },
     ],
     { warmup: 16, rounds: 320 },
   );
@@ -105,13 +105,13 @@ async function main() {
       for (const phi of [0, 90, 180, 360]) CELLS.push({ model, ctrl, phi });
     }
   }
-  // The twisting cells also at the v=3 defaults (the 0.1 ms sub-step), in the same rounds, which
+  // The twisting cells also at the v=2 defaults, in the same rounds, which
   // tells the defaults' share of a change in these figures from the
   // machine's (docs/BENCHMARKS.md).
   for (const model of ['two_mass', 'rigid']) {
-    for (const phi of [0, 90, 180, 360]) CELLS.push({ model, ctrl: 'twisting', phi, v: 3 });
+    for (const phi of [0, 90, 180, 360]) CELLS.push({ model, ctrl: 'twisting', phi, v: 2 });
   }
-  const cellLink = ({ model, ctrl, phi, v = 4 }) => `v=${v}${model === 'rigid' ? '&model=rigid' : ''}${phi ? `&phi_deg=${phi}` : ''}${ctrl === 'twisting' ? '' : `&ctrl=${ctrl}`}`;
+  const cellLink = ({ model, ctrl, phi, v = 3 }) => `v=${v}${model === 'rigid' ? '&model=rigid' : ''}${phi ? `&phi_deg=${phi}` : ''}${ctrl === 'twisting' ? '' : `&ctrl=${ctrl}`}`;
   const sims = CELLS.map((cell) => {
     const sim = new Sim();
     const errors = sim.loadLink(cellLink(cell));
@@ -123,7 +123,7 @@ async function main() {
   // The rigid φ > 0 twisting cells beside the plain-JavaScript loop of the
   // same steps, in alternating rounds in this one process.
   const rigidCells = CELLS.map((c, i) => ({ ...c, i })).filter((c) => c.model === 'rigid' && c.ctrl === 'twisting' && c.phi > 0);
-  const current = (c) => (c.v ?? 4) === 4;
+  const v3 = (c) => (c.v ?? 3) === 3;
   const jsScenarios = rigidCells.map((c) => rigidScenario((k) => sims[c.i].get(k)));
   const pairs = timeInTurn(
     rigidCells.flatMap((c, j) => [
@@ -134,7 +134,7 @@ async function main() {
   );
 
   // The whole Fig. 6 sweep (48 sine runs) and the whole Table I.
-  const [fig6Ms] = timeInTurn([{ f: () => figure('fig6', 'v=4'), every: 1 }], { warmup: 1, rounds: 5 });
+  const [fig6Ms] = timeInTurn([{ f: () => figure('fig6', 'v=3'), every: 1 }], { warmup: 1, rounds: 5 });
 
   const realTime = (m) => durS / (m * 1e-3);
   console.log('Every Table I cell (3 s, 60° step), median of 60 rounds in turn:');
@@ -142,13 +142,13 @@ async function main() {
   console.log('| model | controller | φ | median ms | real-time factor | target |');
   console.log('|---|---|---:|---:|---:|---|');
   CELLS.forEach((c, i) => {
-    if (!current(c)) return;
+    if (!v3(c)) return;
     const m = quantile(cellMs[i], 0.5);
     const target = c.model === 'two_mass' ? `≥ 3000×: ${realTime(m) >= 3000 ? 'yes' : 'no'}` : '';
     console.log(`| ${c.model} | ${c.ctrl} | ${c.phi}° | ${fmt(m, 3)} | ${realTime(m).toFixed(0)}× | ${target} |`);
   });
   for (const model of ['two_mass', 'rigid']) {
-    const idx = CELLS.map((c, i) => [c, i]).filter(([c]) => c.model === model && current(c)).map(([, i]) => i);
+    const idx = CELLS.map((c, i) => [c, i]).filter(([c]) => c.model === model && v3(c)).map(([, i]) => i);
     const total = idx.reduce((sum, i) => sum + quantile(cellMs[i], 0.5), 0);
     const worst = Math.max(...idx.map((i) => quantile(cellMs[i], 0.5)));
     console.log(`| ${model} | the 12 cells, mix | | ${fmt(total / idx.length, 3)} mean | ${realTime(total / idx.length).toFixed(0)}× (slowest ${realTime(worst).toFixed(0)}×) | |`);
@@ -161,16 +161,16 @@ async function main() {
   rigidCells.forEach((c, j) => {
     const w = quantile(pairs[2 * j], 0.5);
     const p = quantile(pairs[2 * j + 1], 0.5);
-    console.log(`| v=${c.v ?? 4} | ${c.phi}° | ${fmt(w, 3)} | ${fmt(p, 3)} | ${fmt(p / w, 2)} | ${p / w >= 2 ? 'yes' : 'no'} |`);
+    console.log(`| v=${c.v ?? 3} | ${c.phi}° | ${fmt(w, 3)} | ${fmt(p, 3)} | ${fmt(p / w, 2)} | ${p / w >= 2 ? 'yes' : 'no'} |`);
   });
   console.log();
-  console.log('The twisting cells at the v=3 and v=4 defaults, in the same rounds:');
+  console.log('The twisting cells at the v=2 and v=3 defaults, in the same rounds:');
   console.log();
-  console.log('| model | φ | v=3 median ms | v=4 median ms | v=4 / v=3 |');
+  console.log('| model | φ | v=2 median ms | v=3 median ms | v=3 / v=2 |');
   console.log('|---|---:|---:|---:|---:|');
   CELLS.forEach((c, i) => {
-    if (current(c)) return;
-    const j = CELLS.findIndex((d) => current(d) && d.model === c.model && d.ctrl === c.ctrl && d.phi === c.phi);
+    if (v3(c)) return;
+    const j = CELLS.findIndex((d) => v3(d) && d.model === c.model && d.ctrl === c.ctrl && d.phi === c.phi);
     const [m2, m3] = [quantile(cellMs[i], 0.5), quantile(cellMs[j], 0.5)];
     console.log(`| ${c.model} | ${c.phi}° | ${fmt(m2, 3)} | ${fmt(m3, 3)} | ${fmt(m3 / m2, 2)} |`);
   });
@@ -185,7 +185,7 @@ async function main() {
       ['≥ 3000× real time', (m) => realTime(m) >= 3000],
       ['≤ 4 ms', (m) => m <= 4],
     ]],
-    ["`table1('v=4')` (12 step runs + 2 sine runs)", table, false, [['≤ 100 ms', (m) => m <= 100]]],
+    ["`table1('v=3')` (12 step runs + 2 sine runs)", table, false, [['≤ 100 ms', (m) => m <= 100]]],
   ];
   console.log(`Node ${process.version}, ${new Date().toISOString().slice(0, 10)}; ` +
     `default run: ${periods} control periods, ${substeps} plant sub-steps, digest ${digest}`);

@@ -82,7 +82,7 @@ test("every citation of a doc on the page opens a section that exists", async ()
 
 test("a ✗ trend's link lands on the report's section on that trend, at the defaults and where other trends fail", async () => {
   const failing = {};
-  for (const fragment of ['', '#v=4&obs=sto_implicit']) {
+  for (const fragment of ['', '#v=3&obs=sto_implicit']) {
     const { page, errors } = await open(`${BASE_URL}${fragment}`);
     await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
     await page.click('#reproduce');
@@ -112,7 +112,7 @@ test("a ✗ trend's link lands on the report's section on that trend, at the def
   }
   // Under the implicit observer, trends that hold at the defaults fail:
   // their anchors are on the report's rows, not on a reason.
-  const onlyImplicit = failing['#v=4&obs=sto_implicit'].filter((k) => !failing[''].includes(k));
+  const onlyImplicit = failing['#v=3&obs=sto_implicit'].filter((k) => !failing[''].includes(k));
   assert.ok(onlyImplicit.length > 0, JSON.stringify(failing));
 });
 

@@ -77,7 +77,7 @@ async function metrics(frame) {
 const canvasSnap = (frame) => frame.evaluate(() => document.getElementById('mechanism').toDataURL());
 
 test('another site frames the embed page: it plays, and shows the digest and metrics the CLI gives for its link', async () => {
-  const link = 'v=4&phi_deg=90&load_kg=0.25&ctrl=pid';
+  const link = 'v=3&phi_deg=90&load_kg=0.25&ctrl=pid';
   const { page, frame, errors } = await framed(`${BASE_URL}embed.html#${link}`);
   const fromCli = JSON.parse(cli(['run', '--link', link]));
   assert.equal(await frame.textContent('#digest'), fromCli.digest);
@@ -101,13 +101,13 @@ test('another site frames the embed page: it plays, and shows the digest and met
   // φ in the frame re-simulates: the frame's address and digest follow.
   await frame.fill('#param-phi_deg', '360');
   await frame.dispatchEvent('#param-phi_deg', 'change');
-  const edited = 'v=4&phi_deg=360&load_kg=0.25&ctrl=pid';
+  const edited = 'v=3&phi_deg=360&load_kg=0.25&ctrl=pid';
   await frame.waitForFunction((l) => location.hash === `#${l}`, edited);
   assert.equal(await frame.textContent('#digest'), JSON.parse(cli(['run', '--link', edited])).digest);
   assert.equal(await frame.getAttribute('#open-full', 'href'), `${BASE_URL}#${edited}`);
   // The controller menu too.
   await frame.selectOption('#param-ctrl', 'twisting');
-  const twisting = 'v=4&phi_deg=360&load_kg=0.25';
+  const twisting = 'v=3&phi_deg=360&load_kg=0.25';
   await frame.waitForFunction((l) => location.hash === `#${l}`, twisting);
   assert.equal(await frame.textContent('#digest'), JSON.parse(cli(['run', '--link', twisting])).digest);
   // A dragged slider re-simulates at every step; the address follows
@@ -116,7 +116,7 @@ test('another site frames the embed page: it plays, and shows the digest and met
   for (let i = 0; i < 40; i++) await page.keyboard.press('ArrowRight');
   const phi = await frame.inputValue('#param-phi_deg');
   assert.ok(Number(phi) > 360, phi);
-  const dragged = `v=4&phi_deg=${phi}&load_kg=0.25`;
+  const dragged = `v=3&phi_deg=${phi}&load_kg=0.25`;
   await frame.waitForFunction((l) => location.hash === `#${l}`, dragged);
   assert.equal(await frame.textContent('#digest'), JSON.parse(cli(['run', '--link', dragged])).digest);
   assert.deepEqual(errors, []);
@@ -131,7 +131,7 @@ test('the full page framed by another site is refused by its frame-ancestors, wh
   });
   await goto(
     page,
-    hostPage(`<iframe id="full" src="${BASE_URL}#v=4&amp;phi_deg=90" title="full"></iframe><iframe id="embed" src="${BASE_URL}embed.html#v=4&amp;phi_deg=90" title="embed"></iframe>`),
+    hostPage(`<iframe id="full" src="${BASE_URL}#v=3&amp;phi_deg=90" title="full"></iframe><iframe id="embed" src="${BASE_URL}embed.html#v=3&amp;phi_deg=90" title="embed"></iframe>`),
   );
   await readyFrame(page, '#embed');
   const full = await (await page.$('#full')).contentFrame();
@@ -151,7 +151,7 @@ test('the embed page has no rig panel, loads no code that reaches a device, and 
     if (['script', 'worker'].includes(r.request().resourceType())) scripts.push(r);
   });
   const errors = collectErrors(page);
-  await goto(page, hostPage(`<iframe src="${BASE_URL}embed.html#v=4" allow="serial; usb" title="embed"></iframe>`));
+  await goto(page, hostPage(`<iframe src="${BASE_URL}embed.html#v=3" allow="serial; usb" title="embed"></iframe>`));
   const { frame } = await readyFrame(page);
   assert.equal(await frame.$('#rig-panel'), null);
   assert.equal(await frame.$('[id^="rig-"]'), null);
@@ -191,7 +191,7 @@ test('the embed page has no rig panel, loads no code that reaches a device, and 
 
 test("the Embed button's snippet, pasted into another site, frames the same run, and Copy copies it", async () => {
   // amp_deg: a bare `&amp_deg=` in an attribute would read as `&_deg=`.
-  const link = 'v=4&exp=sine&amp_deg=45&phi_deg=90';
+  const link = 'v=3&exp=sine&amp_deg=45&phi_deg=90';
   const page = await browser.context.newPage();
   await page.setViewportSize({ width: 1366, height: 900 });
   await browser.context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(BASE_URL).origin });
@@ -204,7 +204,7 @@ test("the Embed button's snippet, pasted into another site, frames the same run,
   const snippet = await page.inputValue('#embed-snippet');
   assert.equal(await page.getAttribute('#embed-snippet', 'readonly'), '');
   assert.match(snippet, /^<iframe src="[^"]+" width="560" height="420" title="[^"]+" loading="lazy"><\/iframe>$/);
-  assert.ok(snippet.includes(`src="${BASE_URL}embed.html#v=4&amp;exp=sine&amp;amp_deg=45&amp;phi_deg=90"`), snippet);
+  assert.ok(snippet.includes(`src="${BASE_URL}embed.html#v=3&amp;exp=sine&amp;amp_deg=45&amp;phi_deg=90"`), snippet);
   await page.click('#embed-copy');
   await page.waitForFunction(() => document.getElementById('embed-status').textContent === 'Copied.');
   assert.equal(await page.evaluate(() => navigator.clipboard.readText()), snippet);
@@ -212,7 +212,7 @@ test("the Embed button's snippet, pasted into another site, frames the same run,
   await page.selectOption('#embed-plot', 'velocity');
   await page.selectOption('#embed-size', { label: '800 × 600' });
   const velocity = await page.inputValue('#embed-snippet');
-  assert.ok(velocity.includes(`src="${BASE_URL}embed.html?plot=velocity#v=4&amp;`), velocity);
+  assert.ok(velocity.includes(`src="${BASE_URL}embed.html?plot=velocity#v=3&amp;`), velocity);
   assert.equal(await page.getAttribute('#embed-open', 'href'), `${BASE_URL}embed.html?plot=velocity#${link}`);
   await page.click('#close-embed');
   assert.equal(await page.isVisible('#embed-dialog'), false);
@@ -246,29 +246,29 @@ test('the plot key picks the embed\'s plot, and an unknown plot or a bad link sa
   const page = await browser.context.newPage();
   await page.setViewportSize({ width: 560, height: 420 });
   const errors = collectErrors(page);
-  await goto(page, `${BASE_URL}embed.html?plot=phase#v=4&phi_deg=180`);
+  await goto(page, `${BASE_URL}embed.html?plot=phase#v=3&phi_deg=180`);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
   assert.equal(await page.getAttribute('body', 'data-plot'), 'phase');
   assert.equal(await page.textContent('#plot-title'), 'Tracking error phase portrait (Fig. 3)');
   assert.equal(await page.isVisible('#link-error'), false);
-  await goto(page, `${BASE_URL}embed.html?plot=nope#v=4&phi_deg=9999&mu=0.2`);
+  await goto(page, `${BASE_URL}embed.html?plot=nope#v=3&phi_deg=9999&mu=0.2`);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
   assert.equal(await page.getAttribute('body', 'data-plot'), 'theta');
   const text = await page.textContent('#link-error');
   assert.match(text, /`phi_deg`: 9999 is out of range; allowed: 0 to 720 deg/);
   assert.match(text, /`plot` names no plot; allowed: theta, velocity, torque, phase, observer/);
   // The rest of the link runs, as on the full page.
-  assert.equal(await page.textContent('#digest'), JSON.parse(cli(['run', '--link', 'v=4&mu=0.2'])).digest);
+  assert.equal(await page.textContent('#digest'), JSON.parse(cli(['run', '--link', 'v=3&mu=0.2'])).digest);
   // The bad link stays in the address until an edit.
   await page.waitForTimeout(300);
-  assert.equal(new URL(page.url()).hash, '#v=4&phi_deg=9999&mu=0.2');
+  assert.equal(new URL(page.url()).hash, '#v=3&phi_deg=9999&mu=0.2');
   assert.deepEqual(errors, []);
   await page.close();
 });
 
 for (const colorScheme of ['light', 'dark']) {
   test(`axe-core finds no WCAG 2 A/AA violation on the embed page in a frame, or in the Embed dialog, in the ${colorScheme} theme`, async () => {
-    const { page, frame, errors } = await framed(`${BASE_URL}embed.html#v=4&phi_deg=90`, { colorScheme });
+    const { page, frame, errors } = await framed(`${BASE_URL}embed.html#v=3&phi_deg=90`, { colorScheme });
     await frame.click('#play');
     await frame.click('.embed-metrics summary');
     assert.deepEqual(await axeViolations(frame), []);
@@ -321,7 +321,7 @@ for (const colorScheme of ['light', 'dark']) {
     [800, 600],
   ]) {
     test(`the embed fills a ${width}×${height} frame without overflow or overlap in the ${colorScheme} theme (screenshot)`, async () => {
-      const { page, frame, errors } = await framed(`${BASE_URL}embed.html#v=4&phi_deg=180`, { width, height, colorScheme });
+      const { page, frame, errors } = await framed(`${BASE_URL}embed.html#v=3&phi_deg=180`, { width, height, colorScheme });
       const found = await embedLayout(frame);
       assert.ok(found.overflowX <= 0 && found.overflowY <= 0, JSON.stringify(found));
       for (const [name, b] of Object.entries(found.parts)) {
@@ -356,7 +356,7 @@ for (const colorScheme of ['light', 'dark']) {
       await page.emulateMedia({ colorScheme });
       const errors = collectErrors(page);
       await page.setViewportSize(viewport);
-      await goto(page, `${BASE_URL}#v=4&phi_deg=90&ctrl=pid`);
+      await goto(page, `${BASE_URL}#v=3&phi_deg=90&ctrl=pid`);
       await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
       await page.click('#open-embed');
       const fit = await page.evaluate(() => {

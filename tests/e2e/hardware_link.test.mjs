@@ -253,7 +253,7 @@ test('a stash left by a closed page is moved into its recording once, and an unr
   const result = await page.evaluate(async () => {
     const { openStore, STASH_PREFIX } = await import('./web/recording-store.js');
     const store = await openStore();
-    const id = await store.begin({ link: 'v=4', transport: 'test' });
+    const id = await store.begin({ link: 'v=3', transport: 'test' });
     // Rows 0–2 reached IndexedDB; the page went away with rows 3–4 in flight.
     await store.append(id, Float64Array.from([0, 1, 2, 3, 4, 5]), 2);
     const stash = { run: id, batches: [{ from: 0, ncols: 2, rows: [0, 1, 2, 3, 4, 5] }, { from: 3, ncols: 2, rows: [6, 7, 8, null] }] };
@@ -401,7 +401,7 @@ test("at a period longer than the watchdog, the worker wakes at the watchdog's d
   const errors = collectErrors(page);
   // h = 30 ms: twice the 15 ms watchdog, and under the virtual motor's own
   // 50 ms input timeout by as much again.
-  await goto(page, `${BASE_URL}#v=4&h_ms=30&dur_s=3`);
+  await goto(page, `${BASE_URL}#v=3&h_ms=30&dur_s=3`);
   await page.waitForSelector('body[data-ready="true"]');
   await page.evaluate(() => {
     window.__written = [];

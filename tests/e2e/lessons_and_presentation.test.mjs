@@ -130,10 +130,10 @@ test('the presets open each Table I cell as Table I runs it, and the figures at 
 });
 
 test('Fig. 2 marks the current φ and μ, on the curve of that μ', async () => {
-  const { page, errors } = await open('#v=4&phi_deg=90&mu=0.15');
+  const { page, errors } = await open('#v=3&phi_deg=90&mu=0.15');
   const [x, y] = (await page.getAttribute('#plot-fig2', 'data-marker')).split(',').map(Number);
   assert.equal(x, 90);
-  const fig = cli(['figure', 'fig2', '--link', 'v=4&phi_deg=90&mu=0.15']).trim().split('\n');
+  const fig = cli(['figure', 'fig2', '--link', 'v=3&phi_deg=90&mu=0.15']).trim().split('\n');
   const head = fig[0].split(',');
   const row = fig.slice(1).map((l) => l.split(',').map(Number)).find((r) => r[0] === 90);
   assert.equal(y, row[head.indexOf('w_mu_0.15_rad_s2')]);
@@ -150,7 +150,7 @@ test('Fig. 2 marks the current φ and μ, on the curve of that μ', async () => 
 });
 
 test('presentation mode: 18 px ticks, larger drawing labels, a high-contrast palette and full screen; P toggles it', async () => {
-  const { page, errors } = await open('#v=4&phi_deg=90', { width: 1024, height: 768 });
+  const { page, errors } = await open('#v=3&phi_deg=90', { width: 1024, height: 768 });
   const before = {
     tick: Number(await page.getAttribute('#plot-theta', 'data-tick-px')),
     label: Number(await page.getAttribute('#mechanism', 'data-label-px')),
@@ -189,7 +189,7 @@ test('the drawing’s text keeps its CSS size on a high-density screen, with a s
     const cdp = await shared.browser.context.newCDPSession(page);
     await cdp.send('Emulation.setDeviceMetricsOverride', { width: 1366, height: 900, deviceScaleFactor: 2, mobile: false });
   }
-  await goto(page, `${BASE_URL}#v=4`);
+  await goto(page, `${BASE_URL}#v=3`);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
   const m = await page.evaluate(() => {
     const c = document.getElementById('mechanism');

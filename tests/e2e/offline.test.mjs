@@ -83,7 +83,7 @@ test('after one visit the page works offline: the wasm loads, a run gives the CL
       errs.length = 0;
       const responses = [];
       p.on('response', (r) => responses.push(r));
-      await goto(p, `${BASE_URL}#v=4&phi_deg=90&ctrl=pid`);
+      await goto(p, `${BASE_URL}#v=3&phi_deg=90&ctrl=pid`);
       await p.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
       // Every file of the page came from the worker.
       assert.ok(responses.length > 10, `${responses.length} responses`);
@@ -94,12 +94,12 @@ test('after one visit the page works offline: the wasm loads, a run gives the CL
     // computes by itself after the load, and Table I below.
     await offline.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 30000 });
     // A run computes, and it is the CLI's.
-    const expected = JSON.parse(execFileSync(CLI, ['run', '--link', 'v=4&phi_deg=90&ctrl=pid'], { encoding: 'utf8' }));
+    const expected = JSON.parse(execFileSync(CLI, ['run', '--link', 'v=3&phi_deg=90&ctrl=pid'], { encoding: 'utf8' }));
     assert.equal(await offline.textContent('#digest'), expected.digest);
     await offline.fill('#param-phi_deg', '180');
     await offline.dispatchEvent('#param-phi_deg', 'change');
     await offline.waitForFunction(() => location.hash.includes('phi_deg=180'));
-    const edited = JSON.parse(execFileSync(CLI, ['run', '--link', 'v=4&phi_deg=180&ctrl=pid'], { encoding: 'utf8' }));
+    const edited = JSON.parse(execFileSync(CLI, ['run', '--link', 'v=3&phi_deg=180&ctrl=pid'], { encoding: 'utf8' }));
     await offline.waitForFunction((d) => document.getElementById('digest').textContent === d, edited.digest);
     await offline.click('#reproduce');
     await offline.waitForSelector('#table1-panel:not([hidden])', { timeout: 30000 });

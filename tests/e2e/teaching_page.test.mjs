@@ -79,7 +79,7 @@ test('changing phi re-simulates: the metrics and the URL change', async () => {
   await page.waitForFunction(() => location.hash.includes('phi_deg=180'));
   const after = await metrics(page);
   assert.notEqual(after.overshoot_deg, before.overshoot_deg);
-  assert.equal(new URL(page.url()).hash, '#v=4&phi_deg=180');
+  assert.equal(new URL(page.url()).hash, '#v=3&phi_deg=180');
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -96,15 +96,15 @@ test('a slider works from the keyboard', async () => {
   // whole degrees.
   assert.equal(await slider.inputValue(), '2');
   assert.equal(await page.inputValue('#param-phi_deg'), '1');
-  assert.equal(new URL(page.url()).hash, '#v=4&phi_deg=1');
+  assert.equal(new URL(page.url()).hash, '#v=3&phi_deg=1');
   await page.close();
 });
 
 test('a copied link opens with the identical digest and metrics, as the CLI computes', async () => {
-  const { page } = await open('#v=4&phi_deg=90&ctrl=pid&load_kg=0.25');
+  const { page } = await open('#v=3&phi_deg=90&ctrl=pid&load_kg=0.25');
   await page.click('#copy-link');
   const url = await page.inputValue('#share-url');
-  assert.match(url, /#v=4&phi_deg=90&load_kg=0\.25&ctrl=pid$/);
+  assert.match(url, /#v=3&phi_deg=90&load_kg=0\.25&ctrl=pid$/);
   const digest = await page.textContent('#digest');
   const m = await metrics(page);
   const second = await open(new URL(url).hash);
@@ -118,33 +118,33 @@ test('a copied link opens with the identical digest and metrics, as the CLI comp
 });
 
 test('the JSON export is byte for byte what the CLI prints', async () => {
-  const { page } = await open('#v=4&phi_deg=360&obs=sto_implicit');
+  const { page } = await open('#v=3&phi_deg=360&obs=sto_implicit');
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
   const text = readFileSync(await download.path(), 'utf8');
-  assert.equal(text, cli(['run', '--link', '#v=4&phi_deg=360&obs=sto_implicit']));
+  assert.equal(text, cli(['run', '--link', '#v=3&phi_deg=360&obs=sto_implicit']));
   await page.close();
 });
 
 test('the CSV export downloads with the documented columns', async () => {
-  const { page } = await open('#v=4&dur_s=1');
+  const { page } = await open('#v=3&dur_s=1');
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
   const digest = await page.textContent('#digest');
   assert.equal(download.suggestedFilename(), `bowden-${digest}.csv`);
   const text = readFileSync(await download.path(), 'utf8');
   const lines = text.trimEnd().split('\n');
   // The first line says which run it is, as the command that prints it.
-  assert.equal(lines[0], `# bowden run --link 'v=4&dur_s=1' --format csv (digest ${digest})`);
+  assert.equal(lines[0], `# bowden run --link 'v=3&dur_s=1' --format csv (digest ${digest})`);
   assert.equal(lines[1], 't_s,ref_deg,theta_s_deg,theta_m_deg,vel_hat_deg_s,vel_bd_deg_s,tau_nm,current_a');
   assert.equal(lines.length, 2 + 201);
   const [json] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
   assert.equal(json.suggestedFilename(), `bowden-${digest}.json`);
-  assert.equal(JSON.parse(readFileSync(await json.path(), 'utf8')).link, 'v=4&dur_s=1');
-  assert.equal(text, cli(['run', '--format', 'csv', '--link', 'v=4&dur_s=1']));
+  assert.equal(JSON.parse(readFileSync(await json.path(), 'utf8')).link, 'v=3&dur_s=1');
+  assert.equal(text, cli(['run', '--format', 'csv', '--link', 'v=3&dur_s=1']));
   await page.close();
 });
 
 test('a bad link names the bad keys, loads the rest, and the page still works', async () => {
-  const { page, errors } = await open('#v=4&phi_deg=9999&mu=0.2&ctrl=lqr&%3Cimg%20src%3Dx%3E=1');
+  const { page, errors } = await open('#v=3&phi_deg=9999&mu=0.2&ctrl=lqr&%3Cimg%20src%3Dx%3E=1');
   const banner = page.locator('#link-error');
   await banner.waitFor({ state: 'visible' });
   const text = await banner.textContent();
@@ -156,13 +156,13 @@ test('a bad link names the bad keys, loads the rest, and the page still works', 
   assert.equal(await page.inputValue('#param-phi_deg'), '0');
   // The bad link stays in the address bar until the user edits.
   await page.waitForTimeout(600);
-  assert.equal(new URL(page.url()).hash, '#v=4&phi_deg=9999&mu=0.2&ctrl=lqr&%3Cimg%20src%3Dx%3E=1');
+  assert.equal(new URL(page.url()).hash, '#v=3&phi_deg=9999&mu=0.2&ctrl=lqr&%3Cimg%20src%3Dx%3E=1');
   // The banner can be dismissed.
   await page.click('#link-error button.dismiss');
   assert.equal(await banner.isVisible(), false);
   await page.fill('#param-phi_deg', '90');
   await page.dispatchEvent('#param-phi_deg', 'change');
-  await page.waitForFunction(() => location.hash === '#v=4&phi_deg=90&mu=0.2');
+  await page.waitForFunction(() => location.hash === '#v=3&phi_deg=90&mu=0.2');
   assert.deepEqual(errors, []);
   await page.screenshot({ path: join(ARTIFACTS, 'bad-link.png') });
   await page.close();
@@ -189,7 +189,7 @@ test('an out-of-range number in a field shows the allowed range and changes noth
 });
 
 test('the canvas animates while playing', async () => {
-  const { page } = await open('#v=4&phi_deg=180');
+  const { page } = await open('#v=3&phi_deg=180');
   const snap = () => page.evaluate(() => document.getElementById('mechanism').toDataURL());
   const still = await snap();
   await page.click('#play');
@@ -205,7 +205,7 @@ test('the canvas animates while playing', async () => {
 });
 
 test('Compare runs the three controllers and tabulates them', async () => {
-  const { page } = await open('#v=4&phi_deg=90');
+  const { page } = await open('#v=3&phi_deg=90');
   await page.click('#compare');
   const panel = page.locator('#compare-panel');
   await panel.waitFor({ state: 'visible' });
@@ -214,7 +214,7 @@ test('Compare runs the three controllers and tabulates them', async () => {
   assert.deepEqual(head.slice(1), ['twisting', 'PID', 'adaptive (stand-in)']);
   const digests = await page.locator('#compare-table tbody tr:last-child td').allTextContents();
   assert.equal(new Set(digests).size, 3);
-  const pid = JSON.parse(cli(['run', '--link', 'v=4&phi_deg=90&ctrl=pid']));
+  const pid = JSON.parse(cli(['run', '--link', 'v=3&phi_deg=90&ctrl=pid']));
   assert.equal(digests[1], pid.digest);
   await panel.screenshot({ path: join(ARTIFACTS, 'compare.png') });
   await page.close();
@@ -225,7 +225,7 @@ for (const viewport of [
   { width: 1920, height: 1080 },
 ]) {
   test(`the page works at ${viewport.width}×${viewport.height}`, async () => {
-    const { page, errors } = await open('#v=4&phi_deg=450&load_kg=0.5', viewport);
+    const { page, errors } = await open('#v=3&phi_deg=450&load_kg=0.5', viewport);
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert.ok(overflow <= 0, `horizontal overflow of ${overflow} px`);
     const box = await page.locator('#mechanism').boundingBox();
@@ -273,7 +273,7 @@ test('a plot below the fold, edited while out of view, shows the latest run when
   const deferred = await pixels(edited.page);
   // Out of view, the edits did not draw it: it changed only when it came in.
   assert.notEqual(unseen, deferred, 'the portrait was drawn while out of view');
-  const fresh = await open('#v=4&phi_deg=360');
+  const fresh = await open('#v=3&phi_deg=360');
   const direct = await pixels(fresh.page);
   const first = await open();
   const before = await pixels(first.page);
@@ -386,7 +386,7 @@ test('Compare and Table I say when they are for earlier settings, and recompute 
 });
 
 test('the tension colour scale is fixed for a run and follows the run', async () => {
-  const { page, errors } = await open('#v=4&phi_deg=90');
+  const { page, errors } = await open('#v=3&phi_deg=90');
   const scale = () => page.getAttribute('#mechanism', 'data-tension-max-n');
   const first = await scale();
   for (const at of ['40', '300', '600']) {
@@ -395,7 +395,7 @@ test('the tension colour scale is fixed for a run and follows the run', async ()
     assert.equal(await scale(), first, `at sample ${at}`);
   }
   // A stiffer pretension pulls both cables harder: the scale follows it.
-  await page.evaluate(() => { location.hash = '#v=4&phi_deg=90&pretension_n=150'; });
+  await page.evaluate(() => { location.hash = '#v=3&phi_deg=90&pretension_n=150'; });
   await page.waitForFunction((f) => Number(document.querySelector('#mechanism').dataset.tensionMaxN) > f, Number(first));
   assert.ok(Number(await scale()) > Number(first), `${first} → ${await scale()} N`);
   assert.deepEqual(errors, []);
@@ -458,13 +458,13 @@ for (const viewport of LAYOUT_SIZES) {
   });
 }
 
-test('a v=1 link opens the run it always did, and the address becomes the same run as a v=4 link', async () => {
+test('a v=1 link opens the run it always did, and the address becomes the same run as a v=3 link', async () => {
   const old = '#v=1&phi_deg=90&ctrl=pid';
   const then = JSON.parse(cli(['run', '--link', old]));
   const { page, errors } = await open(old);
-  // The page writes the canonical link of what it runs: v=4, naming every
+  // The page writes the canonical link of what it runs: v=3, naming every
   // version-1 default that differs from today's.
-  await page.waitForFunction(() => location.hash.startsWith('#v=4&'));
+  await page.waitForFunction(() => location.hash.startsWith('#v=3&'));
   const hash = new URL(page.url()).hash;
   assert.equal(hash, `#${then.link}`);
   assert.match(hash, /&f0_n=1&/);
@@ -475,7 +475,7 @@ test('a v=1 link opens the run it always did, and the address becomes the same r
     assert.equal(shown[key], value, key);
   }
   assert.equal(await page.locator('#digest').textContent(), then.digest);
-  const now = JSON.parse(cli(['run', '--link', '#v=4&phi_deg=90&ctrl=pid']));
+  const now = JSON.parse(cli(['run', '--link', '#v=3&phi_deg=90&ctrl=pid']));
   assert.notEqual(now.digest, then.digest);
   assert.deepEqual(errors, []);
   await page.close();
@@ -529,11 +529,11 @@ test('an address changed while the page is still starting wins: its run is shown
       new MutationObserver((_, observer) => {
         observer.disconnect();
         window.__changedWhileReady = document.body.dataset.ready;
-        location.hash = 'v=4&phi_deg=270';
+        location.hash = 'v=3&phi_deg=270';
       }).observe(digest, { childList: true, characterData: true, subtree: true });
     });
   });
-  await goto(page, `${BASE_URL}#v=4&phi_deg=90`);
+  await goto(page, `${BASE_URL}#v=3&phi_deg=90`);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
   // It did change during the start-up.
   assert.equal(await page.evaluate(() => window.__changedWhileReady), undefined);
@@ -541,7 +541,7 @@ test('an address changed while the page is still starting wins: its run is shown
   // Past the address's follow-up (4 times a second): it still names 270.
   await page.waitForTimeout(600);
   assert.match(await page.evaluate(() => location.hash), /phi_deg=270/);
-  const expected = JSON.parse(cli(['run', '--link', '#v=4&phi_deg=270']));
+  const expected = JSON.parse(cli(['run', '--link', '#v=3&phi_deg=270']));
   assert.equal(await page.locator('#digest').textContent(), expected.digest);
   assert.deepEqual(errors, []);
   await page.close();
@@ -597,9 +597,9 @@ test('Fig. 6 shows its progress and can be cancelled, keeping the curves it had'
 });
 
 test('a link too costly for Table I or Fig. 6 is refused at once with what makes it costly, and the page goes on', async () => {
-  const { page, errors } = await open('#v=4&plant_dt_ms=0.01&dur_s=60');
+  const { page, errors } = await open('#v=3&plant_dt_ms=0.01&dur_s=60');
   await page.waitForFunction(() => /over the 5e7/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
-  assert.match(await page.textContent('#fig6-status'), /`figure fig6` would take the work of .* costly: `plant_dt_ms` = 0\.01 \(default 0\.2\); allowed: `plant_dt_ms` ≥ 0\.037/);
+  assert.match(await page.textContent('#fig6-status'), /`figure fig6` would take the work of .* costly: `plant_dt_ms` = 0\.01 \(default 0\.1\); allowed: `plant_dt_ms` ≥ 0\.037/);
   await page.click('#reproduce');
   await page.waitForFunction(() => /`table1` would take the work of/.test(document.getElementById('work-status').textContent));
   assert.match(await page.textContent('#work-status'), /costly: `dur_s` = 60 \(default 3\), `plant_dt_ms` = 0\.01/);
@@ -611,7 +611,7 @@ test('a link too costly for Table I or Fig. 6 is refused at once with what makes
 });
 
 test('the page calibrates in its workers to the bytes the CLI prints, and opens the fitted values', async () => {
-  const { page, errors } = await open('#v=4&phi_deg=90');
+  const { page, errors } = await open('#v=3&phi_deg=90');
   await page.click('#calibrate');
   await page.waitForSelector('#calibrate-panel:not([hidden])');
   // Two of the thirteen parameters, a short search: seconds, not a minute.
@@ -626,11 +626,11 @@ test('the page calibrates in its workers to the bytes the CLI prints, and opens 
   const text = await page.textContent('#calibrate-json');
   // The trend rows are on by default, as for the defaults' own fit.
   assert.equal(await page.isChecked('#calibrate-trend-rows'), true);
-  const cliText = cli(['calibrate', '--trend-rows', '--link', 'v=4&phi_deg=90', '--fit', 'f0_n,pre_friction', '--samples', '6', '--descents', '2', '--format', 'json']);
+  const cliText = cli(['calibrate', '--trend-rows', '--link', 'v=3&phi_deg=90', '--fit', 'f0_n,pre_friction', '--samples', '6', '--descents', '2', '--format', 'json']);
   assert.equal(text, cliText);
   const fitted = JSON.parse(cliText);
   assert.equal(await page.textContent('#calibrate-digest'), fitted.digest);
-  assert.equal(await page.textContent('#calibrate-command'), "bowden calibrate --trend-rows --link 'v=4&phi_deg=90' --fit f0_n,pre_friction --samples 6 --descents 2 --format json");
+  assert.equal(await page.textContent('#calibrate-command'), "bowden calibrate --trend-rows --link 'v=3&phi_deg=90' --fit f0_n,pre_friction --samples 6 --descents 2 --format json");
   assert.deepEqual(
     await page.locator('#calibrate-params tbody tr').evaluateAll((rows) => rows.map((r) => [r.dataset.key, Number(r.querySelector('td').dataset.value)])),
     Object.entries(fitted.params),
@@ -645,7 +645,7 @@ test('the page calibrates in its workers to the bytes the CLI prints, and opens 
 });
 
 test('a calibration can be cancelled, and a bad or costly one is refused before any work', async () => {
-  const { page, errors } = await open('#v=4');
+  const { page, errors } = await open('#v=3');
   await page.click('#calibrate');
   await page.click('#calibrate-start');
   await page.waitForFunction(() => /Searching: [1-9]\d* of 1001/.test(document.getElementById('calibrate-status').textContent), null, { timeout: 60000 });
@@ -653,7 +653,7 @@ test('a calibration can be cancelled, and a bad or costly one is refused before 
   assert.equal(await page.textContent('#calibrate-status'), 'Calibration cancelled; nothing was changed.');
   assert.equal(await page.isVisible('#calibrate-result'), false);
   assert.equal(await page.isEnabled('#calibrate-start'), true);
-  assert.equal(new URL(page.url()).hash, '#v=4');
+  assert.equal(new URL(page.url()).hash, '#v=3');
   // A search size out of range names what is allowed.
   await page.fill('#calibrate-samples', '-3');
   await page.click('#calibrate-start');

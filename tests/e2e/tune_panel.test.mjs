@@ -32,9 +32,9 @@ test('a 4-angle tune shows its progress, prints the CLI’s JSON and opens its l
   const seconds = Number(await page.getAttribute('#tune-panel', 'data-seconds'));
   t.diagnostic(`4-angle tune in the page: ${seconds} s`);
 
-  const args = ['tune', '--link', 'v=4', '--phi', '0:360:4', '--objective', 'itae', '--over', 'worst', '--seed', '3', '--units', 'rad', '--generations', '24', '--format', 'json'];
+  const args = ['tune', '--link', 'v=3', '--phi', '0:360:4', '--objective', 'itae', '--over', 'worst', '--seed', '3', '--units', 'rad', '--generations', '24', '--format', 'json'];
   assert.equal(text, cli(args), 'the page’s JSON is the CLI’s, byte for byte');
-  assert.equal(await page.textContent('#tune-command'), "bowden tune --link 'v=4' --phi '0:360:4' --objective itae --over worst --seed 3 --units rad --generations 24 --format json");
+  assert.equal(await page.textContent('#tune-command'), "bowden tune --link 'v=3' --phi '0:360:4' --objective itae --over worst --seed 3 --units rad --generations 24 --format json");
   const r = JSON.parse(text);
   assert.equal(r.gain_check_ok, true);
   // The four grid points, then the three held-out bends between them.

@@ -431,7 +431,7 @@ const PERMISSIONS: &str = "serial=(self), usb=(self), camera=(), microphone=(), 
 /// the page that frames it would delegate them (`<iframe allow="serial">`).
 const EMBED_PERMISSIONS: &str = "serial=(), usb=(), camera=(), microphone=(), geolocation=()";
 
-/// The page other sites may frame, at the site's top: `embed.html#v=4&…`.
+/// The page other sites may frame, at the site's top: `embed.html#v=3&…`.
 pub const EMBED_PAGE: &str = "embed.html";
 
 /// Who may frame the embed page: itself, any https page, and any page of

@@ -310,9 +310,8 @@ fn calibration_section(out: &mut String, base: &Scenario, readings: Readings) {
     let cost = |s: &Scenario| calibrate::training_cost(s, readings);
     writeln!(
         out,
-        "The training cost ½Σr² is **{}** at these defaults, {} at the sub-step of 0.1 ms the fit ran at (`v=3`), against {} at the version-1 defaults (the model before calibration).\n",
+        "The training cost ½Σr² is **{}** at these defaults, against {} at the version-1 defaults (the model before calibration).\n",
         fmt(Some(cost(base))),
-        fmt(Some(cost(&Scenario::defaults_of("3")))),
         fmt(Some(cost(&v1)))
     )
     .ok();
@@ -324,13 +323,7 @@ fn calibration_section(out: &mut String, base: &Scenario, readings: Readings) {
             .iter()
             .find(|b| b.key == *key)
             .map(|b| format!("{}–{}", b.lo, b.hi))
-            .unwrap_or_else(|| {
-                if *key == "plant_dt_ms" {
-                    "not fitted: fitted at 0.1, then chosen by accuracy (docs/BENCHMARKS.md)".into()
-                } else {
-                    "a reading, not fitted (below)".into()
-                }
-            });
+            .unwrap_or_else(|| "a reading, not fitted (below)".into());
         writeln!(out, "| `{key}` | {old} | {now} | {bounds} |").ok();
     }
     out.push_str("\nEach bound's physical justification is in its parameter's description (`docs/LINKS.md`, the page's tooltips).\n");
@@ -563,14 +556,11 @@ argument below.
 ";
 
 const CALIBRATION_NOTES: &str =
-    "The plant's defaults (link versions 3 and 4) are what `bowden calibrate --trend-rows --link
+    "The defaults (link version 3) are what `bowden calibrate --trend-rows --link
 'v=1&phi_ref_src=true&pid_units=lk&ad_lambda=55&obs_input=law&load_comp=none'`
 prints: the version-1 model, with the readings chosen below, fitted by bounded
 Levenberg–Marquardt (`levenberg-marquardt` on `nalgebra`) after a Halton search
-of the bounds; a test checks that it prints exactly `v=4&plant_dt_ms=0.1`:
-today's defaults at the sub-step of 0.1 ms they were fitted at (version 4
-moved only the sub-step, to 0.2 ms, the largest whose Table I stays within
-tolerance of a ten times finer one; docs/BENCHMARKS.md). The objective is
+of the bounds; a test checks that it prints exactly `v=3`. The objective is
 ½Σr² over the training rows, each residual the gap to the paper over a
 tolerance of its kind: 0.1° + 25 % on |sse|, 3° on overshoot, 10 % on rise
 time, 30 % on the ITAE at 0° and 20 % on its growth from 0° at 90–360° (how a
@@ -627,12 +617,8 @@ the load left to the law as a disturbance (the command above, 11 s), the fit
 reaches cost 185.6 (its cells alone fit worse than v=2's, which is the price
 of the trends) and 13 of 17 trends, every one but the four argued below:
 twisting's ITAE 71 % and 77 % below PID's at 180° and 360°, and Fig. 11 1.60°
-with no load, 1.90° with 0.25 kg. It holds 12 or 13 at each of seeds 1–8.
-These are the fit's figures, at the 0.1 ms sub-step it ran at; at today's
-0.2 ms (link version 4) the cost is the one above, the same 13 trends hold
-at seed 1, and 11–13 hold over seeds 1–8 (the table of seeds below: the
-cells that end in stiction, PID's, move with the seed by more than with the
-step). With trend rows, the other readings fit as
+with no load, 1.90° with 0.25 kg. It holds 12 or 13 at each of seeds 1–8
+(the table of seeds below). With trend rows, the other readings fit as
 (cost, trends at seed 1): `phi_ref_src=given` 141.8 and 14, but 9–12 over
 seeds 2–8; `obs_input=model` 147.1 and 11; `pid_units=si` 291.0 and 10;
 `obs=sto_implicit` 931.6 and 9. The law's number as the observer's input
@@ -649,10 +635,8 @@ with the trend rows. The paper's numbers are those of a loop that reads the
 angle within its period (an inference from this fit, not something the paper
 states), and the rig reads it so by default (`angle_read=fresh`): each period
 reads state 2 (0x9C) and commands on its reply. The defaults' step, driven
-by `bowden drive` over the virtual rig's pty, then ends at 59.97°, and at
-50.46° on replies (one run each at the v=4 defaults; 60.09° and 53.25° at
-v=3's; a pty's timing moves the last digits from run to run, and a rig test
-holds the first within 0.5° of the target and the second over 2° short).
+by `bowden drive` over the virtual rig's pty, then ends at 60.06°, and at
+52.96° on replies (a rig test pins both).
 
 ";
 const NOISE_NOTES: &str = "The AMT102 is a capacitive quadrature encoder: it reads whole counts and

@@ -41,8 +41,8 @@ fn bad_input_exits_2_with_one_line_that_names_the_problem() {
         ),
         (&["run", "--set", "ctrl"][..], "expected KEY=VALUE"),
         (
-            &["run", "--link", "#v=5&phi_deg=90"][..],
-            "this build reads v=1, v=2, v=3 and v=4",
+            &["run", "--link", "#v=4&phi_deg=90"][..],
+            "this build reads v=1, v=2 and v=3",
         ),
         (
             &["table1", "--link", "v=1&ctrl=lqr"][..],
@@ -54,7 +54,7 @@ fn bad_input_exits_2_with_one_line_that_names_the_problem() {
         ),
         (
             &["figure", "fig6", "--link", "v=2&plant_dt_ms=0.01"][..],
-            "costly: `plant_dt_ms` = 0.01 (default 0.2); allowed: `plant_dt_ms` ≥ 0.037",
+            "costly: `plant_dt_ms` = 0.01 (default 0.1); allowed: `plant_dt_ms` ≥ 0.037",
         ),
         (
             &["calibrate", "--link", "v=2&dur_s=30"][..],
@@ -156,7 +156,7 @@ fn drive_through_a_candlelight_that_is_not_there_says_so_and_writes_nothing() {
 #[test]
 fn run_json_carries_link_digest_metrics_and_gain_check() {
     let v = json(&["run", "--set", "phi_deg=90", "--set", "ctrl=pid"]);
-    assert_eq!(v["link"], "v=4&phi_deg=90&ctrl=pid");
+    assert_eq!(v["link"], "v=3&phi_deg=90&ctrl=pid");
     let digest = v["digest"].as_str().unwrap_or_default();
     assert!(
         digest.len() == 16 && digest.bytes().all(|b| b.is_ascii_hexdigit()),
@@ -236,7 +236,7 @@ fn csv_says_which_run_it_is_then_has_the_documented_columns_and_a_row_per_sample
         .to_string();
     assert_eq!(
         first,
-        format!("# bowden run --link 'v=4&dur_s=1' --format csv (digest {digest})")
+        format!("# bowden run --link 'v=3&dur_s=1' --format csv (digest {digest})")
     );
     assert_eq!(
         lines.next(),
@@ -245,7 +245,7 @@ fn csv_says_which_run_it_is_then_has_the_documented_columns_and_a_row_per_sample
     assert_eq!(lines.count(), 201);
     // The command it names prints the same bytes.
     assert_eq!(
-        stdout(&["run", "--link", "v=4&dur_s=1", "--format", "csv"]),
+        stdout(&["run", "--link", "v=3&dur_s=1", "--format", "csv"]),
         text
     );
 }
@@ -352,8 +352,7 @@ fn the_reproduction_report_has_one_anchor_for_each_trend_that_the_page_links_to(
 fn calibrating_the_version_1_model_prints_todays_defaults() {
     // docs/REPRODUCTION.md's command: the version-1 model with the chosen
     // readings and the paper's stated comparisons as rows, fitted, is
-    // exactly today's defaults at the sub-step it was fitted at: v=3's
-    // 0.1 ms (v=4 moved only the sub-step, chosen by accuracy).
+    // exactly the v=3 defaults.
     let v = json(&[
         "calibrate",
         "--trend-rows",
@@ -362,7 +361,7 @@ fn calibrating_the_version_1_model_prints_todays_defaults() {
         "--format",
         "json",
     ]);
-    assert_eq!(v["link"], "v=4&plant_dt_ms=0.1", "{}", v["params"]);
+    assert_eq!(v["link"], "v=3", "{}", v["params"]);
     assert_eq!(v["params"].as_object().map(|p| p.len()), Some(13));
     for group in ["training", "held_out", "infeasible"] {
         let rows = v[group].as_array().expect("a list");

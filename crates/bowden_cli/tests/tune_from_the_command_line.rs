@@ -61,7 +61,7 @@ fn a_tune_prints_a_link_of_gains_that_pass_the_gain_check_and_a_report_per_bend(
     // that they pass the gain check at 360°, where λ0 is largest.
     let link = v["link"].as_str().unwrap();
     assert!(
-        link.starts_with("v=4&") && link.contains("gain_units=rad"),
+        link.starts_with("v=3&") && link.contains("gain_units=rad"),
         "{link}"
     );
     assert!(

@@ -6,7 +6,7 @@
 //! never tests: nothing here asserts a timing.
 //!
 //! - `closed_loop/*`: one whole run of the default scenario (a 3 s, 60° step:
-//!   600 control periods of 25 plant sub-steps), for each plant model. The
+//!   600 control periods of 50 plant sub-steps), for each plant model. The
 //!   throughput is in plant sub-steps, so criterion's `thrpt` reads as
 //!   sub-steps per second. The real-time factor is 3 s over the time.
 //! - `plant/two_mass_replay`: the two-mass plant alone, driven by the torques

@@ -243,8 +243,8 @@ impl core::error::Error for OverBudget {}
 /// ```
 /// use bowden_core::budget::{check, Command};
 /// use bowden_core::link;
-/// assert!(check(Command::Table1, &link::decode("v=4").unwrap()).is_ok());
-/// let costly = link::decode("v=4&dur_s=60&plant_dt_ms=0.01").unwrap();
+/// assert!(check(Command::Table1, &link::decode("v=3").unwrap()).is_ok());
+/// let costly = link::decode("v=3&dur_s=60&plant_dt_ms=0.01").unwrap();
 /// let err = check(Command::Table1, &costly).unwrap_err().to_string();
 /// assert!(err.contains("`dur_s` = 60 (default 3)") && err.contains("`plant_dt_ms` = 0.01"));
 /// ```

@@ -62,7 +62,7 @@ pub fn csv(traj: &Trajectory) -> String {
 /// let s = Scenario::default();
 /// let text = csv_of_run(&s, &run(&s));
 /// let mut lines = text.lines();
-/// assert!(lines.next().unwrap().starts_with("# bowden run --link 'v=4' --format csv (digest "));
+/// assert!(lines.next().unwrap().starts_with("# bowden run --link 'v=3' --format csv (digest "));
 /// assert!(lines.next().unwrap().starts_with("t_s,ref_deg,"));
 /// ```
 pub fn csv_of_run(scenario: &crate::Scenario, traj: &Trajectory) -> String {

@@ -264,15 +264,10 @@ pub const FIG6_SLOW_SUBSTEP_FACTOR: f64 = 10.0;
 /// lie from the same ratio at the link's own sub-step (ten times finer), at
 /// the defaults: tested for every bend and slow frequency
 /// (`tests/fig6_coarse_step_stays_within_its_tolerance.rs`). Measured: at
-/// most 0.52 points at the 0.1 ms sub-step of v=1–v=3 (φ = 360°, 0.01 Hz),
-/// and 0.89 points at today's 0.2 ms (φ = 360°, 0.1 Hz). The link's own
-/// sub-step is itself that far from a 0.01 ms one: stick-slip at the
-/// reversals makes θs's peak depend on the step at this level, and not
-/// monotonically. At φ = 360°, 0.1 Hz the ratio is 95.24 % at 0.01 ms,
-/// 95.16 at 0.02, 95.58 at 0.05, 95.72 at 0.1, 96.05 at 0.2, 95.52 at 0.5
-/// and 95.16 at 1 and 2 ms: the coarse step that Fig. 6 takes is nearer the
-/// finest step than the link's own is.
-pub const FIG6_TOLERANCE_PCT: f64 = 1.0;
+/// most 0.52 points (φ = 360°, 0.01 Hz). The link's own 0.1 ms sub-step is
+/// itself up to 1.05 points from a 0.01 ms one at these bends: stick-slip at
+/// the reversals makes θs's peak depend on the step at this level.
+pub const FIG6_TOLERANCE_PCT: f64 = 0.75;
 
 /// The run behind one point of Fig. 6 as [`fig6`] computes it:
 /// [`amplitude_ratio_scenario`], and at and below [`FIG6_SLOW_HZ`] the plant

@@ -39,7 +39,7 @@ use crate::table1::{self, CONTROLLERS, PAPER};
 pub struct Step {
     /// A short title: what this step sets.
     pub title: &'static str,
-    /// The experiment link of the step (`v=4&…`).
+    /// The experiment link of the step (`v=3&…`).
     pub link: &'static str,
     /// What to do, look at and notice, with placeholders.
     pub notice: &'static str,
@@ -69,22 +69,22 @@ pub const LESSONS: &[Lesson] = &[
         steps: &[
             Step {
                 title: "A straight sheath, under PID",
-                link: "v=4&ctrl=pid",
+                link: "v=3&ctrl=pid",
                 notice: "φ = {p:phi_deg}: the capstan factor e^(μφ) is {capstan}, and the friction at rest is {breakaway}. PID ends {sse} from the step. In Fig. 2, the marker sits at the left end of the curves.",
             },
             Step {
                 title: "Bend the sheath to a quarter turn",
-                link: "v=4&ctrl=pid&phi_deg=90",
+                link: "v=3&ctrl=pid&phi_deg=90",
                 notice: "φ = {p:phi_deg}: e^(μφ) = {capstan}, so the friction at rest is {breakaway}, {breakaway@2 / breakaway@1} that of the straight sheath. PID ends {sse} from the step. Watch the tension along the sheath fall from the motor side in the drawing.",
             },
             Step {
                 title: "Half a turn",
-                link: "v=4&ctrl=pid&phi_deg=180",
+                link: "v=3&ctrl=pid&phi_deg=180",
                 notice: "φ = {p:phi_deg}: e^(μφ) = {capstan}, the friction at rest {breakaway}. Each equal step in φ multiplies the cable friction by the same factor; the pretension term adds a part that saturates.",
             },
             Step {
                 title: "A full turn",
-                link: "v=4&ctrl=pid&phi_deg=360",
+                link: "v=3&ctrl=pid&phi_deg=360",
                 notice: "φ = {p:phi_deg}: e^(μφ) = {capstan}, the friction at rest {breakaway}, {breakaway@4 / breakaway@1} that at φ = {p:phi_deg@1}. PID now ends {sse} from the step (it was {sse@1}), and its ITAE is {itae} against {itae@1}.",
             },
         ],
@@ -97,22 +97,22 @@ pub const LESSONS: &[Lesson] = &[
         steps: &[
             Step {
                 title: "Twisting at a full turn, the bend known",
-                link: "v=4&phi_deg=360",
+                link: "v=3&phi_deg=360",
                 notice: "The linearisation (11) takes the plant's own φ = {p:phi_deg} (φ in the linearisation: true) and cancels the predicted friction. Twisting ends {sse} from the step, ITAE {itae}.",
             },
             Step {
                 title: "The controller assumes a straight sheath",
-                link: "v=4&phi_deg=360&phi_ref_src=given",
+                link: "v=3&phi_deg=360&phi_ref_src=given",
                 notice: "Now (11) uses φ_ref = {p:phi_ref_deg} while the sheath is bent {p:phi_deg}: the friction it does not predict is left to the twisting law. It stalls {sse} from the step; the ITAE is {itae}, {itae@2 / itae@1} that of step 1. Look at θ: it stops short and stays there.",
             },
             Step {
                 title: "Tell the controller the bend",
-                link: "v=4&phi_deg=360&phi_ref_src=given&phi_ref_deg=360",
+                link: "v=3&phi_deg=360&phi_ref_src=given&phi_ref_deg=360",
                 notice: "With φ_ref = {p:phi_ref_deg} = φ, (11) cancels the capstan friction again: the error is back to {sse}, the ITAE {itae}. This is what a bending sensor on an exosuit would buy.",
             },
             Step {
                 title: "Assume no friction at all",
-                link: "v=4&phi_deg=360&phi_ref_src=given&phi_ref_deg=360&mu_ref=0",
+                link: "v=3&phi_deg=360&phi_ref_src=given&phi_ref_deg=360&mu_ref=0",
                 notice: "With μ_ref = {p:mu_ref} the linearisation predicts no capstan friction, whatever φ_ref says: the run stalls at {sse}, ITAE {itae}, as in step 2.",
             },
         ],
@@ -125,22 +125,22 @@ pub const LESSONS: &[Lesson] = &[
         steps: &[
             Step {
                 title: "Twisting, straight sheath",
-                link: "v=4",
+                link: "v=3",
                 notice: "The Table I cell twisting at φ = {p:phi_deg}: steady-state error {sse}, ITAE {itae}, overshoot {overshoot}. The paper: error {paper:twisting.sse.0}, ITAE {paper:twisting.itae.0}.",
             },
             Step {
                 title: "Twisting, a full turn",
-                link: "v=4&phi_deg=360",
+                link: "v=3&phi_deg=360",
                 notice: "Twisting at φ = {p:phi_deg}: error {sse} (it was {sse@1}), ITAE {itae}, {itae@2 / itae@1} that at {p:phi_deg@1}. The overshoot falls to {overshoot}: the friction damps it. The paper: error {paper:twisting.sse.360}, ITAE {paper:twisting.itae.360}.",
             },
             Step {
                 title: "PID at the same full turn",
-                link: "v=4&phi_deg=360&ctrl=pid",
+                link: "v=3&phi_deg=360&ctrl=pid",
                 notice: "PID at φ = {p:phi_deg}: error {sse}, ITAE {itae}, {itae@3 / itae@2} that of twisting here. The paper: error {paper:pid.sse.360}, ITAE {paper:pid.itae.360}.",
             },
             Step {
                 title: "PID, straight sheath",
-                link: "v=4&ctrl=pid",
+                link: "v=3&ctrl=pid",
                 notice: "PID at φ = {p:phi_deg}: error {sse}, ITAE {itae}. Here PID beats twisting ({itae@1}). From {p:phi_deg@4} to {p:phi_deg@3} PID's ITAE grows {itae@3 / itae@4} and its error {sse@3 / sse@4}; twisting's ITAE changes {itae@2 / itae@1}. The paper: PID's ITAE grows from {paper:pid.itae.0} to {paper:pid.itae.360}.",
             },
         ],
@@ -153,27 +153,27 @@ pub const LESSONS: &[Lesson] = &[
         steps: &[
             Step {
                 title: "The explicit observer, as the paper writes it",
-                link: "v=4",
+                link: "v=3",
                 notice: "The velocity plot: the observer's estimate σ = {sigma_obs} against the backward difference's {sigma_bd} (σ of (22)). Explicit Euler at h = {p:h_ms} leaves the observer in a two-period cycle at rest: its estimate chatters. The paper: {paper:sigma.obs.0} against {paper:sigma.bd.0}.",
             },
             Step {
                 title: "The implicit (backward Euler) observer",
-                link: "v=4&obs=sto_implicit",
+                link: "v=3&obs=sto_implicit",
                 notice: "The same observer, solved implicitly in closed form: σ falls to {sigma_obs}, {sigma_obs@2 / sigma_bd@2} that of the backward difference's {sigma_bd}. The error is {sse}, ITAE {itae}.",
             },
             Step {
                 title: "Bend the sheath a full turn",
-                link: "v=4&obs=sto_implicit&phi_deg=360",
+                link: "v=3&obs=sto_implicit&phi_deg=360",
                 notice: "With the quiet observer at φ = {p:phi_deg}, twisting stalls {sse} from the step (ITAE {itae}): the velocity estimate is at rest, so the law's output stops growing before the friction breaks away.",
             },
             Step {
                 title: "Back to the explicit observer",
-                link: "v=4&obs=sto_explicit&phi_deg=360",
+                link: "v=3&obs=sto_explicit&phi_deg=360",
                 notice: "The chattering estimate dithers the torque and breaks the stiction: the error is {sse}, ITAE {itae}, at a σ of {sigma_obs}. A noisy estimate that helps is a modelling fact to question, not a virtue.",
             },
             Step {
                 title: "No observer: the backward difference",
-                link: "v=4&obs=diff&phi_deg=360",
+                link: "v=3&obs=diff&phi_deg=360",
                 notice: "The law fed the backward difference of the encoder: error {sse}, ITAE {itae}, σ {sigma_obs}.",
             },
         ],
@@ -186,22 +186,22 @@ pub const LESSONS: &[Lesson] = &[
         steps: &[
             Step {
                 title: "The paper's gains",
-                link: "v=4",
+                link: "v=3",
                 notice: "The gain check at the paper's gains: {fails}. Yet the run settles {sse} from the step. The conditions are sufficient for every disturbance under the bound λ0 = {w_bound}, not necessary for this one.",
             },
             Step {
                 title: "Raise λ1 past λ0, so (14) holds",
-                link: "v=4&l1=8",
+                link: "v=3&l1=8",
                 notice: "λ1 = {p:l1}: the gain check now fails only {fails}. The error is {sse}, the ITAE {itae}, against {itae@1} at λ1 = {p:l1@1}.",
             },
             Step {
                 title: "Break (16): α no longer 1 − ε",
-                link: "v=4&l1=8&alpha=0.7",
+                link: "v=3&l1=8&alpha=0.7",
                 notice: "α = {p:alpha} with ε = {p:eps}: {fails}. The law and the observer no longer share the homogeneity Theorem 2 rests on. The run: error {sse}, overshoot {overshoot}, ITAE {itae} against {itae@2}.",
             },
             Step {
                 title: "Break the explicit scheme (15): k2 far too large",
-                link: "v=4&l1=8&alpha=0.7&k2=20000",
+                link: "v=3&l1=8&alpha=0.7&k2=20000",
                 notice: "On top of that, k2 = {p:k2}: {fails}. Explicit Euler at h = {p:h_ms} is unstable for this gain: the estimate diverges, and the run's error reads {sse}, σ {sigma_obs}. On the rig this stops the run as a fault within one period.",
             },
         ],
@@ -214,22 +214,22 @@ pub const LESSONS: &[Lesson] = &[
         steps: &[
             Step {
                 title: "No load, φ = 90°",
-                link: "v=4&exp=sine&phi_ref_src=given&phi_ref_deg=90&l1=6&k1=600&phi_deg=90",
+                link: "v=3&exp=sine&phi_ref_src=given&phi_ref_deg=90&l1=6&k1=600&phi_deg=90",
                 notice: "The mean tracking error after the first period is {mae} (the paper: {paper:fig11.90.0}), the largest zero-crossing delay {delay}.",
             },
             Step {
                 title: "Add 0.25 kg",
-                link: "v=4&exp=sine&phi_ref_src=given&phi_ref_deg=90&l1=6&k1=600&phi_deg=90&load_kg=0.25",
+                link: "v=3&exp=sine&phi_ref_src=given&phi_ref_deg=90&l1=6&k1=600&phi_deg=90&load_kg=0.25",
                 notice: "With {p:load_kg} on the arm, the mean error is {mae} (the paper: {paper:fig11.90.0.25}), {mae@2 / mae@1} the unloaded one.",
             },
             Step {
                 title: "Add 0.5 kg",
-                link: "v=4&exp=sine&phi_ref_src=given&phi_ref_deg=90&l1=6&k1=600&phi_deg=90&load_kg=0.5",
+                link: "v=3&exp=sine&phi_ref_src=given&phi_ref_deg=90&l1=6&k1=600&phi_deg=90&load_kg=0.5",
                 notice: "With {p:load_kg}: mean error {mae} (the paper: {paper:fig11.90.0.5}), delay {delay}.",
             },
             Step {
                 title: "Bend to φ = 180°, the controller still assuming 90°",
-                link: "v=4&exp=sine&phi_ref_src=given&phi_ref_deg=90&l1=6&k1=600&phi_deg=180&load_kg=0.5",
+                link: "v=3&exp=sine&phi_ref_src=given&phi_ref_deg=90&l1=6&k1=600&phi_deg=180&load_kg=0.5",
                 notice: "φ = {p:phi_deg} with φ_ref = {p:phi_ref_deg}: mean error {mae} (the paper: {paper:fig11.180.0.5}), {mae@4 / mae@3} that at {p:phi_deg@3}.",
             },
         ],
@@ -242,17 +242,17 @@ pub const LESSONS: &[Lesson] = &[
         steps: &[
             Step {
                 title: "Simulate, then run it on the virtual rig",
-                link: "v=4",
+                link: "v=3",
                 notice: "The simulation: error {sse}, ITAE {itae}, Joule {joule}. In the hardware panel, choose the virtual rig, then Connect, Arm and Run the experiment: the rig's metrics appear beside its plot. They differ from these because the rig's loop is paced by the browser's timers and its plant starts where the arm is.",
             },
             Step {
                 title: "Bend the rig's sheath",
-                link: "v=4&phi_deg=180",
+                link: "v=3&phi_deg=180",
                 notice: "The virtual rig's plant follows φ = {p:phi_deg}. The simulation: error {sse}, ITAE {itae}. Run it on the rig again and compare its metrics with these; its commands go out every h = {p:h_ms}.",
             },
             Step {
                 title: "Drive it with the backward difference",
-                link: "v=4&phi_deg=180&obs=diff",
+                link: "v=3&phi_deg=180&obs=diff",
                 notice: "The same bytes, with the law fed the backward difference: the simulation gives σ {sigma_obs} against {sigma_obs@2} with the observer. Press STOP (or Escape) during a run: the motor is sent off at once.",
             },
         ],
@@ -740,7 +740,7 @@ mod tests {
 
     #[test]
     fn a_placeholder_that_names_a_later_step_is_refused() {
-        let v = [StepValues::of("v=4").unwrap()];
+        let v = [StepValues::of("v=3").unwrap()];
         assert!(matches!(
             fill("itae@2", &v, 0),
             Err(LessonError::Template(_))

@@ -1,12 +1,11 @@
-//! Scenario links: a [`Scenario`] as the URL fragment `v=4&key=value&…`.
+//! Scenario links: a [`Scenario`] as the URL fragment `v=3&key=value&…`.
 //!
 //! A link lists only the parameters whose value differs from the default, in
 //! the canonical order of [`PARAMS`], so equal scenarios have equal links and
 //! a link stays short. Because a link omits defaults, each version has its
 //! own: a `v=1` link is read on top of the version-1 defaults
-//! ([`crate::params::V1_DEFAULTS`]), a `v=2` link on top of the
-//! version-2 ones ([`crate::params::V2_DEFAULTS`]) and a `v=3` link on top
-//! of the version-3 ones ([`crate::params::V3_DEFAULTS`]), so each keeps the
+//! ([`crate::params::V1_DEFAULTS`]) and a `v=2` link on top of the
+//! version-2 ones ([`crate::params::V2_DEFAULTS`]), so each keeps the
 //! meaning it had when it was written, and links are written as
 //! [`VERSION`]. Keys and values are percent-decoded (`%2E` is `.`; `+`
 //! stays a plus, it is not a space). Every key and range comes from
@@ -32,11 +31,11 @@ use crate::scenario::{ParamError, Scenario};
 use crate::text::Shown;
 
 /// The link format version this build writes: the value of `v`.
-pub const VERSION: &str = "4";
+pub const VERSION: &str = "3";
 
 /// Every version this build reads, oldest first. Each is read on top of its
 /// own defaults ([`Scenario::defaults_of`]).
-pub const READ_VERSIONS: [&str; 4] = ["1", "2", "3", "4"];
+pub const READ_VERSIONS: [&str; 3] = ["1", "2", "3"];
 
 /// The longest link, in bytes, that [`decode`] reads; longer input is
 /// rejected before any parsing.
@@ -67,9 +66,9 @@ pub const MAX_PLANT_STEPS: f64 = 6.7e6;
 ///
 /// ```
 /// use bowden_core::{link, Scenario};
-/// // 3 s of 5 ms periods in 0.2 ms sub-steps: about 600 × 25.
+/// // 3 s of 5 ms periods in 0.1 ms sub-steps: about 600 × 50.
 /// let steps = link::plant_steps_bound(&Scenario::default());
-/// assert!(steps < 16_000.0);
+/// assert!(steps < 31_000.0);
 /// assert!(steps <= link::MAX_PLANT_STEPS);
 /// ```
 pub fn plant_steps_bound(scenario: &Scenario) -> f64 {
@@ -147,12 +146,12 @@ impl fmt::Display for LinkError {
             ),
             Self::MissingVersion { first } => write!(
                 f,
-                "the link starts with `{}`, not a version; allowed: `v={VERSION}` first (this build reads v=1, v=2, v=3 and v=4)",
+                "the link starts with `{}`, not a version; allowed: `v={VERSION}` first (this build reads v=1, v=2 and v=3)",
                 Shown(first)
             ),
             Self::UnsupportedVersion { found } => write!(
                 f,
-                "`v`: link version `{}` is not supported; this build reads v=1, v=2, v=3 and v=4",
+                "`v`: link version `{}` is not supported; this build reads v=1, v=2 and v=3",
                 Shown(found)
             ),
             Self::MissingEquals { pair } => write!(f, "`{}` has no `=`; {PAIRS}", Shown(pair)),
@@ -183,7 +182,7 @@ impl From<ParamError> for LinkError {
     }
 }
 
-/// The link of `scenario`: `v=4`, then `key=value` for each parameter whose
+/// The link of `scenario`: `v=3`, then `key=value` for each parameter whose
 /// value differs from the default (bit for bit), in [`PARAMS`] order, with
 /// values in their shortest round-trip form ([`Scenario::value_text`]).
 ///
@@ -194,13 +193,13 @@ impl From<ParamError> for LinkError {
 /// ```
 /// use bowden_core::{link, Scenario};
 ///
-/// assert_eq!(link::encode(&Scenario::default()), "v=4");
+/// assert_eq!(link::encode(&Scenario::default()), "v=3");
 ///
 /// let mut s = Scenario::default();
 /// s.set("ctrl", "pid").unwrap();
 /// s.set("phi_deg", "360").unwrap();
 /// // Canonical order is the table's, whatever order the keys were set in.
-/// assert_eq!(link::encode(&s), "v=4&phi_deg=360&ctrl=pid");
+/// assert_eq!(link::encode(&s), "v=3&phi_deg=360&ctrl=pid");
 /// ```
 pub fn encode(scenario: &Scenario) -> String {
     let defaults = Scenario::default();
@@ -224,7 +223,7 @@ pub fn encode(scenario: &Scenario) -> String {
 /// The scenario of `link`, or the first reason it is not a valid link.
 ///
 /// `link` is a whole URL (what follows its first `#` is read), or just the
-/// fragment, with or without the `#`. Empty input, `#` and `v=4` give the
+/// fragment, with or without the `#`. Empty input, `#` and `v=3` give the
 /// defaults; `v=1` and `v=2` give their versions' defaults, so that an old link keeps
 /// its meaning. Keys may come in any order; each at most once. Empty pairs
 /// (as in a trailing `&`) are skipped.
@@ -232,11 +231,11 @@ pub fn encode(scenario: &Scenario) -> String {
 /// ```
 /// use bowden_core::link;
 ///
-/// let s = link::decode("http://127.0.0.1:8000/#v=4&phi_deg=360&ctrl=pid").unwrap();
+/// let s = link::decode("http://127.0.0.1:8000/#v=3&phi_deg=360&ctrl=pid").unwrap();
 /// assert_eq!(s.phi_deg, 360.0);
 /// assert_eq!(s.choice("ctrl"), Some("pid"));
 ///
-/// let err = link::decode("#v=4&phi_dg=90").unwrap_err();
+/// let err = link::decode("#v=3&phi_dg=90").unwrap_err();
 /// assert_eq!(
 ///     err.to_string(),
 ///     "unknown key `phi_dg` (did you mean `phi_deg`?)"
@@ -257,7 +256,7 @@ pub fn decode(link: &str) -> Result<Scenario, LinkError> {
 /// ```
 /// use bowden_core::link;
 ///
-/// let (s, errors) = link::decode_lenient("#v=4&phi_deg=90&mu=NaN&ctrl=lqr&l1=6");
+/// let (s, errors) = link::decode_lenient("#v=3&phi_deg=90&mu=NaN&ctrl=lqr&l1=6");
 /// assert_eq!((s.phi_deg, s.l1), (90.0, 6.0));
 /// assert_eq!((s.mu, s.choice("ctrl")), (0.1, Some("twisting")));
 /// assert_eq!(errors.len(), 2);

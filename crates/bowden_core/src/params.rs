@@ -763,9 +763,9 @@ pub const PARAMS: &[ParamSpec] = &[
         label: "Plant sub-step",
         unit: "ms",
         group: "sampling",
-        kind: number(0.2, 0.01, 1.0, 0.01),
+        kind: number(0.1, 0.01, 1.0, 0.01),
         equation: "",
-        doc: "Fixed integration step of the plant. Each control period is split into whole sub-steps no longer than this. The default is the largest step whose Table I stays within tolerance of a ten times finer one (docs/BENCHMARKS.md).",
+        doc: "Fixed integration step of the plant. Each control period is split into whole sub-steps no longer than this.",
         matters_when: &[],
     },
     ParamSpec {
@@ -874,7 +874,6 @@ pub const V1_DEFAULTS: &[(&str, &str)] = &[
     ("jitter_ms", "0"),
     ("obs_input", "model"),
     ("load_comp", "known"),
-    ("plant_dt_ms", "0.1"),
 ];
 
 /// The defaults of link version 2 where they differ from [`PARAMS`], as
@@ -898,11 +897,4 @@ pub const V2_DEFAULTS: &[(&str, &str)] = &[
     ("jitter_ms", "1.459"),
     ("obs_input", "model"),
     ("load_comp", "known"),
-    ("plant_dt_ms", "0.1"),
 ];
-
-/// The defaults of link version 3 where they differ from [`PARAMS`], as
-/// (key, value text): the plant's sub-step was 0.1 ms, and is now the
-/// largest step whose Table I stays within tolerance of a ten times finer
-/// one. A `v=3` link is read on top of these (`docs/LINKS.md`).
-pub const V3_DEFAULTS: &[(&str, &str)] = &[("plant_dt_ms", "0.1")];

@@ -3,7 +3,7 @@
 use alloc::string::String;
 use core::fmt;
 
-use crate::params::{ParamKind, ParamSpec, PARAMS, V1_DEFAULTS, V2_DEFAULTS, V3_DEFAULTS};
+use crate::params::{ParamKind, ParamSpec, PARAMS, V1_DEFAULTS, V2_DEFAULTS};
 use crate::text::Shown;
 
 /// The units the control and observer laws see their angles in.
@@ -350,22 +350,20 @@ impl Default for Scenario {
 
 impl Scenario {
     /// The defaults of link version `version`: [`Scenario::default`] for the
-    /// current one, for `"1"` the version-1 defaults of [`V1_DEFAULTS`], for
-    /// `"2"` the version-2 ones of [`V2_DEFAULTS`] and for `"3"` the
-    /// version-3 ones of [`V3_DEFAULTS`], so that an older link keeps its
-    /// meaning.
+    /// current one, for `"1"` the version-1 defaults of [`V1_DEFAULTS`] and
+    /// for `"2"` the version-2 ones of [`V2_DEFAULTS`], so that an older
+    /// link keeps its meaning.
     ///
     /// ```
     /// use bowden_core::Scenario;
-    /// assert_eq!(Scenario::defaults_of("4"), Scenario::default());
-    /// assert_ne!(Scenario::defaults_of("3"), Scenario::default());
+    /// assert_eq!(Scenario::defaults_of("3"), Scenario::default());
+    /// assert_ne!(Scenario::defaults_of("2"), Scenario::default());
     /// ```
     pub fn defaults_of(version: &str) -> Self {
         let mut s = Self::default();
         let table = match version {
             "1" => V1_DEFAULTS,
             "2" => V2_DEFAULTS,
-            "3" => V3_DEFAULTS,
             _ => &[],
         };
         for (key, text) in table {
@@ -498,7 +496,7 @@ mod tests {
 
     #[test]
     fn every_old_versions_default_is_a_valid_value_of_a_known_key() {
-        for table in [V1_DEFAULTS, V2_DEFAULTS, V3_DEFAULTS] {
+        for table in [V1_DEFAULTS, V2_DEFAULTS] {
             for (key, text) in table {
                 assert!(Scenario::default().set(key, text).is_ok(), "{key}={text}");
             }
@@ -510,21 +508,14 @@ mod tests {
     }
 
     #[test]
-    fn every_key_whose_default_moved_since_a_version_is_in_that_versions_table() {
-        // A link is read on top of today's defaults and its own version's
-        // table alone: a key whose default moved after version n must be in
-        // the table of every version up to n.
-        for (newer, older, name) in [
-            (V2_DEFAULTS, V1_DEFAULTS, "V1_DEFAULTS"),
-            (V3_DEFAULTS, V1_DEFAULTS, "V1_DEFAULTS"),
-            (V3_DEFAULTS, V2_DEFAULTS, "V2_DEFAULTS"),
-        ] {
-            for (key, _) in newer {
-                assert!(
-                    older.iter().any(|(k, _)| k == key),
-                    "{key} is not in {name}"
-                );
-            }
+    fn every_key_whose_default_moved_after_version_2_is_in_the_version_1_table_too() {
+        // A v=1 link is read on top of today's defaults and V1_DEFAULTS
+        // alone: a key whose default moved since must be in it.
+        for (key, _) in V2_DEFAULTS {
+            assert!(
+                V1_DEFAULTS.iter().any(|(k, _)| k == key),
+                "{key} is not in V1_DEFAULTS"
+            );
         }
     }
 

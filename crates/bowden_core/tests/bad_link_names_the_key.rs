@@ -94,27 +94,27 @@ fn duplicate_key_is_named() {
 fn missing_version_says_which_version_this_build_reads() {
     assert_eq!(
         message("phi_deg=90"),
-        "the link starts with `phi_deg=90`, not a version; allowed: `v=4` first (this build reads v=1, v=2, v=3 and v=4)"
+        "the link starts with `phi_deg=90`, not a version; allowed: `v=3` first (this build reads v=1, v=2 and v=3)"
     );
     assert_eq!(
         message("phi_deg=90&v=1"),
-        "the link starts with `phi_deg=90`, not a version; allowed: `v=4` first (this build reads v=1, v=2, v=3 and v=4)"
+        "the link starts with `phi_deg=90`, not a version; allowed: `v=3` first (this build reads v=1, v=2 and v=3)"
     );
     assert_eq!(
         message("v"),
-        "the link starts with `v`, not a version; allowed: `v=4` first (this build reads v=1, v=2, v=3 and v=4)"
+        "the link starts with `v`, not a version; allowed: `v=3` first (this build reads v=1, v=2 and v=3)"
     );
 }
 
 #[test]
 fn other_versions_are_refused() {
     assert_eq!(
-        message("v=5&phi_deg=90"),
-        "`v`: link version `5` is not supported; this build reads v=1, v=2, v=3 and v=4"
+        message("v=4&phi_deg=90"),
+        "`v`: link version `4` is not supported; this build reads v=1, v=2 and v=3"
     );
     assert_eq!(
         message("#v=01"),
-        "`v`: link version `01` is not supported; this build reads v=1, v=2, v=3 and v=4"
+        "`v`: link version `01` is not supported; this build reads v=1, v=2 and v=3"
     );
 }
 
@@ -184,12 +184,12 @@ fn empty_links_give_the_defaults() {
     for empty in [
         "",
         "#",
-        "v=4",
-        "#v=4",
-        "v=4&",
-        "&v=4&&",
+        "v=3",
+        "#v=3",
+        "v=3&",
+        "&v=3&&",
         "http://x/#",
-        "  v=4\n",
+        "  v=3\n",
     ] {
         assert_eq!(link::decode(empty), Ok(Scenario::default()), "{empty:?}");
         assert_eq!(
@@ -297,8 +297,8 @@ fn lenient_decoding_keeps_the_good_pairs() {
 fn lenient_decoding_of_a_bad_version_gives_the_defaults() {
     for (bad, error) in [
         (
-            "v=5&phi_deg=90",
-            LinkError::UnsupportedVersion { found: "5".into() },
+            "v=4&phi_deg=90",
+            LinkError::UnsupportedVersion { found: "4".into() },
         ),
         (
             "phi_deg=90&v=1",

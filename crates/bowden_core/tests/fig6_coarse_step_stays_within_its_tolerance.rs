@@ -35,8 +35,6 @@ fn slow_points_against_the_finer_step(l: &str) -> (f64, Vec<String>) {
 fn every_slow_ratio_is_within_the_tolerance_of_the_ten_times_finer_step_at_the_defaults() {
     // Each model at the calibrated defaults, and the version-1 plant.
     for l in [
-        "v=4",
-        "v=4&model=rigid",
         "v=2",
         "v=2&model=rigid",
         "v=2&model=double_integrator",

@@ -119,7 +119,7 @@ fn every_step_renders_with_its_numbers_filled_from_its_own_run() {
     }
     // The headline's first step quotes the twisting cell's own error.
     let r = render_step("headline", 1).unwrap();
-    let s = link::decode("v=4").unwrap();
+    let s = link::decode("v=3").unwrap();
     let traj = bowden_core::run(&s);
     let m = bowden_core::metrics::Metrics::of(&traj, &s);
     let sse = bowden_core::lessons::sig3(m.sse_deg.unwrap());
@@ -134,8 +134,8 @@ fn every_step_renders_with_its_numbers_filled_from_its_own_run() {
 fn a_ratio_is_the_ratio_of_the_two_runs() {
     // Capstan step 4 quotes e^(μφ) and the friction at rest against step 1.
     let r = render_step("capstan", 4).unwrap();
-    let s1 = link::decode("v=4&ctrl=pid").unwrap();
-    let s4 = link::decode("v=4&ctrl=pid&phi_deg=360").unwrap();
+    let s1 = link::decode("v=3&ctrl=pid").unwrap();
+    let s4 = link::decode("v=3&ctrl=pid&phi_deg=360").unwrap();
     let p1 = bowden_core::plant::PlantParams::from_scenario(&s1);
     let p4 = bowden_core::plant::PlantParams::from_scenario(&s4);
     // The capstan law: e^{μφ} at μ = 0.1, φ = 2π.

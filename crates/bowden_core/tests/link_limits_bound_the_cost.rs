@@ -173,7 +173,7 @@ mod whole_commands {
             err.to_string(),
             "`table1` would take the work of 8.62e7 plant sub-steps here (a control period \
              counts as 12), over the 5e7 it may take; \
-             costly: `dur_s` = 60 (default 3), `plant_dt_ms` = 0.01 (default 0.2); \
+             costly: `dur_s` = 60 (default 3), `plant_dt_ms` = 0.01 (default 0.1); \
              allowed: `plant_dt_ms` ≥ 0.018 at these settings, or a shorter run"
         );
         // The fix it names is enough.
@@ -187,7 +187,7 @@ mod whole_commands {
         let err = check(Command::Figure("fig6"), &s).expect_err("48 runs at 0.01 ms");
         let text = err.to_string();
         assert!(
-            text.contains("`plant_dt_ms` = 0.01 (default 0.2)"),
+            text.contains("`plant_dt_ms` = 0.01 (default 0.1)"),
             "{text}"
         );
         assert!(!text.contains("dur_s"), "{text}");

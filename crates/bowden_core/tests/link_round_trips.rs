@@ -4,7 +4,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use bowden_core::link::{self, MAX_PLANT_STEPS};
-use bowden_core::params::{V1_DEFAULTS, V2_DEFAULTS, V3_DEFAULTS};
+use bowden_core::params::{V1_DEFAULTS, V2_DEFAULTS};
 use bowden_core::{ParamKind, ParamSpec, Scenario, PARAMS};
 use proptest::prelude::*;
 
@@ -53,9 +53,9 @@ fn scenario_of(settings: &[Setting]) -> Scenario {
     s
 }
 
-/// The `key=value` pairs of a link, after `v=4`.
+/// The `key=value` pairs of a link, after `v=3`.
 fn pairs(link: &str) -> Vec<(&str, &str)> {
-    let rest = link.strip_prefix("v=4").expect("starts with v=4");
+    let rest = link.strip_prefix("v=3").expect("starts with v=3");
     rest.split('&')
         .skip(1)
         .map(|p| p.split_once('=').expect("a pair"))
@@ -116,7 +116,7 @@ proptest! {
             })
     ) {
         let (canonical, pairs) = shuffled;
-        let link = format!("#v=4&{}", pairs.join("&"));
+        let link = format!("#v=3&{}", pairs.join("&"));
         let s = link::decode(&link).expect("a valid link");
         prop_assert_eq!(link::encode(&s), canonical);
     }
@@ -124,17 +124,17 @@ proptest! {
 
 #[test]
 fn the_table_i_example_reads_as_documented() {
-    let s = link::decode("v=4&phi_deg=360&ctrl=pid").expect("a valid link");
+    let s = link::decode("v=3&phi_deg=360&ctrl=pid").expect("a valid link");
     let mut expected = Scenario::default();
     expected.set("phi_deg", "360").expect("valid");
     expected.set("ctrl", "pid").expect("valid");
     assert_eq!(s, expected);
-    assert_eq!(link::encode(&s), "v=4&phi_deg=360&ctrl=pid");
+    assert_eq!(link::encode(&s), "v=3&phi_deg=360&ctrl=pid");
 }
 
 #[test]
-fn old_links_keep_their_meaning_and_are_rewritten_as_version_4() {
-    for (version, table) in [("1", V1_DEFAULTS), ("2", V2_DEFAULTS), ("3", V3_DEFAULTS)] {
+fn old_links_keep_their_meaning_and_are_rewritten_as_version_3() {
+    for (version, table) in [("1", V1_DEFAULTS), ("2", V2_DEFAULTS)] {
         let old = link::decode(&format!("v={version}&phi_deg=90")).expect("a valid link");
         let mut expected = Scenario::defaults_of(version);
         expected.set("phi_deg", "90").expect("valid");
@@ -146,10 +146,10 @@ fn old_links_keep_their_meaning_and_are_rewritten_as_version_4() {
                 "v={version}: {key}"
             );
         }
-        // Written again, it is a v=4 link of the very same scenario, which
+        // Written again, it is a v=3 link of the very same scenario, which
         // names every old default that differs from today's.
         let new = link::encode(&old);
-        assert!(new.starts_with("v=4&"), "{new}");
+        assert!(new.starts_with("v=3&"), "{new}");
         assert_eq!(link::decode(&new), Ok(old));
         for (key, text) in table {
             assert!(new.contains(&format!("&{key}={text}")), "{key} in {new}");
@@ -161,10 +161,10 @@ fn old_links_keep_their_meaning_and_are_rewritten_as_version_4() {
 fn setting_a_default_back_drops_it_from_the_link() {
     let mut s = Scenario::default();
     s.set("l1", "6").expect("valid");
-    assert_eq!(link::encode(&s), "v=4&l1=6");
+    assert_eq!(link::encode(&s), "v=3&l1=6");
     s.set("l1", "4.0").expect("valid");
-    assert_eq!(link::encode(&s), "v=4");
+    assert_eq!(link::encode(&s), "v=3");
     // −0 is stored as 0, the default of `phi_deg`.
     s.set("phi_deg", "-0").expect("valid");
-    assert_eq!(link::encode(&s), "v=4");
+    assert_eq!(link::encode(&s), "v=3");
 }

@@ -12,7 +12,7 @@
 
 use std::ffi::OsStr;
 
-use bowden_core::params::{V1_DEFAULTS, V2_DEFAULTS, V3_DEFAULTS};
+use bowden_core::params::{V1_DEFAULTS, V2_DEFAULTS};
 use bowden_core::{link, ParamKind, ParamSpec, PARAMS};
 
 const BEGIN: &str = "<!-- keys: generated from PARAMS, do not edit by hand -->";
@@ -122,10 +122,10 @@ fn links_doc_examples_are_canonical() {
     let doc = doc();
     let examples = between(
         &doc,
-        "<!-- examples: each line starting with v=4 is checked -->",
+        "<!-- examples: each line starting with v=3 is checked -->",
         "<!-- end of examples -->",
     );
-    let links: Vec<&str> = examples.lines().filter(|l| l.starts_with("v=4")).collect();
+    let links: Vec<&str> = examples.lines().filter(|l| l.starts_with("v=3")).collect();
     assert!(links.len() >= 3, "{links:?}");
     for example in links {
         let s = link::decode(example).unwrap_or_else(|e| panic!("{example}: {e}"));
@@ -176,7 +176,6 @@ fn links_doc_lists_the_old_versions_defaults() {
     for (version, table, name) in [
         ("1", V1_DEFAULTS, "V1_DEFAULTS"),
         ("2", V2_DEFAULTS, "V2_DEFAULTS"),
-        ("3", V3_DEFAULTS, "V3_DEFAULTS"),
     ] {
         let want = old_table(version, table);
         let got = between(

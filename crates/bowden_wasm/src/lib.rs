@@ -340,7 +340,7 @@ pub fn identify(files: JsValue, keys: Vec<String>) -> Result<JsValue, JsError> {
     for f in &files {
         let data = ident::parse_csv(&f.name, &f.text).map_err(|e| JsError::new(&e.to_string()))?;
         let link = if f.link.trim().is_empty() {
-            ident::link_in_csv(&f.text).unwrap_or("v=4")
+            ident::link_in_csv(&f.text).unwrap_or("v=3")
         } else {
             f.link.trim()
         };
@@ -510,7 +510,7 @@ impl Sim {
             .collect()
     }
 
-    /// The canonical link fragment of the current scenario (`v=4&…`).
+    /// The canonical link fragment of the current scenario (`v=3&…`).
     pub fn link(&self) -> String {
         link::encode(&self.scenario)
     }

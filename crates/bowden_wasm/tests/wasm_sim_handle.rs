@@ -48,13 +48,13 @@ fn param_table_reaches_js_with_every_key() {
 #[wasm_bindgen_test]
 fn a_bad_link_keeps_the_good_pairs_and_names_the_bad_ones() {
     let mut sim = Sim::new();
-    let errors = sim.load_link("#v=4&phi_deg=90&mu=NaN&ctrl=lqr");
+    let errors = sim.load_link("#v=3&phi_deg=90&mu=NaN&ctrl=lqr");
     assert_eq!(errors.length(), 2);
     assert_eq!(
         errors.get(1).as_string().as_deref(),
         Some("`ctrl`: `lqr` is not an option; allowed: twisting, pid, adaptive")
     );
-    assert_eq!(sim.link(), "v=4&phi_deg=90");
+    assert_eq!(sim.link(), "v=3&phi_deg=90");
 }
 
 #[wasm_bindgen_test]

@@ -2,11 +2,6 @@
 // of each model, each controller and each experiment, as links. A change
 // here is a change of the simulation's numbers: say why in the commit.
 //
-// The v=4 links run today's defaults: the v=3 calibration with the plant's
-// sub-step at 0.2 ms, the largest whose Table I stays within tolerance of a
-// ten times finer one (docs/BENCHMARKS.md). Introducing v=4 moved none of
-// the older links' digests.
-//
 // The v=3 links run the calibrated defaults (the fit with the paper's
 // stated comparisons as rows, the observer fed the law's number, the load
 // left to the law). The v=2 links are read on top of the version-2
@@ -19,12 +14,6 @@
 
 /// (link, digest of `run(decode(link))`).
 pub const CASES: &[(&str, &str)] = &[
-    ("v=4", "8f0848c9fcfb9984"),
-    ("v=4&phi_deg=360&ctrl=pid", "36872e29b685a7e8"),
-    ("v=4&exp=sine&phi_deg=90&load_kg=0.25", "6bdd76947e9849ba"),
-    ("v=4&ctrl=adaptive&phi_deg=180", "3d10657aaef03837"),
-    ("v=4&model=rigid&phi_deg=90", "8b16a60c9c73ff56"),
-    ("v=4&exp=sweep&phi_deg=360", "8ea55fd2194eae4a"),
     ("v=3", "be8ffa3c89fe6443"),
     ("v=3&phi_deg=360&ctrl=pid", "856af0f3418c797e"),
     ("v=3&exp=sine&phi_deg=90&load_kg=0.25", "1ac2cc042508effd"),
