@@ -426,7 +426,7 @@ fn identify_text(files: &[String], fit: &[String], format: TableFormat) -> Resul
         };
         let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
         // Without a `#link`, the one the file's first line names, else the defaults.
-        let link = given.unwrap_or_else(|| bowden_core::ident::link_in_csv(&text).unwrap_or("v=2"));
+        let link = given.unwrap_or_else(|| bowden_core::ident::recorded_link(&text));
         let data = parse_csv(path, &text).map_err(|e| e.to_string())?;
         let scenario = scenario_of(path, link)?;
         runs.push((path, data, scenario));

@@ -24,6 +24,38 @@ fn scratch(name: &str, text: &str) -> PathBuf {
 const TOLD: &str = "v=2&model=rigid&exp=ident&dur_s=17&jitter_ms=0";
 
 #[test]
+fn a_recording_without_its_link_line_is_identified_on_todays_defaults() {
+    // A recording whose first line (`# bowden run --link '…'`) is gone, and
+    // that is given no `#link`, is read on today's defaults, as the page
+    // reads it: the same fit as with the empty link given explicitly, and
+    // not the one on an older version's defaults.
+    let out = bowden(&[
+        "run",
+        "--link",
+        "v=3&model=rigid&exp=ident&dur_s=17&jitter_ms=0&phi_deg=90",
+        "--format",
+        "csv",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let body = text.split_once('\n').unwrap().1;
+    assert!(!body.starts_with("# bowden run"), "{body:.80}");
+    let path = scratch("unlinked.csv", body);
+    let fit = |arg: String| {
+        let out = bowden(&["identify", &arg, "--format", "json"]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let plain = fit(path.display().to_string());
+    assert_eq!(plain, fit(format!("{}#", path.display())));
+    assert_ne!(plain, fit(format!("{}#v=2", path.display())));
+}
+
+#[test]
 fn recordings_at_two_bends_give_back_the_friction_they_were_made_with() {
     let mut args = vec!["identify".to_string(), "--format".into(), "json".into()];
     for phi in [90, 270] {

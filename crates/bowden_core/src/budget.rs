@@ -28,7 +28,7 @@ use crate::table1;
 pub const MAX_COMMAND_STEPS: f64 = 5.0e7;
 
 /// The most plant sub-steps a calibration may take: about 50 s natively.
-/// The default calibration's bound is about 1.2 × 10⁹.
+/// The default calibration's bound is about 1.5 × 10⁹.
 pub const MAX_CALIBRATION_STEPS: f64 = 2.0e9;
 
 /// The most plant sub-steps a tune may take: about 12 s natively. The

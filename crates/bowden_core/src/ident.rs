@@ -796,6 +796,19 @@ pub fn link_in_csv(text: &str) -> Option<&str> {
     rest.split_once('\'').map(|(link, _)| link)
 }
 
+/// The link a recording is identified on when none is given with it: the
+/// one its first line names ([`link_in_csv`]), else the empty link, which
+/// is today's defaults. The CLI and the page both read a recording so.
+///
+/// ```
+/// use bowden_core::ident::recorded_link;
+/// assert_eq!(recorded_link("# bowden run --link 'v=3&phi_deg=90' --format csv\nt_s\n"), "v=3&phi_deg=90");
+/// assert_eq!(recorded_link("t_s,theta_deg\n0,0\n"), "");
+/// ```
+pub fn recorded_link(text: &str) -> &str {
+    link_in_csv(text).unwrap_or("")
+}
+
 /// The scenario of a recording's `#link` (strict), for messages that name
 /// the file.
 pub fn scenario_of(file: &str, link_text: &str) -> Result<Scenario, String> {

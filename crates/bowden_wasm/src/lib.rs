@@ -340,7 +340,7 @@ pub fn identify(files: JsValue, keys: Vec<String>) -> Result<JsValue, JsError> {
     for f in &files {
         let data = ident::parse_csv(&f.name, &f.text).map_err(|e| JsError::new(&e.to_string()))?;
         let link = if f.link.trim().is_empty() {
-            ident::link_in_csv(&f.text).unwrap_or("v=3")
+            ident::recorded_link(&f.text)
         } else {
             f.link.trim()
         };

@@ -27,7 +27,10 @@ use super::{Plant, PlantParams};
 /// Each sub-step is implicit Euler in the velocities, with the friction
 /// solved as a set-valued law, so it is stable for any stiffness, damping and
 /// friction level the parameter table allows. (Implicit Euler adds a
-/// numerical damping of K·dt to the cable; 0.1 N·m·s/rad at the defaults.)
+/// numerical damping of K·dt to the cable: 0.17 N·m·s/rad at the defaults,
+/// nine times the cable's own. The calibration was fitted with it, so the
+/// results move with the sub-step: docs/BENCHMARKS.md, "The coarser
+/// sub-step, tried and not kept".)
 #[derive(Clone, Debug, PartialEq)]
 pub struct TwoMass {
     params: PlantParams,
