@@ -41,7 +41,7 @@ export function setupCalibration({ pool, getLink, get, open }) {
   let result = null;
 
   // One checkbox per parameter of the default fit, all fitted by default.
-  const defaults = calibrationPlan('v=3', '', 0, 1, false).fit;
+  const defaults = calibrationPlan('', '', 0, 1, false).fit;
   for (const b of defaults) {
     const id = `calibrate-key-${b.key}`;
     const box = el('input', { type: 'checkbox', id, value: b.key });

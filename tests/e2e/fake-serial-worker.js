@@ -18,7 +18,7 @@ class FakePort extends EventTarget {
     await init();
     const adapter = options.baudRate === 2000000 ? 'usbcana' : 'slcan';
     // The plant of the page's default link, which the tests' runs use.
-    this.rig = new VirtualRig('v=3', adapter, 1);
+    this.rig = new VirtualRig('', adapter, 1);
     this.t0 = performance.now();
     this.plugged = true;
     const now = () => (performance.now() - this.t0) / 1000;

@@ -46,7 +46,7 @@ class FakeDevice {
   async open() {
     await init();
     // The plant of the page's default link, which the tests' runs use.
-    this.rig = VirtualRig.onBus('v=3', 'gsusb', 1, profile.busBps, profile.fclkHz);
+    this.rig = VirtualRig.onBus('', 'gsusb', 1, profile.busBps, profile.fclkHz);
     if (profile.refuse !== undefined) this.rig.refuseControl(profile.refuse);
     this.t0 = performance.now();
     this.plugged = true;

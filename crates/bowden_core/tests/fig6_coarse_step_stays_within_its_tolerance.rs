@@ -33,19 +33,33 @@ fn slow_points_against_the_finer_step(l: &str) -> (f64, Vec<String>) {
 
 #[test]
 fn every_slow_ratio_is_within_the_tolerance_of_the_ten_times_finer_step_at_the_defaults() {
-    // Each model at the calibrated defaults, and the version-1 plant.
-    for l in [
-        "v=2",
-        "v=2&model=rigid",
-        "v=2&model=double_integrator",
-        "v=1",
-    ] {
+    // The two-mass plant at today's defaults, at the version-2 ones and at
+    // the version-1 plant.
+    for l in ["v=3", "v=2", "v=1"] {
         let (worst, outside) = slow_points_against_the_finer_step(l);
         assert!(outside.is_empty(), "{outside:#?}");
         // The coarse step does change them: the test compares two different
         // computations, not one with itself.
-        if l == "v=2" {
-            assert!(worst > 0.0, "{l}: the coarse step changed nothing");
+        assert!(worst > 0.0, "{l}: the coarse step changed nothing");
+    }
+}
+
+#[test]
+fn without_a_cable_every_slow_ratio_is_one_hundred_percent_at_either_step() {
+    // The rigid and the double-integrator plants have no cable: θs is θm,
+    // so Fig. 6 is flat at 100 % there, coarse step or not, and they say
+    // nothing about the coarse step's accuracy.
+    for l in ["v=3&model=rigid", "v=3&model=double_integrator"] {
+        let base = link::decode(l).unwrap();
+        for phi in PAPER_PHIS_DEG {
+            for f in FIG6_FREQS_HZ.into_iter().filter(|&f| f <= FIG6_SLOW_HZ) {
+                for r in [
+                    fig6_ratio_pct(&base, phi, f),
+                    amplitude_ratio_pct(&base, phi, f),
+                ] {
+                    assert!((r - 100.0).abs() < 1e-9, "{l}: φ = {phi}°, {f} Hz: {r}");
+                }
+            }
         }
     }
 }
