@@ -30,8 +30,11 @@ export function setupRigPanel({ core = null, getLink, download, identify }) {
   // modules and the core's instance competed with the first frames for the
   // machine's cores. Before it there is no device, so nothing else is sent.
   let worker = null;
+  // Whether a Connect waits on the worker in hand (it has not loaded yet).
+  let openWaiting = false;
   const send = (msg) => {
     if (!worker && msg.type !== 'open') return;
+    if (msg.type === 'open') openWaiting = true;
     (worker ??= startRigWorker()).postMessage(msg);
   };
   const columns = recordingColumns();
@@ -104,8 +107,31 @@ export function setupRigPanel({ core = null, getLink, download, identify }) {
     const w = startWorker(new URL('./rig-worker.js', import.meta.url), core);
     // For the benchmark script, which reads the loop's period statistics.
     window.__bowdenRigWorker = w;
-    w.addEventListener('message', onMessage);
+    // Until the worker says its modules have loaded, an `error` is a script
+    // that did not load (a network or server failure): that worker never
+    // ran, holds no port and will never answer, so it is dropped and the
+    // next Connect starts another. After, it is an exception in a live
+    // worker that may hold a port: it is asked to stop the motor.
+    // The worker started early (warm()) fails silently: nobody asked it for
+    // anything yet, and the first Connect starts another.
+    let loaded = false;
+    w.addEventListener('message', (e) => {
+      if (e.data?.type === 'loaded') loaded = true;
+      else onMessage(e);
+    });
     w.addEventListener('error', (e) => {
+      if (!loaded) {
+        e.preventDefault();
+        w.terminate();
+        if (worker !== w) return;
+        worker = null;
+        window.__bowdenRigWorker = null;
+        if (openWaiting) {
+          openWaiting = false;
+          say('The hardware worker (rig-worker.js) did not load: the page could not fetch or run it. Nothing was opened; Connect tries again.', true);
+        }
+        return;
+      }
       say(`The hardware worker failed: ${e.message}. Motor off was requested.`, true);
       send({ type: 'stop' });
     });
@@ -114,6 +140,7 @@ export function setupRigPanel({ core = null, getLink, download, identify }) {
 
   function onMessage(e) {
     const m = e.data;
+    openWaiting = false;
     if (m.type === 'state') {
       // New rows first: the state that comes with them may end the run.
       if (m.rows) onSamples(m.rows);

@@ -651,3 +651,7 @@ self.addEventListener('message', async (e) => {
     post({ type: 'refused', request: m.type, message: err?.message ?? String(err) });
   }
 });
+
+// Every module of this worker has loaded: from here on an `error` event is
+// an exception in a live worker, not a script that never ran (rig-panel.js).
+post({ type: 'loaded' });

@@ -7,7 +7,7 @@ import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { join } from 'node:path';
-import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, longTaskMs, sharedBrowser, watchLongTasks } from './browser.mjs';
+import { ARTIFACTS, BASE_URL, CLI, collectErrors, goto, launch, longTaskMs, sharedBrowser, watchLongTasks } from './browser.mjs';
 
 const shared = sharedBrowser();
 const open = shared.open;
@@ -545,6 +545,38 @@ test('an address changed while the page is still starting wins: its run is shown
   assert.equal(await page.locator('#digest').textContent(), expected.digest);
   assert.deepEqual(errors, []);
   await page.close();
+});
+
+test('a rig worker that fails to load says so at Connect, and the next Connect starts one that works', async () => {
+  // The service worker would answer the script from its cache: blocked, so
+  // that the failure is the network's.
+  const browser = await launch({ serviceWorkers: 'block' });
+  try {
+    let failing = true;
+    await browser.context.route('**/web/rig-worker.js', (route) => (failing ? route.fulfill({ status: 503, body: 'unavailable' }) : route.continue()));
+    const page = await browser.context.newPage();
+    const errors = collectErrors(page);
+    await goto(page, BASE_URL);
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+    // The early start (once the page is idle) failed without a word.
+    await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
+    await page.waitForTimeout(500);
+    assert.doesNotMatch(await page.textContent('#rig-status'), /did not load/);
+    await page.selectOption('#rig-transport', 'virtual');
+    await page.click('#rig-connect');
+    await page.waitForFunction(() => /did not load/.test(document.getElementById('rig-status').textContent), null, { timeout: 8000 });
+    assert.equal(await page.getAttribute('#rig-panel', 'data-state'), 'closed');
+    assert.equal(await page.isDisabled('#rig-connect'), false);
+    // The server is back: Connect starts a new worker, which opens the rig.
+    failing = false;
+    await page.click('#rig-connect');
+    await page.waitForFunction(() => document.getElementById('rig-panel').dataset.state === 'connected', null, { timeout: 8000 });
+    await page.click('#rig-disconnect');
+    await page.waitForFunction(() => document.getElementById('rig-panel').dataset.state === 'closed', null, { timeout: 8000 });
+    assert.deepEqual(errors.filter((e) => !/rig-worker\.js|503/.test(e)), []);
+  } finally {
+    await browser.close();
+  }
 });
 
 test('the page compiles its wasm once: the compute workers and the rig worker are handed the module, not the file', async () => {
