@@ -121,8 +121,13 @@ function setPlotData(name, data) {
     firstData[name] = data;
     return;
   }
+  latestData[name] = data;
   onScreen.when(plots[name].root, 'data', () => plots[name].setData(data));
 }
+
+// The data each built plot was last given, drawn or still waiting to come
+// on screen: what a rebuild (the presentation mode) builds it with.
+const latestData = {};
 
 /** Redraws plot `name` (its marker moved), now or when it comes on screen. */
 function redrawPlot(name) {
@@ -160,7 +165,9 @@ function rebuildPlots() {
     const old = plots[name];
     // Not built yet: it will be, at the new scale.
     if (!old) continue;
-    const data = old.data;
+    // The newest data it was given, not the last it drew: an off-screen
+    // plot may have a newer run waiting, which forget() drops.
+    const data = latestData[name] ?? old.data;
     onScreen.forget(old.root);
     old.destroy();
     plots[name] = make();

@@ -240,25 +240,51 @@ for (const viewport of [
   });
 }
 
+/**
+ * Scrolls the observer's portrait in and waits, up to 5 s, for its canvas
+ * to change, then for a few more frames: what a reader sees once it is
+ * drawn. A plot drawn while out of view does not change, and the wait runs
+ * out.
+ */
+const observerPixels = (page) =>
+  page.evaluate(async () => {
+    const host = document.getElementById('plot-observer');
+    const canvas = host.querySelector('canvas');
+    const frame = () => new Promise((r) => requestAnimationFrame(() => r()));
+    const before = canvas.toDataURL();
+    host.scrollIntoView({ block: 'center' });
+    const end = performance.now() + 5000;
+    while (canvas.toDataURL() === before && performance.now() < end) await frame();
+    for (let i = 0; i < 3; i++) await frame();
+    return canvas.toDataURL();
+  });
+
+test('presenting while a plot below the fold waits for a newer run rebuilds it with that run', async () => {
+  // The presentation mode builds every plot again. The portrait, out of
+  // view, has the edit's run waiting for it, not drawn: the rebuilt plot
+  // must show that run, not the one it last drew.
+  const edited = await open();
+  await edited.page.fill('#param-phi_deg', '360');
+  await edited.page.dispatchEvent('#param-phi_deg', 'change');
+  await edited.page.waitForFunction(() => location.hash === '#v=3&phi_deg=360');
+  for (const on of [true, false]) {
+    await edited.page.click('#present');
+    await edited.page.waitForFunction((want) => (document.documentElement.dataset.present === 'true') === want, on);
+  }
+  const rebuilt = await observerPixels(edited.page);
+  const fresh = await open('#v=3&phi_deg=360');
+  assert.equal(rebuilt, await observerPixels(fresh.page));
+  for (const { page, errors } of [edited, fresh]) {
+    assert.deepEqual(errors, []);
+    await page.close();
+  }
+});
+
 test('a plot below the fold, edited while out of view, shows the latest run when scrolled to', async () => {
   // The observer's phase portrait (Fig. 10) is drawn only when it can be seen; what it then
   // shows must be the run of the last edit, pixel for pixel as a page
   // opened on that run's link draws it.
-  // Scrolls the portrait in and waits, up to 5 s, for its canvas to change,
-  // then for a few more frames: what a reader sees once it is drawn. A plot
-  // drawn while out of view does not change, and the wait runs out.
-  const pixels = (page) =>
-    page.evaluate(async () => {
-      const host = document.getElementById('plot-observer');
-      const canvas = host.querySelector('canvas');
-      const frame = () => new Promise((r) => requestAnimationFrame(() => r()));
-      const before = canvas.toDataURL();
-      host.scrollIntoView({ block: 'center' });
-      const end = performance.now() + 5000;
-      while (canvas.toDataURL() === before && performance.now() < end) await frame();
-      for (let i = 0; i < 3; i++) await frame();
-      return canvas.toDataURL();
-    });
+  const pixels = observerPixels;
   const edited = await open();
   const inView = await edited.page.evaluate(() => {
     const r = document.getElementById('plot-observer').getBoundingClientRect();
