@@ -179,7 +179,9 @@ function rebuildPlots() {
     const data = plots.compare.data;
     plots.compare.destroy();
     plots.compare = null;
-    if (compareLink) makeComparePlot().setData(data);
+    // Whatever the Compare: one still building its table has its plot
+    // already, and no link yet.
+    makeComparePlot().setData(data);
   }
 }
 

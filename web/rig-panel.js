@@ -120,7 +120,11 @@ export function setupRigPanel({ core = null, getLink, download, identify }) {
       else onMessage(e);
     });
     w.addEventListener('error', (e) => {
-      if (!loaded) {
+      // A script that did not load sends a plain Event; an exception, an
+      // ErrorEvent. An exception whose worker's 'loaded' is still queued
+      // behind it (two task sources, no order between them) must not be
+      // taken for a load failure: that worker may hold a port.
+      if (!loaded && !(e instanceof ErrorEvent)) {
         e.preventDefault();
         w.terminate();
         if (worker !== w) return;

@@ -579,14 +579,21 @@ test('a rig worker that fails to load says so at Connect, and the next Connect s
   const browser = await launch({ serviceWorkers: 'block' });
   try {
     let failing = true;
-    await browser.context.route('**/web/rig-worker.js', (route) => (failing ? route.fulfill({ status: 503, body: 'unavailable' }) : route.continue()));
+    let requests = 0;
+    await browser.context.route('**/web/rig-worker.js', (route) => {
+      requests += 1;
+      return failing ? route.fulfill({ status: 503, body: 'unavailable' }) : route.continue();
+    });
     const page = await browser.context.newPage();
     const errors = collectErrors(page);
     await goto(page, BASE_URL);
     await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
-    // The early start (once the page is idle) failed without a word.
-    await page.waitForFunction(() => /Computed in/.test(document.getElementById('fig6-status').textContent), null, { timeout: 20000 });
-    await page.waitForTimeout(500);
+    // The early start (once the page is idle after Fig. 6) asked for the
+    // script and failed without a word.
+    const until = Date.now() + 10000;
+    while (requests === 0 && Date.now() < until) await page.waitForTimeout(50);
+    assert.equal(requests, 1, 'the page started its rig worker early');
+    await page.waitForTimeout(300);
     assert.doesNotMatch(await page.textContent('#rig-status'), /did not load/);
     await page.selectOption('#rig-transport', 'virtual');
     await page.click('#rig-connect');

@@ -266,8 +266,9 @@ pub const FIG6_SLOW_SUBSTEP_FACTOR: f64 = 10.0;
 /// (`tests/fig6_coarse_step_stays_within_its_tolerance.rs`). Measured: at
 /// most 0.56 points at the v=3 defaults (φ = 360°, 0.1 Hz) and 0.52 at the
 /// v=2 ones (φ = 360°, 0.01 Hz). The link's own 0.1 ms sub-step is
-/// itself up to 1.05 points from a 0.01 ms one at these bends: stick-slip at
-/// the reversals makes θs's peak depend on the step at this level.
+/// itself up to 1.01 points (v=3) and 1.05 (v=2) from a 0.01 ms one on the
+/// sines up to 0.2 Hz at these bends: stick-slip at the reversals makes
+/// θs's peak depend on the step at this level.
 pub const FIG6_TOLERANCE_PCT: f64 = 0.75;
 
 /// The run behind one point of Fig. 6 as [`fig6`] computes it:
