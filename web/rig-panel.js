@@ -107,23 +107,19 @@ export function setupRigPanel({ core = null, getLink, download, identify }) {
     const w = startWorker(new URL('./rig-worker.js', import.meta.url), core);
     // For the benchmark script, which reads the loop's period statistics.
     window.__bowdenRigWorker = w;
-    // Until the worker says its modules have loaded, an `error` is a script
-    // that did not load (a network or server failure): that worker never
-    // ran, holds no port and will never answer, so it is dropped and the
-    // next Connect starts another. After, it is an exception in a live
-    // worker that may hold a port: it is asked to stop the motor.
-    // The worker started early (warm()) fails silently: nobody asked it for
-    // anything yet, and the first Connect starts another.
+    // A script that did not load (a network or server failure) sends a
+    // plain Event before the worker's 'loaded': that worker never ran,
+    // holds no port and will never answer, so it is dropped, and the next
+    // Connect starts another (silently for an early start, warm(), that
+    // nobody waited on). An exception sends an ErrorEvent, perhaps ahead of
+    // a live worker's queued 'loaded' (two task sources, no order between
+    // them): that worker may hold a port, so it is asked to stop the motor.
     let loaded = false;
     w.addEventListener('message', (e) => {
       if (e.data?.type === 'loaded') loaded = true;
       else onMessage(e);
     });
     w.addEventListener('error', (e) => {
-      // A script that did not load sends a plain Event; an exception, an
-      // ErrorEvent. An exception whose worker's 'loaded' is still queued
-      // behind it (two task sources, no order between them) must not be
-      // taken for a load failure: that worker may hold a port.
       if (!loaded && !(e instanceof ErrorEvent)) {
         e.preventDefault();
         w.terminate();
